@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(hgaplan VERSION 0.1.0 DESCRIPTION "Hierarchical genetic path planner for planar manipulators" LANGUAGES CXX)
+
+# Options are declared only here, all prefixed HGAPLAN_.
+option(HGAPLAN_BUILD_TESTS "Build the C++ test suite (doctest, run by ctest)" ON)
+option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${SKBUILD})
+option(HGAPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HGAPLAN_WERROR "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# The static core is linked into the Python module, so it must be position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(HgaplanWarnings)
+
+# All four come from Debian packages (see README); CGAL 5.5 (Debian 12) and 6.0 (Debian 13) are header-only.
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(nlohmann_json 3.9 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(cpp)
+
+if(HGAPLAN_BUILD_TESTS)
+  enable_testing()
+  find_package(doctest REQUIRED)
+  add_subdirectory(tests/cpp)
+endif()
+
+if(HGAPLAN_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()

@@ -1,0 +1,35 @@
+# The core library: every consumer (module, executable, tests) links this one target.
+# Sources are globbed per area so that a new .cpp in cpp/src/<area>/ needs no CMake edit.
+file(GLOB HGAPLAN_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp")
+add_library(hgaplan_core STATIC ${HGAPLAN_CORE_SOURCES})
+add_library(hgaplan::core ALIAS hgaplan_core)
+target_compile_features(hgaplan_core PUBLIC cxx_std_17)
+set_target_properties(hgaplan_core PROPERTIES CXX_EXTENSIONS OFF)
+target_include_directories(hgaplan_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+# Eigen is PUBLIC: public headers use Eigen types for configurations and point arrays.
+# CGAL, Box2D and nlohmann_json are PRIVATE: they appear only in .cpp files.
+target_link_libraries(hgaplan_core
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE CGAL::CGAL box2d::box2d nlohmann_json::nlohmann_json)
+target_compile_definitions(hgaplan_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+hgaplan_set_warnings(hgaplan_core)
+hgaplan_sanitize(hgaplan_core)
+
+configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/hgaplan/version.hpp" @ONLY)
+
+# The executable: argument parsing and JSON I/O only; the work is in the core.
+file(GLOB HGAPLAN_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp")
+add_executable(hga_plan ${HGAPLAN_APP_SOURCES})
+target_link_libraries(hga_plan PRIVATE hgaplan::core nlohmann_json::nlohmann_json)
+set_target_properties(hga_plan PROPERTIES CXX_EXTENSIONS OFF)
+hgaplan_set_warnings(hga_plan)
+
+if(SKBUILD)
+  # Inside the wheel the executable goes to the environment's bin/ (on PATH in a venv).
+  install(TARGETS hga_plan DESTINATION "${SKBUILD_SCRIPTS_DIR}")
+else()
+  include(GNUInstallDirs)
+  install(TARGETS hga_plan DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// Collision and clearance queries of an arm in a workspace.
+///
+/// Obstacles are split into convex pieces of at most 8 vertices (CGAL's convex partition); a
+/// broadphase (Box2D's b2DynamicTree, or a plain AABB scan for few pieces) keeps the cost in
+/// proportion to the pieces near the arm. The narrow phase is a separating-axis test in double
+/// precision on the pieces' own vertices: Box2D 2.4 works in float and adds a 0.01 skin to
+/// polygons, which would make answers depend on the scene's scale. Touching counts as collision.
+#include "hgaplan/geometry/workspace.hpp"
+#include "hgaplan/robot/robot.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// What a configuration hits, if anything.
+struct Contact {
+    enum class Kind { none, wall, obstacle, self, limits };
+    Kind kind = Kind::none;
+    /// The (0-based) link that hits; -1 for none. For limits: the joint.
+    int link = -1;
+    /// The obstacle index (obstacle), the other link (self), or -1.
+    int other = -1;
+
+    bool collides() const { return kind != Kind::none; }
+};
+
+/// Thread safety: every const member may be called from many threads at once.
+class CollisionChecker {
+public:
+    /// Builds the convex pieces and the broadphase. The workspace and robot must be valid
+    /// (see validate_scenario); they are copied.
+    CollisionChecker(const Workspace& workspace, const Robot& robot);
+    ~CollisionChecker();
+    CollisionChecker(CollisionChecker&&) noexcept;
+    CollisionChecker& operator=(CollisionChecker&&) noexcept;
+    CollisionChecker(const CollisionChecker&) = delete;
+    CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+    const Workspace& workspace() const;
+    const Robot& robot() const;
+
+    /// True when configuration q (k angles) leaves its joint limits, leaves the bounds, touches
+    /// an obstacle, or (with self-collision on) crosses a non-adjacent link. Allocation free.
+    bool collides(const double* q) const;
+    /// The same test on joint positions from forward_into (2(k+1) doubles); limits not checked.
+    bool collides_positions(const double* xy) const;
+    /// Like collides(), but says what is hit (the first hit found: limits, walls, obstacles, self).
+    Contact check(const double* q) const;
+    /// Human-readable form of a contact: "link 3 hits obstacles[1] (\"B\")".
+    std::string describe(const Contact& contact) const;
+
+    /// Distance from the arm to the nearest obstacle or wall; 0 when it touches or crosses one.
+    /// For bars (width > 0) it is measured from the bar's outline.
+    double clearance(const double* q) const;
+    /// Distance from link `link` (positions xy as from forward_into) to the nearest obstacle or
+    /// wall; 0 in contact.
+    double link_clearance(const double* xy, std::size_t link) const;
+    /// Distance between links a and b (positions xy); 0 when they touch.
+    double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
+
+    /// Number of convex pieces the obstacles were split into.
+    std::size_t piece_count() const;
+    /// The convex pieces (counter-clockwise), and for each the obstacle it came from.
+    const std::vector<std::vector<Vec2>>& pieces() const;
+    const std::vector<int>& piece_owner() const;
+    /// Absolute tolerance used for "touching": 1e-12 of the scene's diagonal.
+    double tolerance() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hgaplan

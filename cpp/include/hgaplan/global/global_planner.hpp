@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The global path planner (GPP, the paper's section 2): MAKLINK free-link decomposition of the
+/// workspace into convex free regions, the free-space graph, the end-effector route from the
+/// start's region to the goal's, and its intermediate goals.
+#include "hgaplan/geometry/workspace.hpp"
+#include "hgaplan/planner/options.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// A free link: a segment in free space joining two obstacle vertices, or a vertex and a wall.
+struct FreeLink {
+    Vec2 a;
+    Vec2 b;
+};
+
+/// One edge of the free-space graph G: the free link shared by two regions.
+struct RegionEdge {
+    int region_a = -1;
+    int region_b = -1;
+    int link = -1;
+};
+
+/// The free space cut into convex regions by free links (the paper's Figures 2 and 3).
+struct Decomposition {
+    std::vector<FreeLink> free_links;
+    /// Convex regions, vertices counter-clockwise. Graph vertices.
+    std::vector<std::vector<Vec2>> regions;
+    /// Graph edges: one per free link.
+    std::vector<RegionEdge> edges;
+
+    /// The region whose closed area holds p (the lowest index if p is on a shared link), or -1
+    /// when p is in an obstacle or outside the bounds.
+    int locate(const Vec2& p) const;
+};
+
+/// The end-effector route (the paper's Figure 4).
+struct Route {
+    /// Regions visited, start region first.
+    std::vector<int> regions;
+    /// Free links crossed, in order (indices into Decomposition::free_links).
+    std::vector<int> links;
+    /// The polyline: start point, one crossing point per link, goal point.
+    std::vector<Vec2> points;
+    /// Length of the polyline.
+    double length = 0.0;
+};
+
+/// Everything the GPP produces for one query.
+struct GlobalPath {
+    Decomposition decomposition;
+    int start_region = -1;
+    int goal_region = -1;
+    /// Empty (no points) when the goal's region is not connected to the start's.
+    Route route;
+    /// IG_1..IG_n along the route; IG_n is the goal itself.
+    std::vector<Vec2> intermediate_goals;
+    bool found() const { return !route.points.empty(); }
+};
+
+/// Cuts the free space of a (valid) workspace into convex regions with MAKLINK free links.
+Decomposition decompose(const Workspace& workspace);
+
+/// Shortest route from start to goal through free links (midpoints, or optimised crossings).
+/// std::nullopt when the regions are not connected or a point is not in free space.
+std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
+                                RouteKind kind);
+
+/// The route resampled every `spacing` units of arc length; the last point is the route's end.
+/// @throws ScenarioError when spacing is not > 0.
+std::vector<Vec2> intermediate_goals(const Route& route, double spacing);
+
+/// Runs decomposition, location, route and resampling. `spacing` as for intermediate_goals.
+GlobalPath plan_global_path(const Workspace& workspace, const Vec2& start, const Vec2& goal, RouteKind kind,
+                            double spacing);
+
+}  // namespace hgaplan

@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Every option of the planner, with its unit, range and default. The scenario's "planner"
+/// block and hga_plan's flags set these by the names in parentheses.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace hgaplan {
+
+/// How the population of each intermediate goal starts.
+enum class GaMode {
+    hga,           ///< ("hga") IG_1 random, IG_i seeded from IG_{i-1}'s last generation (the paper).
+    conventional,  ///< ("conventional") a random population for every IG: the paper's baseline.
+};
+
+/// What makes a chromosome valid.
+enum class CollisionCheck {
+    motion,         ///< ("motion") the configuration and the certified straight joint-space motion to it.
+    configuration,  ///< ("configuration") the configuration alone, as in the paper.
+};
+
+/// How the end-effector route crosses each free link.
+enum class RouteKind {
+    midpoint,   ///< ("midpoint") through free-link midpoints, as in the paper.
+    optimised,  ///< ("optimised") the shortest crossing points on the same links.
+};
+
+struct PlannerOptions {
+    /// (mode) See GaMode.
+    GaMode mode = GaMode::hga;
+    /// (population) Individuals per generation, 2 .. 100000.
+    std::size_t population = 100;
+    /// (max_generations) Generations allowed per intermediate goal, >= 1.
+    std::size_t max_generations = 600;
+    /// (inherit_fraction) Share of IG_{i-1}'s last generation (best first) that seeds IG_i, 0..1.
+    double inherit_fraction = 0.1;
+    /// (mutation_rate_base) Mutation probability of the base joint's gene, 0..1.
+    double mutation_rate_base = 0.05;
+    /// (mutation_rate_tip) Mutation probability of the distal joint's gene, 0..1; the rates rise
+    /// linearly from base to tip.
+    double mutation_rate_tip = 0.3;
+    /// (mutation_step) Standard deviation of a mutation's change of one angle, radians, > 0.
+    double mutation_step = 0.15;
+    /// (crossover_rate) Probability that a pair of parents exchanges genes, 0..1.
+    double crossover_rate = 0.9;
+    /// (punishment) The paper's V_max: the fitness factor of an invalid chromosome, >= 1.
+    double punishment = 1000.0;
+    /// (goal_tolerance) End-effector distance at which an IG counts as reached, workspace units,
+    /// > 0; unset: 2% of the shortest link.
+    std::optional<double> goal_tolerance;
+    /// (seed) Master seed: every random choice derives from it.
+    std::uint64_t seed = 1;
+    /// (threads) Worker threads for fitness evaluation; 0 = all cores. Results never depend on it.
+    unsigned threads = 1;
+    /// (smoothness_weight) Weight of the joint change from the previous configuration added to F
+    /// (our extension; 0 = the paper's fitness), >= 0, per radian.
+    double smoothness_weight = 0.0;
+    /// (collision_check) See CollisionCheck.
+    CollisionCheck collision_check = CollisionCheck::motion;
+    /// (ig_spacing) Spacing of the intermediate goals along the route, workspace units, > 0;
+    /// unset: half the mean link length.
+    std::optional<double> ig_spacing;
+    /// (route) See RouteKind.
+    RouteKind route = RouteKind::midpoint;
+    /// (time_limit) Wall-clock limit of a whole plan, seconds, > 0; unset: none.
+    std::optional<double> time_limit;
+
+    /// @throws ScenarioError naming the field ("planner.population") when a value is out of range.
+    void validate() const;
+};
+
+const char* to_string(GaMode mode);
+const char* to_string(CollisionCheck check);
+const char* to_string(RouteKind route);
+
+}  // namespace hgaplan

@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// A planning problem: workspace, robot, start configuration, goal point and planner options.
+#include "hgaplan/geometry/workspace.hpp"
+#include "hgaplan/planner/options.hpp"
+#include "hgaplan/robot/robot.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// Size limits, so that absurd input gets a message rather than exhausting memory.
+struct ScenarioLimits {
+    static constexpr std::size_t max_links = 1000;
+    static constexpr std::size_t max_obstacles = 10000;
+    static constexpr std::size_t max_vertices_per_obstacle = 4096;
+    static constexpr std::size_t max_total_vertices = 100000;
+    /// Coordinates and lengths beyond this magnitude are rejected (they lose all precision).
+    static constexpr double max_magnitude = 1e9;
+    /// Input documents larger than this many bytes are rejected.
+    static constexpr std::size_t max_document_bytes = 64u << 20;
+};
+
+struct Scenario {
+    std::string name;
+    Workspace workspace;
+    Robot robot;
+    /// Start configuration: k relative joint angles, radians.
+    std::vector<double> start;
+    /// Goal: a point for the end effector.
+    Vec2 goal = Vec2::Zero();
+    PlannerOptions options;
+};
+
+/// Checks a scenario built in code (parse_scenario already calls it): geometry, sizes, limits,
+/// that the start is valid and the goal reachable.
+/// @throws ScenarioError naming the field and the problem.
+void validate_scenario(const Scenario& scenario);
+
+/// Parses scenario format v1 (JSON) and validates it. Unknown keys are errors.
+/// @throws ScenarioError ("line 3, column 7: ..." for malformed JSON).
+Scenario parse_scenario(const std::string& json_text);
+
+/// Reads and parses a scenario file.
+/// @throws ScenarioError when the file cannot be read or is invalid.
+Scenario load_scenario(const std::string& path);
+
+/// Applies a JSON object of planner options ({"population": 50, ...}) on top of `options`,
+/// naming fields as "<context>.<key>". Unknown keys are errors.
+/// @throws ScenarioError.
+void apply_planner_options(PlannerOptions& options, const std::string& json_object_text,
+                           const std::string& context = "planner");
+
+/// The options as a JSON object text, every field present (unset optionals as null).
+std::string planner_options_to_json(const PlannerOptions& options);
+
+/// The scenario as format v1 JSON text.
+std::string scenario_to_json(const Scenario& scenario);
+
+}  // namespace hgaplan
