@@ -1,0 +1,237 @@
+// hga_plan plan SCENARIO.json: plan a trajectory, write the result JSON, print a summary.
+#include "commands.hpp"
+
+#include "hgaplan/errors.hpp"
+#include "hgaplan/planner/planner.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace hgaplan::app {
+
+namespace {
+
+constexpr const char* plan_usage = R"(usage: hga_plan plan SCENARIO.json [-o RESULT.json] [options]
+
+Plans a collision-free trajectory: the MAKLINK global route and its intermediate goals (IGs),
+then the genetic algorithm for each IG, then an independent re-check of every configuration and
+motion. Options override the scenario's "planner" block.
+
+output:
+  -o, --output FILE         write the result JSON to FILE ('-': to stdout, summary to stderr)
+  -q, --quiet               no progress on stderr
+
+planner options (see the scenario format for ranges and defaults):
+  --mode hga|conventional   seed each IG from the previous one (hga) or randomly (conventional)
+  --seed N                  master seed
+  --threads N               worker threads, 0 = all cores (results do not depend on it)
+  --population N            individuals per generation
+  --max-generations N       generations allowed per IG
+  --inherit-fraction X      share of the previous IG's population that seeds the next (hga)
+  --mutation-rate-base X    mutation probability of the base joint
+  --mutation-rate-tip X     mutation probability of the distal joint
+  --mutation-step X         standard deviation of a mutation, radians
+  --crossover-rate X        probability that a pair of parents exchanges genes
+  --punishment X            V_max, the fitness factor of an invalid chromosome
+  --goal-tolerance X        distance at which an IG counts as reached
+  --smoothness-weight X     weight of the joint change added to the fitness (0 = the paper's)
+  --collision-check motion|configuration
+  --ig-spacing X            spacing of the IGs along the route
+  --route midpoint|optimised
+  --time-limit SECONDS      stop the plan (as a failure, partial result kept) after this long
+
+exit codes: 0 success, 1 planning failed (the result is still written, with the reason),
+2 bad input
+)";
+
+// Flag -> option key; true when the value is text rather than a number.
+const std::map<std::string, std::pair<std::string, bool>>& option_flags() {
+    static const std::map<std::string, std::pair<std::string, bool>> flags = {
+        {"--mode", {"mode", true}},
+        {"--seed", {"seed", false}},
+        {"--threads", {"threads", false}},
+        {"--population", {"population", false}},
+        {"--max-generations", {"max_generations", false}},
+        {"--inherit-fraction", {"inherit_fraction", false}},
+        {"--mutation-rate-base", {"mutation_rate_base", false}},
+        {"--mutation-rate-tip", {"mutation_rate_tip", false}},
+        {"--mutation-step", {"mutation_step", false}},
+        {"--crossover-rate", {"crossover_rate", false}},
+        {"--punishment", {"punishment", false}},
+        {"--goal-tolerance", {"goal_tolerance", false}},
+        {"--smoothness-weight", {"smoothness_weight", false}},
+        {"--collision-check", {"collision_check", true}},
+        {"--ig-spacing", {"ig_spacing", false}},
+        {"--route", {"route", true}},
+        {"--time-limit", {"time_limit", false}},
+    };
+    return flags;
+}
+
+struct Arguments {
+    std::string scenario;
+    std::string output;
+    bool quiet = false;
+    bool help = false;
+    std::vector<std::pair<std::string, std::string>> overrides;  // flag, value
+};
+
+Arguments parse_arguments(const std::vector<std::string>& args) {
+    Arguments a;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        std::string arg = args[i];
+        std::string value;
+        bool inline_value = false;
+        if (arg.rfind("--", 0) == 0) {
+            const auto eq = arg.find('=');
+            if (eq != std::string::npos) {
+                value = arg.substr(eq + 1);
+                arg = arg.substr(0, eq);
+                inline_value = true;
+            }
+        }
+        auto take_value = [&]() -> std::string {
+            if (inline_value) return value;
+            if (i + 1 >= args.size()) throw ScenarioError(arg + " needs a value (try 'hga_plan plan --help')");
+            return args[++i];
+        };
+        if (arg == "-h" || arg == "--help") {
+            a.help = true;
+        } else if (arg == "-q" || arg == "--quiet") {
+            a.quiet = true;
+        } else if (arg == "-o" || arg == "--output") {
+            a.output = take_value();
+            if (a.output.empty()) throw ScenarioError(arg + " needs a file name");
+        } else if (option_flags().count(arg)) {
+            a.overrides.emplace_back(arg, take_value());
+        } else if (!arg.empty() && arg[0] == '-' && arg != "-") {
+            throw ScenarioError("unknown option '" + arg + "' (try 'hga_plan plan --help')");
+        } else if (a.scenario.empty()) {
+            a.scenario = arg;
+        } else {
+            throw ScenarioError("plan takes one SCENARIO.json, got also '" + arg + "'");
+        }
+    }
+    return a;
+}
+
+void apply_override(PlannerOptions& options, const std::string& flag, const std::string& value) {
+    const auto& [key, text] = option_flags().at(flag);
+    nlohmann::json v;
+    if (text) {
+        v = value;
+    } else {
+        try {
+            v = nlohmann::json::parse(value);
+        } catch (const nlohmann::json::exception&) {
+        }
+        if (!v.is_number()) throw ScenarioError(flag + ": expects a number, got '" + value + "'");
+    }
+    nlohmann::json obj = nlohmann::json::object();
+    obj[key] = v;
+    try {
+        apply_planner_options(options, obj.dump(), "planner");
+    } catch (const ScenarioError& e) {
+        throw ScenarioError(flag + ": " + e.what());
+    }
+}
+
+void print_summary(std::ostream& out, const Plan& plan, const std::string& output) {
+    const PlanMetrics& m = plan.metrics;
+    const std::size_t n = plan.intermediate_goals.size();
+    out << std::setprecision(4);
+    if (plan.success)
+        out << "plan: success\n";
+    else
+        out << "plan: FAILED: " << plan.reason << '\n';
+    const double per_goal = plan.per_goal.empty() ? 0.0 : double(m.total_generations) / double(plan.per_goal.size());
+    out << "  goals:       " << m.goals_reached << " of " << n << " IGs reached, " << m.total_generations
+        << " generations (" << per_goal << " per IG), " << m.total_evaluations << " evaluations ("
+        << m.evaluations_per_second << "/s)\n"
+        << "  trajectory:  " << plan.configurations.rows() << " configurations, joint change " << m.total_joint_change
+        << " rad (max " << m.max_joint_change << "), average link variation " << m.average_variation
+        << " rad, end-effector path " << m.end_effector_path_length << '\n'
+        << "  check:       min clearance " << m.min_clearance << ", invalid configurations "
+        << m.invalid_configurations << ", invalid motions " << m.invalid_motions << '\n'
+        << "  time:        " << plan.timings.total_seconds << " s (global " << plan.timings.global_seconds << ", GA "
+        << plan.timings.local_seconds << ", re-check " << plan.timings.verify_seconds << "), mode "
+        << to_string(plan.options.mode) << ", seed " << plan.options.seed << '\n';
+    if (!output.empty() && output != "-") out << "  result:      " << output << '\n';
+}
+
+}  // namespace
+
+int run_plan(const std::vector<std::string>& args) {
+    Arguments a;
+    Scenario scenario;
+    try {
+        a = parse_arguments(args);
+        if (a.help) {
+            std::cout << plan_usage;
+            return 0;
+        }
+        if (a.scenario.empty()) throw ScenarioError("plan needs a SCENARIO.json argument (try 'hga_plan plan --help')");
+        scenario = load_scenario(a.scenario);
+        for (const auto& [flag, value] : a.overrides) apply_override(scenario.options, flag, value);
+        scenario.options.validate();
+    } catch (const ScenarioError& e) {
+        return report_error(e.what());
+    }
+
+    PlanControl control;
+    std::size_t last_reported_generation = 0;
+    if (!a.quiet) {
+        control.progress = [&](const Progress& p) {
+            switch (p.event) {
+                case Progress::Event::global_done:
+                    std::cerr << "global: " << p.goal_count << " intermediate goals\n";
+                    break;
+                case Progress::Event::generation:
+                    // A line now and then for long runs; every IG gets its own line at its end.
+                    if (p.generation % 100 == 0 && p.generation != last_reported_generation) {
+                        last_reported_generation = p.generation;
+                        std::cerr << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": generation "
+                                  << p.generation << ", best distance " << std::setprecision(4) << p.best_distance
+                                  << (p.best_valid ? "" : " (invalid)") << '\n';
+                    }
+                    break;
+                case Progress::Event::goal_finished:
+                    std::cerr << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": "
+                              << (p.reached ? "reached" : "NOT reached") << " after " << p.generation
+                              << " generations, distance " << std::setprecision(4) << p.best_distance << '\n';
+                    break;
+                default:
+                    break;
+            }
+        };
+    }
+
+    Plan plan;
+    try {
+        Planner planner(scenario.options);
+        plan = planner.plan(scenario, control);
+    } catch (const ScenarioError& e) {
+        return report_error(e.what());
+    }
+
+    const std::string json = plan.to_json(2);
+    if (a.output == "-") {
+        std::cout << json << '\n';
+    } else if (!a.output.empty()) {
+        std::ofstream f(a.output, std::ios::binary | std::ios::trunc);
+        f << json << '\n';
+        f.close();
+        if (!f) return report_error("cannot write the result to '" + a.output + "'");
+    }
+    print_summary(a.output == "-" ? std::cerr : std::cout, plan, a.output);
+    return plan.success ? 0 : 1;
+}
+
+}  // namespace hgaplan::app

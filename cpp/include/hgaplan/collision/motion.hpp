@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Certified check of a straight joint-space motion q(t) = q0 + t (q1 - q0), t in [0, 1].
+///
+/// Not sampling: conservative advancement. For a joint change dq, no point of link j moves
+/// farther than B_j = sum_{i<=j} R_ij |dq_i|, where R_ij (the chain length from joint i to the far
+/// end of link j, plus half the bar width) bounds the distance of any point of link j from joint i
+/// in every configuration. The distance from link j to the obstacles and walls is 1-Lipschitz in
+/// the link's points, so if it is c at time t, link j cannot touch anything before t + c / B_j.
+/// Links a < b (non-adjacent) are treated alike in link a's frame, where only joints a+1..b move
+/// link b: B_ab = sum_{i=a+1..b} R_ib |dq_i|. Each of these constraints keeps its own horizon and
+/// is re-measured only when the motion reaches it, so a thin obstacle cannot slip between two
+/// samples: the certificate covers every t in [0, 1], up to floating-point rounding of the
+/// distances (below the checker's tolerance, which is why a clearance at or below it counts as
+/// contact).
+#include "hgaplan/collision/checker.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace hgaplan {
+
+enum class MotionStatus {
+    free,     ///< certified collision-free for every t in [0, 1]
+    contact,  ///< a configuration of the motion touches, crosses or leaves something (see contact)
+    budget,   ///< the distance-query budget ran out first (a grazing motion); treat as invalid
+};
+
+struct MotionCheckOptions {
+    /// Most distance queries (link clearances and link-pair distances) spent on one motion.
+    /// Each query costs about what one collision test costs.
+    std::size_t max_queries = 20000;
+};
+
+/// Outcome of check_motion.
+struct MotionResult {
+    MotionStatus status = MotionStatus::free;
+    /// Motion parameter of the contact (contact), or where the budget ran out (budget); 1 if free.
+    double t = 1.0;
+    /// What is touched at t: from CollisionChecker::check, or, when the clearance is merely at or
+    /// below the tolerance, the constraint that hit it (link vs obstacles/walls, or link pair).
+    Contact contact;
+    /// Distance queries made.
+    std::size_t queries = 0;
+
+    bool free() const { return status == MotionStatus::free; }
+};
+
+/// Reusable buffers, so that hot loops do not allocate. One per thread.
+struct MotionScratch {
+    std::vector<double> q, xy, bound, horizon, dq;
+    std::vector<int> pair_a, pair_b;
+};
+
+/// Checks the straight motion from q0 to q1 (k angles each). Both ends must be within the joint
+/// limits (the segment between them then is too); a end outside them is a `limits` contact.
+/// Thread safety: as CollisionChecker (const); `scratch` must not be shared between threads.
+MotionResult check_motion(const CollisionChecker& checker, const double* q0, const double* q1,
+                          const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr);
+
+/// Convenience: check_motion(...).free().
+bool motion_free(const CollisionChecker& checker, const double* q0, const double* q1,
+                 MotionScratch* scratch = nullptr);
+
+}  // namespace hgaplan

@@ -1,0 +1,153 @@
+#pragma once
+/// @file
+/// The local motion planner's genetic algorithm (the paper's section 3): one run per
+/// intermediate goal (IG), a chromosome being the k joint angles.
+///
+/// Fitness (minimised), the paper's equation (1): F = f_collision * D_s, D_s the end-effector
+/// distance to the IG, f_collision = 1 for a valid chromosome and V_max (`punishment`) otherwise,
+/// plus `smoothness_weight` times the joint change sum_i |q_i - p_i| from the previous
+/// configuration p (our extension; 0 by default). Taken literally, F lets a colliding chromosome
+/// very close to the IG (small D_s) outrank a valid one farther away whenever V_max * D_invalid <
+/// D_valid. The ranking therefore compares validity first: every valid chromosome ranks above
+/// every invalid one, valid ones by F, invalid ones by F (so by D_s), ties by slot index. For any
+/// V_max large enough that the literal formula never inverts a valid/invalid pair, this is the
+/// same order; the reported fitness is still the paper's F.
+///
+/// One generation: sort, keep the better half (the paper's top-50% selection), refill the other
+/// half with offspring: pairs of kept parents exchange same-position genes (Figure 6) with
+/// probability `crossover_rate`, then each gene mutates (a normal step of `mutation_step` rad,
+/// reflected into the joint limits) with a probability rising linearly from `mutation_rate_base`
+/// at the base joint to `mutation_rate_tip` at the distal joint.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/genetic/random.hpp"
+#include "hgaplan/genetic/thread_pool.hpp"
+#include "hgaplan/planner/options.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace hgaplan {
+
+/// The score of one chromosome for one IG.
+struct Evaluation {
+    /// F: (valid ? 1 : V_max) * distance + smoothness_weight * joint_change.
+    double fitness = 0.0;
+    /// D_s: end-effector distance to the IG, workspace units.
+    double distance = 0.0;
+    /// sum_i |q_i - p_i| from the previous configuration, radians.
+    double joint_change = 0.0;
+    /// Inside the limits and collision-free (and, with collision_check = motion, the certified
+    /// straight motion from the previous configuration is collision-free).
+    bool valid = false;
+};
+
+/// True when a ranks strictly before b (valid first, then lower fitness, then lower index).
+bool ranks_before(const Evaluation& a, std::size_t index_a, const Evaluation& b, std::size_t index_b);
+
+/// Indices 0..n-1 sorted best first by ranks_before.
+std::vector<std::size_t> rank_order(const std::vector<Evaluation>& evaluations);
+
+/// How many survive selection out of a population of n: n / 2, at least 1.
+std::size_t survivor_count(std::size_t n);
+
+/// The paper's top-50% selection: the indices of the better half (survivor_count), best first.
+std::vector<std::size_t> select_better_half(const std::vector<Evaluation>& evaluations);
+
+/// Per-gene mutation probabilities, rising linearly from `base` (joint 1) to `tip` (joint k).
+std::vector<double> mutation_rates(std::size_t k, double base, double tip);
+
+/// Uniform random genes within the limits.
+void random_genes(double* genes, const std::vector<JointLimit>& limits, Rng& rng);
+
+/// The paper's crossover (Figure 6): with probability `rate` the pair exchanges genes, each
+/// position independently with probability 1/2; gene i only ever moves between a[i] and b[i].
+void crossover_genes(double* a, double* b, std::size_t k, double rate, Rng& rng);
+
+/// Mutation: gene i, with probability rates[i], moves by a normal step of standard deviation
+/// `step`, reflected back into [lo, hi]. Genes stay within the limits.
+void mutate_genes(double* genes, const std::vector<JointLimit>& limits, const std::vector<double>& rates,
+                  double step, Rng& rng);
+
+/// One IG to solve.
+struct GoalQuery {
+    /// The IG: the end-effector target, workspace units.
+    Vec2 target = Vec2::Zero();
+    /// The previous configuration (k angles): where the motion to the answer starts and what the
+    /// smoothness term measures from. Must stay alive during solve().
+    const double* previous = nullptr;
+    /// The IG's 0-based index: part of every random stream's position.
+    std::size_t index = 0;
+};
+
+/// The answer for one IG.
+struct GoalResult {
+    /// The chosen chromosome (k angles): the best valid one within tolerance when reached,
+    /// otherwise the best-ranked one.
+    std::vector<double> best;
+    Evaluation best_evaluation;
+    bool reached = false;
+    /// Generations of selection, crossover and mutation run (0: the initial population already
+    /// reached the IG).
+    std::size_t generations = 0;
+    /// Fitness evaluations, the initial population included.
+    std::size_t evaluations = 0;
+    /// The hook asked to stop (time limit, cancellation) before the IG was reached.
+    bool stopped = false;
+};
+
+/// Called on the solving thread before each generation (generation = 1, 2, ...) with the current
+/// best; return false to stop the run. It may throw (the exception leaves solve()).
+using GenerationHook = std::function<bool(std::size_t generation, const Evaluation& best)>;
+
+/// The genetic solver. It keeps the last generation of the previous IG, which seeds the next
+/// one in GaMode::hga.
+///
+/// Determinism: each individual of the initial population draws from the stream at position
+/// (seed, IG, 0, slot), each offspring pair from (seed, IG, generation, pair); evaluation is a
+/// pure function of the chromosome; sorting breaks ties by slot. So the same options and seed
+/// give bit-identical results for any number of threads.
+///
+/// Thread safety: none (one solve at a time); it uses the pool for evaluation.
+class GeneticSolver {
+public:
+    /// `options` must be validated with goal_tolerance set (the Planner resolves it). The checker
+    /// and the pool must outlive the solver.
+    /// @throws ScenarioError when options are invalid or goal_tolerance is unset.
+    GeneticSolver(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool);
+
+    /// Runs the GA for one IG, starting from a population seeded according to the mode.
+    GoalResult solve(const GoalQuery& query, const GenerationHook& hook = {});
+
+    /// Forgets the last generation: the next solve starts from a random population.
+    void reset();
+
+    /// The last generation, best first: population() x k genes, row-major, and their scores.
+    const std::vector<double>& genes() const { return genes_; }
+    const std::vector<Evaluation>& evaluations() const { return evals_; }
+    std::size_t population() const { return options_.population; }
+    std::size_t dof() const { return k_; }
+
+    /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread).
+    Evaluation evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
+                        std::vector<double>& xy) const;
+
+private:
+    void sort_population();
+    bool reached_index(std::size_t& index) const;
+
+    const CollisionChecker& checker_;
+    PlannerOptions options_;
+    ThreadPool& pool_;
+    std::size_t k_;
+    double tolerance_;
+    std::vector<double> rates_;
+    std::vector<double> genes_;
+    std::vector<Evaluation> evals_;
+    std::vector<double> scratch_genes_;
+    std::vector<Evaluation> scratch_evals_;
+    bool has_generation_ = false;
+};
+
+}  // namespace hgaplan

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// The result of a whole plan: the trajectory, what the global planner found, per-IG statistics,
+/// quality metrics and timings.
+#include "hgaplan/global/global_planner.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/planner/options.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// The GA's run for one intermediate goal.
+struct GoalStats {
+    /// Generations of selection, crossover and mutation (0: the initial population reached it).
+    std::size_t generations = 0;
+    /// Fitness evaluations, the initial population included.
+    std::size_t evaluations = 0;
+    /// F of the chosen configuration (the paper's fitness, with the smoothness term if any).
+    double best_fitness = 0.0;
+    /// End-effector distance of the chosen configuration to the IG, workspace units.
+    double distance = 0.0;
+    /// The chosen configuration is valid (in the sense of the collision_check option).
+    bool valid = false;
+    /// Valid and within goal_tolerance.
+    bool reached = false;
+    /// Wall-clock time of this IG's run, seconds.
+    double seconds = 0.0;
+};
+
+/// Quality of the trajectory. "Contiguous configurations" are rows i and i+1 of configurations.
+struct PlanMetrics {
+    /// The paper's Figures 8, 9, 12: per link, the mean absolute change of the link's absolute
+    /// angle (the running sum of joint angles, the paper's theta_i) between contiguous
+    /// configurations, radians. Empty with fewer than two configurations.
+    std::vector<double> link_variation;
+    /// Mean of link_variation (the "average" bar of the figures), radians.
+    double average_variation = 0.0;
+    /// Per joint, the mean absolute change of the (relative) joint angle, radians.
+    std::vector<double> joint_variation;
+    /// Sum over motions and joints of |dq|, radians.
+    double total_joint_change = 0.0;
+    /// Largest |dq| of one joint in one motion, radians.
+    double max_joint_change = 0.0;
+    /// Length of the end-effector polyline through the configurations, workspace units.
+    double end_effector_path_length = 0.0;
+    /// Smallest clearance (CollisionChecker::clearance) over the configurations; 0 if one collides.
+    double min_clearance = 0.0;
+    /// Configurations that collide or leave the limits, re-checked after planning.
+    std::size_t invalid_configurations = 0;
+    /// Motions between contiguous configurations that are not certified free (check_motion),
+    /// re-checked after planning whatever collision_check was.
+    std::size_t invalid_motions = 0;
+    /// IGs whose run reached them.
+    std::size_t goals_reached = 0;
+    std::size_t total_generations = 0;
+    std::size_t total_evaluations = 0;
+    /// total_evaluations / timings.local_seconds.
+    double evaluations_per_second = 0.0;
+};
+
+/// Wall-clock seconds of each stage.
+struct PlanTimings {
+    double global_seconds = 0.0;  ///< decomposition, route and IGs
+    double local_seconds = 0.0;   ///< the GA over all IGs
+    double verify_seconds = 0.0;  ///< re-checking configurations and motions, metrics
+    double total_seconds = 0.0;
+};
+
+struct Plan {
+    /// Every IG reached and every configuration and motion valid.
+    bool success = false;
+    /// Why not, on failure (empty on success).
+    std::string reason;
+    /// Row 0 the start, then one row per IG planned (fewer than IGs + 1 when the plan stopped
+    /// early): k relative joint angles, radians.
+    ConfigurationBatch configurations;
+    /// The end-effector route polyline (start point, crossings, goal).
+    std::vector<Vec2> route;
+    /// The MAKLINK free links of the decomposition.
+    std::vector<FreeLink> free_links;
+    /// IG_1..IG_n; IG_n is the goal.
+    std::vector<Vec2> intermediate_goals;
+    /// One per IG planned.
+    std::vector<GoalStats> per_goal;
+    PlanMetrics metrics;
+    PlanTimings timings;
+    /// The options as used: goal_tolerance and ig_spacing resolved, the seed included.
+    PlannerOptions options;
+
+    /// The result document: top-level keys success, reason, configurations, intermediate_goals,
+    /// route, free_links, per_goal, metrics, timings, options. `indent` < 0: one line.
+    std::string to_json(int indent = 2) const;
+};
+
+}  // namespace hgaplan

@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// The hierarchical planner: the global path planner (MAKLINK route and intermediate goals),
+/// then the genetic local motion planner along the IGs, then an independent re-check.
+#include "hgaplan/genetic/thread_pool.hpp"
+#include "hgaplan/planner/options.hpp"
+#include "hgaplan/planner/plan.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+namespace hgaplan {
+
+/// A progress report, passed to PlanControl::progress.
+struct Progress {
+    enum class Event {
+        global_done,    ///< the route and IGs are known (goal_count set)
+        goal_started,   ///< IG goal_index starts (generation 0)
+        generation,     ///< before generation `generation` of IG goal_index
+        goal_finished,  ///< IG goal_index done (reached says how)
+        verified,       ///< the trajectory was re-checked; the plan is about to be returned
+    };
+    Event event = Event::global_done;
+    /// 0-based IG index, and the number of IGs.
+    std::size_t goal_index = 0;
+    std::size_t goal_count = 0;
+    std::size_t generation = 0;
+    /// Best end-effector distance so far for this IG, and whether that chromosome is valid.
+    double best_distance = 0.0;
+    bool best_valid = false;
+    bool reached = false;
+    /// Seconds since the plan started.
+    double elapsed = 0.0;
+};
+
+/// Hooks of one plan() call.
+struct PlanControl {
+    /// Called on the planning thread (the one that called plan(), never a worker) after the
+    /// global stage, at the start and end of every IG and before every generation. It may throw
+    /// to abort the plan; the exception leaves plan() unchanged.
+    std::function<void(const Progress&)> progress;
+    /// Checked before every generation; when it reads true, plan() throws Cancelled.
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Thread safety: plan() may be called from several threads; calls on one Planner are
+/// serialised (they share its thread pool), so use one Planner per thread for parallel plans.
+class Planner {
+public:
+    /// Validates the options and starts the thread pool (options.threads, 0 = all cores), which
+    /// lives as long as the planner.
+    /// @throws ScenarioError naming the option.
+    explicit Planner(PlannerOptions options = {});
+    ~Planner();
+    Planner(const Planner&) = delete;
+    Planner& operator=(const Planner&) = delete;
+
+    const PlannerOptions& options() const { return options_; }
+
+    /// Plans `scenario` with this planner's options (scenario.options is not used: see
+    /// hgaplan::plan for that). Planning failures (no route, an IG not reached, the time limit)
+    /// are a Plan with success = false and a reason, not exceptions.
+    /// @throws ScenarioError for an invalid scenario; Cancelled when control.cancel is set;
+    /// whatever control.progress throws.
+    Plan plan(const Scenario& scenario, const PlanControl& control = {});
+
+private:
+    PlannerOptions options_;
+    std::unique_ptr<ThreadPool> pool_;
+    std::mutex mutex_;
+};
+
+/// Plans with the scenario's own options: Planner(scenario.options).plan(scenario, control).
+Plan plan(const Scenario& scenario, const PlanControl& control = {});
+
+/// The options a plan of `scenario` would use: unset goal_tolerance becomes 2% of the shortest
+/// link, unset ig_spacing half the mean link length.
+PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot);
+
+}  // namespace hgaplan

@@ -1,0 +1,220 @@
+#include "hgaplan/genetic/genetic.hpp"
+
+#include "hgaplan/errors.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace hgaplan {
+
+namespace {
+
+// Stream purposes: the third position coordinate of derive_seed.
+constexpr std::uint64_t initial_stream = 0;  // generation 0: the initial population
+
+double reflect_into(double x, double lo, double hi) {
+    if (!(hi > lo)) return lo;
+    const double w = hi - lo;
+    double y = std::fmod(x - lo, 2.0 * w);
+    if (y < 0.0) y += 2.0 * w;
+    if (y > w) y = 2.0 * w - y;
+    return std::clamp(lo + y, lo, hi);
+}
+
+}  // namespace
+
+bool ranks_before(const Evaluation& a, std::size_t index_a, const Evaluation& b, std::size_t index_b) {
+    if (a.valid != b.valid) return a.valid;
+    if (a.fitness != b.fitness) return a.fitness < b.fitness;
+    return index_a < index_b;
+}
+
+std::vector<std::size_t> rank_order(const std::vector<Evaluation>& evaluations) {
+    std::vector<std::size_t> order(evaluations.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return ranks_before(evaluations[x], x, evaluations[y], y);
+    });
+    return order;
+}
+
+std::size_t survivor_count(std::size_t n) { return std::max<std::size_t>(1, n / 2); }
+
+std::vector<std::size_t> select_better_half(const std::vector<Evaluation>& evaluations) {
+    std::vector<std::size_t> order = rank_order(evaluations);
+    order.resize(std::min(order.size(), survivor_count(evaluations.size())));
+    return order;
+}
+
+std::vector<double> mutation_rates(std::size_t k, double base, double tip) {
+    std::vector<double> rates(k, base);
+    for (std::size_t i = 0; i < k && k > 1; ++i)
+        rates[i] = base + (tip - base) * static_cast<double>(i) / static_cast<double>(k - 1);
+    return rates;
+}
+
+void random_genes(double* genes, const std::vector<JointLimit>& limits, Rng& rng) {
+    for (std::size_t i = 0; i < limits.size(); ++i) genes[i] = rng.uniform(limits[i].lo, limits[i].hi);
+}
+
+void crossover_genes(double* a, double* b, std::size_t k, double rate, Rng& rng) {
+    if (!rng.bernoulli(rate)) return;
+    for (std::size_t i = 0; i < k; ++i) {
+        if (rng.next() >> 63) std::swap(a[i], b[i]);
+    }
+}
+
+void mutate_genes(double* genes, const std::vector<JointLimit>& limits, const std::vector<double>& rates,
+                  double step, Rng& rng) {
+    for (std::size_t i = 0; i < limits.size(); ++i) {
+        // Draw both numbers for every gene so that one gene's outcome never shifts the stream
+        // of the next.
+        const bool mutate = rng.bernoulli(rates[i]);
+        const double delta = step * rng.normal();
+        if (mutate) genes[i] = reflect_into(genes[i] + delta, limits[i].lo, limits[i].hi);
+    }
+}
+
+GeneticSolver::GeneticSolver(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool)
+    : checker_(checker), options_(options), pool_(pool), k_(checker.robot().dof()) {
+    options_.validate();
+    if (!options_.goal_tolerance) throw ScenarioError("planner.goal_tolerance: must be resolved before solving");
+    tolerance_ = *options_.goal_tolerance;
+    rates_ = mutation_rates(k_, options_.mutation_rate_base, options_.mutation_rate_tip);
+    genes_.assign(options_.population * k_, 0.0);
+    evals_.assign(options_.population, Evaluation{});
+}
+
+void GeneticSolver::reset() { has_generation_ = false; }
+
+Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
+                                   std::vector<double>& xy) const {
+    const Robot& robot = checker_.robot();
+    Evaluation e;
+    xy.resize(2 * (k_ + 1));
+    forward_into(robot, q, xy.data());
+    e.distance = std::hypot(xy[2 * k_] - query.target.x(), xy[2 * k_ + 1] - query.target.y());
+    double change = 0.0;
+    for (std::size_t i = 0; i < k_; ++i) change += std::fabs(q[i] - query.previous[i]);
+    e.joint_change = change;
+    e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
+    if (e.valid && options_.collision_check == CollisionCheck::motion)
+        e.valid = check_motion(checker_, query.previous, q, MotionCheckOptions{}, &scratch).free();
+    e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + options_.smoothness_weight * change;
+    return e;
+}
+
+void GeneticSolver::sort_population() {
+    const std::size_t n = options_.population;
+    const std::vector<std::size_t> order = rank_order(evals_);
+    scratch_genes_.resize(genes_.size());
+    scratch_evals_.resize(n);
+    for (std::size_t r = 0; r < n; ++r) {
+        std::copy_n(genes_.begin() + static_cast<std::ptrdiff_t>(order[r] * k_), k_,
+                    scratch_genes_.begin() + static_cast<std::ptrdiff_t>(r * k_));
+        scratch_evals_[r] = evals_[order[r]];
+    }
+    genes_.swap(scratch_genes_);
+    evals_.swap(scratch_evals_);
+}
+
+bool GeneticSolver::reached_index(std::size_t& index) const {
+    // In rank order, the first valid chromosome within tolerance. With smoothness_weight = 0 this
+    // is "the best chromosome is valid and within tolerance", the paper's rule: valid ones are
+    // sorted by distance, so if the best valid one is not within tolerance, none is.
+    for (std::size_t r = 0; r < evals_.size(); ++r) {
+        if (!evals_[r].valid) return false;
+        if (evals_[r].distance <= tolerance_) {
+            index = r;
+            return true;
+        }
+    }
+    return false;
+}
+
+GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& hook) {
+    if (query.previous == nullptr) throw ScenarioError("GoalQuery.previous: the previous configuration is required");
+    const std::size_t n = options_.population;
+    const std::vector<JointLimit>& limits = checker_.robot().limits;
+    const std::uint64_t seed = options_.seed;
+    const std::uint64_t goal = query.index;
+    const std::size_t threads = pool_.size();
+    GoalResult result;
+
+    // Step 0: the initial population. hga: the best inherit_fraction of the last generation
+    // (already sorted best first) keeps its slots; the rest is random.
+    std::size_t inherited = 0;
+    if (options_.mode == GaMode::hga && has_generation_)
+        inherited = std::min(n, static_cast<std::size_t>(std::llround(options_.inherit_fraction * static_cast<double>(n))));
+    auto initial = [&](std::size_t begin, std::size_t end) {
+        MotionScratch scratch;
+        std::vector<double> xy;
+        for (std::size_t i = begin; i < end; ++i) {
+            double* g = genes_.data() + i * k_;
+            if (i >= inherited) {
+                Rng rng(derive_seed(seed, goal, initial_stream, i));
+                random_genes(g, limits, rng);
+            }
+            evals_[i] = evaluate(g, query, scratch, xy);
+        }
+    };
+    pool_.parallel_for(n, std::max<std::size_t>(1, n / (4 * threads)), initial);
+    result.evaluations += n;
+    has_generation_ = true;
+    sort_population();
+
+    const std::size_t kept = survivor_count(n);
+    const std::size_t children = n - kept;
+    const std::size_t pairs = (children + 1) / 2;
+    std::size_t chosen = 0;
+    while (!reached_index(chosen)) {
+        if (result.generations >= options_.max_generations) break;
+        if (hook && !hook(result.generations + 1, evals_.front())) {
+            result.stopped = true;
+            break;
+        }
+        const std::uint64_t generation = ++result.generations;
+        // Steps 1-3: the kept parents stay in slots [0, kept) (sorted best first); offspring
+        // pair p fills slots kept + 2p and kept + 2p + 1.
+        auto breed = [&](std::size_t begin, std::size_t end) {
+            MotionScratch scratch;
+            std::vector<double> xy;
+            std::vector<double> a(k_), b(k_);
+            for (std::size_t p = begin; p < end; ++p) {
+                Rng rng(derive_seed(seed, goal, generation, p));
+                const std::size_t pa = rng.below(static_cast<std::uint32_t>(kept));
+                std::size_t pb = pa;
+                if (kept > 1) {
+                    pb = rng.below(static_cast<std::uint32_t>(kept - 1));
+                    if (pb >= pa) ++pb;
+                }
+                std::copy_n(genes_.data() + pa * k_, k_, a.data());
+                std::copy_n(genes_.data() + pb * k_, k_, b.data());
+                crossover_genes(a.data(), b.data(), k_, options_.crossover_rate, rng);
+                mutate_genes(a.data(), limits, rates_, options_.mutation_step, rng);
+                mutate_genes(b.data(), limits, rates_, options_.mutation_step, rng);
+                const std::size_t s0 = kept + 2 * p;
+                std::copy_n(a.data(), k_, genes_.data() + s0 * k_);
+                evals_[s0] = evaluate(a.data(), query, scratch, xy);
+                if (s0 + 1 < n) {
+                    std::copy_n(b.data(), k_, genes_.data() + (s0 + 1) * k_);
+                    evals_[s0 + 1] = evaluate(b.data(), query, scratch, xy);
+                }
+            }
+        };
+        pool_.parallel_for(pairs, std::max<std::size_t>(1, pairs / (4 * threads)), breed);
+        result.evaluations += children;
+        sort_population();
+    }
+
+    result.reached = reached_index(chosen);
+    if (!result.reached) chosen = 0;
+    result.best.assign(genes_.begin() + static_cast<std::ptrdiff_t>(chosen * k_),
+                       genes_.begin() + static_cast<std::ptrdiff_t>((chosen + 1) * k_));
+    result.best_evaluation = evals_[chosen];
+    return result;
+}
+
+}  // namespace hgaplan

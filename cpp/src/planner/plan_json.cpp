@@ -1,0 +1,83 @@
+// Plan -> JSON. nlohmann_json is a private dependency of the core, so it stays in this file.
+#include "hgaplan/planner/plan.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace hgaplan {
+
+namespace {
+
+using nlohmann::json;
+
+// JSON has no infinity or NaN: write them as null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json point(const Vec2& p) { return json::array({number(p.x()), number(p.y())}); }
+
+json points(const std::vector<Vec2>& ps) {
+    json a = json::array();
+    for (const Vec2& p : ps) a.push_back(point(p));
+    return a;
+}
+
+json numbers(const std::vector<double>& vs) {
+    json a = json::array();
+    for (double v : vs) a.push_back(number(v));
+    return a;
+}
+
+}  // namespace
+
+std::string Plan::to_json(int indent) const {
+    json doc = json::object();
+    doc["success"] = success;
+    doc["reason"] = reason;
+    json configs = json::array();
+    for (Eigen::Index r = 0; r < configurations.rows(); ++r) {
+        json row = json::array();
+        for (Eigen::Index c = 0; c < configurations.cols(); ++c) row.push_back(number(configurations(r, c)));
+        configs.push_back(std::move(row));
+    }
+    doc["configurations"] = std::move(configs);
+    doc["intermediate_goals"] = points(intermediate_goals);
+    doc["route"] = points(route);
+    json links = json::array();
+    for (const FreeLink& l : free_links) links.push_back(json::array({point(l.a), point(l.b)}));
+    doc["free_links"] = std::move(links);
+    json goals = json::array();
+    for (const GoalStats& g : per_goal) {
+        goals.push_back({{"generations", g.generations},
+                         {"evaluations", g.evaluations},
+                         {"best_fitness", number(g.best_fitness)},
+                         {"reached", g.reached},
+                         {"distance", number(g.distance)},
+                         {"valid", g.valid},
+                         {"seconds", number(g.seconds)}});
+    }
+    doc["per_goal"] = std::move(goals);
+    const PlanMetrics& m = metrics;
+    doc["metrics"] = {{"link_variation", numbers(m.link_variation)},
+                      {"average_variation", number(m.average_variation)},
+                      {"joint_variation", numbers(m.joint_variation)},
+                      {"total_joint_change", number(m.total_joint_change)},
+                      {"max_joint_change", number(m.max_joint_change)},
+                      {"end_effector_path_length", number(m.end_effector_path_length)},
+                      {"min_clearance", number(m.min_clearance)},
+                      {"invalid_configurations", m.invalid_configurations},
+                      {"invalid_motions", m.invalid_motions},
+                      {"goals_reached", m.goals_reached},
+                      {"total_generations", m.total_generations},
+                      {"total_evaluations", m.total_evaluations},
+                      {"evaluations_per_second", number(m.evaluations_per_second)}};
+    doc["timings"] = {{"global_seconds", number(timings.global_seconds)},
+                      {"local_seconds", number(timings.local_seconds)},
+                      {"verify_seconds", number(timings.verify_seconds)},
+                      {"total_seconds", number(timings.total_seconds)}};
+    doc["options"] = json::parse(planner_options_to_json(options));
+    return doc.dump(indent < 0 ? -1 : indent, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace hgaplan

@@ -1,0 +1,255 @@
+#include "hgaplan/planner/planner.hpp"
+
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/errors.hpp"
+#include "hgaplan/genetic/genetic.hpp"
+#include "hgaplan/global/global_planner.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hgaplan {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(double v, int precision = 4) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    return s.str();
+}
+
+// Re-checks the trajectory independently of how it was planned and fills the metrics.
+void verify(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs, Plan& plan) {
+    const Robot& robot = checker.robot();
+    const std::size_t k = robot.dof();
+    PlanMetrics& m = plan.metrics;
+    m.min_clearance = std::numeric_limits<double>::infinity();
+    m.invalid_configurations = 0;
+    m.invalid_motions = 0;
+    for (const auto& q : configs) {
+        if (checker.collides(q.data())) {
+            ++m.invalid_configurations;
+            m.min_clearance = 0.0;
+        } else {
+            m.min_clearance = std::min(m.min_clearance, checker.clearance(q.data()));
+        }
+    }
+    if (configs.empty()) m.min_clearance = 0.0;
+    MotionScratch scratch;
+    m.link_variation.assign(configs.size() > 1 ? k : 0, 0.0);
+    m.joint_variation.assign(configs.size() > 1 ? k : 0, 0.0);
+    m.total_joint_change = 0.0;
+    m.max_joint_change = 0.0;
+    m.end_effector_path_length = 0.0;
+    for (std::size_t r = 1; r < configs.size(); ++r) {
+        const auto& a = configs[r - 1];
+        const auto& b = configs[r];
+        if (!check_motion(checker, a.data(), b.data(), MotionCheckOptions{}, &scratch).free()) ++m.invalid_motions;
+        double theta_a = 0.0, theta_b = 0.0;
+        for (std::size_t i = 0; i < k; ++i) {
+            const double dq = std::fabs(b[i] - a[i]);
+            theta_a += a[i];
+            theta_b += b[i];
+            m.link_variation[i] += std::fabs(theta_b - theta_a);
+            m.joint_variation[i] += dq;
+            m.total_joint_change += dq;
+            m.max_joint_change = std::max(m.max_joint_change, dq);
+        }
+        m.end_effector_path_length += (end_effector(robot, b.data()) - end_effector(robot, a.data())).norm();
+    }
+    if (configs.size() > 1) {
+        const double motions = static_cast<double>(configs.size() - 1);
+        double sum = 0.0;
+        for (std::size_t i = 0; i < k; ++i) {
+            m.link_variation[i] /= motions;
+            m.joint_variation[i] /= motions;
+            sum += m.link_variation[i];
+        }
+        m.average_variation = k ? sum / static_cast<double>(k) : 0.0;
+    }
+}
+
+}  // namespace
+
+PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot) {
+    PlannerOptions o = options;
+    if (!o.goal_tolerance) o.goal_tolerance = 0.02 * robot.shortest_link();
+    if (!o.ig_spacing) o.ig_spacing = 0.5 * robot.mean_link();
+    o.validate();
+    return o;
+}
+
+Planner::Planner(PlannerOptions options) : options_(std::move(options)) {
+    options_.validate();
+    pool_ = std::make_unique<ThreadPool>(options_.threads);
+}
+
+Planner::~Planner() = default;
+
+Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Clock::time_point t0 = Clock::now();
+    validate_scenario(scenario);
+    const Robot& robot = scenario.robot;
+    const std::size_t k = robot.dof();
+
+    Plan plan;
+    plan.options = resolve_options(options_, robot);
+    const PlannerOptions& opts = plan.options;
+    const double time_limit = opts.time_limit.value_or(std::numeric_limits<double>::infinity());
+
+    CollisionChecker checker(scenario.workspace, robot);
+    std::vector<std::vector<double>> configs{scenario.start};
+
+    const Vec2 start_point = end_effector(robot, scenario.start.data());
+    const Clock::time_point tg = Clock::now();
+    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.route, *opts.ig_spacing);
+    plan.timings.global_seconds = seconds_since(tg);
+    plan.free_links = global.decomposition.free_links;
+    plan.route = global.route.points;
+    plan.intermediate_goals = global.intermediate_goals;
+    const std::size_t n = plan.intermediate_goals.size();
+
+    Progress progress;
+    progress.goal_count = n;
+    auto report = [&](Progress::Event event) {
+        if (!control.progress) return;
+        progress.event = event;
+        progress.elapsed = seconds_since(t0);
+        control.progress(progress);
+    };
+    auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
+    report(Progress::Event::global_done);
+
+    std::string reason;
+    bool all_reached = true;
+    const Clock::time_point tl = Clock::now();
+    if (!global.found()) {
+        reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
+                 ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
+        all_reached = false;
+    } else {
+        GeneticSolver solver(checker, opts, *pool_);
+        bool timed_out = false;
+        for (std::size_t i = 0; i < n && reason.empty(); ++i) {
+            if (cancelled()) throw Cancelled();
+            if (seconds_since(t0) >= time_limit) {
+                timed_out = true;
+            } else {
+                progress.goal_index = i;
+                progress.generation = 0;
+                progress.reached = false;
+                report(Progress::Event::goal_started);
+                const Clock::time_point ti = Clock::now();
+                GoalQuery query;
+                query.target = plan.intermediate_goals[i];
+                query.previous = configs.back().data();
+                query.index = i;
+                auto hook = [&](std::size_t generation, const Evaluation& best) {
+                    if (cancelled()) throw Cancelled();
+                    if (seconds_since(t0) >= time_limit) return false;
+                    progress.generation = generation;
+                    progress.best_distance = best.distance;
+                    progress.best_valid = best.valid;
+                    report(Progress::Event::generation);
+                    return true;
+                };
+                GoalResult r = solver.solve(query, hook);
+                if (r.stopped) {
+                    timed_out = true;
+                } else {
+                    GoalStats stats;
+                    stats.generations = r.generations;
+                    stats.evaluations = r.evaluations;
+                    stats.best_fitness = r.best_evaluation.fitness;
+                    stats.distance = r.best_evaluation.distance;
+                    stats.valid = r.best_evaluation.valid;
+                    stats.reached = r.reached;
+                    stats.seconds = seconds_since(ti);
+                    plan.per_goal.push_back(stats);
+                    configs.push_back(r.best);
+                    progress.generation = r.generations;
+                    progress.best_distance = r.best_evaluation.distance;
+                    progress.best_valid = r.best_evaluation.valid;
+                    progress.reached = r.reached;
+                    report(Progress::Event::goal_finished);
+                    if (!r.reached) {
+                        all_reached = false;
+                        // Without a valid configuration the chain of motions is broken: stop.
+                        // With one (valid but not within tolerance) go on, as the paper's
+                        // conventional GA did, and report the failure at the end.
+                        if (!r.best_evaluation.valid)
+                            reason = "IG " + std::to_string(i + 1) + " of " + std::to_string(n) +
+                                     " not reached: no valid configuration found in " +
+                                     std::to_string(r.generations) + " generations";
+                    }
+                }
+            }
+            if (timed_out) {
+                all_reached = false;
+                reason = "time limit of " + fmt(time_limit) + " s reached at IG " + std::to_string(i + 1) + " of " +
+                         std::to_string(n);
+            }
+        }
+        if (reason.empty() && !all_reached) {
+            std::size_t missed = 0, first = 0;
+            for (std::size_t i = plan.per_goal.size(); i-- > 0;) {
+                if (!plan.per_goal[i].reached) {
+                    ++missed;
+                    first = i;
+                }
+            }
+            reason = std::to_string(missed) + " of " + std::to_string(n) + " IGs not reached within " +
+                     std::to_string(opts.max_generations) + " generations (first: IG " + std::to_string(first + 1) +
+                     ", distance " + fmt(plan.per_goal[first].distance) + ")";
+        }
+    }
+    plan.timings.local_seconds = seconds_since(tl);
+
+    const Clock::time_point tv = Clock::now();
+    verify(checker, configs, plan);
+    plan.configurations.resize(static_cast<Eigen::Index>(configs.size()), static_cast<Eigen::Index>(k));
+    for (std::size_t r = 0; r < configs.size(); ++r)
+        for (std::size_t i = 0; i < k; ++i)
+            plan.configurations(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i)) = configs[r][i];
+    PlanMetrics& m = plan.metrics;
+    for (const GoalStats& g : plan.per_goal) {
+        m.goals_reached += g.reached ? 1 : 0;
+        m.total_generations += g.generations;
+        m.total_evaluations += g.evaluations;
+    }
+    m.evaluations_per_second = plan.timings.local_seconds > 0.0
+                                   ? static_cast<double>(m.total_evaluations) / plan.timings.local_seconds
+                                   : 0.0;
+    plan.timings.verify_seconds = seconds_since(tv);
+
+    if (reason.empty() && (m.invalid_configurations > 0 || m.invalid_motions > 0)) {
+        reason = std::to_string(m.invalid_configurations) + " configurations and " + std::to_string(m.invalid_motions) +
+                 " motions are invalid on re-check";
+        if (opts.collision_check == CollisionCheck::configuration)
+            reason += " (collision_check = \"configuration\" does not check motions while planning)";
+    }
+    plan.success = reason.empty() && all_reached;
+    plan.reason = reason;
+    plan.timings.total_seconds = seconds_since(t0);
+    progress.elapsed = plan.timings.total_seconds;
+    report(Progress::Event::verified);
+    return plan;
+}
+
+Plan plan(const Scenario& scenario, const PlanControl& control) {
+    Planner planner(scenario.options);
+    return planner.plan(scenario, control);
+}
+
+}  // namespace hgaplan
