@@ -33,3 +33,8 @@ else()
   include(GNUInstallDirs)
   install(TARGETS hga_plan DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()
+
+if(SKBUILD)
+  # The example scenarios ship inside the package: hgaplan.example_path("three_obstacles").
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/" DESTINATION hgaplan/examples FILES_MATCHING PATTERN "*.json")
+endif()

@@ -1,0 +1,24 @@
+#pragma once
+// Shared by the binding files: the Python-side Scenario object (a validated scenario and its
+// collision checker, built once).
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <pybind11/pybind11.h>
+
+#include <memory>
+
+namespace hgaplan::python {
+
+struct ScenarioHandle {
+    explicit ScenarioHandle(Scenario s)
+        : scenario(std::move(s)), checker(std::make_shared<const CollisionChecker>(scenario.workspace, scenario.robot)) {}
+    Scenario scenario;
+    std::shared_ptr<const CollisionChecker> checker;
+};
+
+void init_scenario(pybind11::module_& m);
+void init_global(pybind11::module_& m);
+void init_planner(pybind11::module_& m);
+
+}  // namespace hgaplan::python

@@ -1,0 +1,397 @@
+#include "hgaplan/collision/checker.hpp"
+
+#include "hgaplan/geometry/polygon_ops.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <box2d/b2_collision.h>
+#include <box2d/b2_dynamic_tree.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace hgaplan {
+namespace {
+
+struct Box {
+    double xmin, ymin, xmax, ymax;
+    bool overlaps(const Box& o) const { return xmin <= o.xmax && o.xmin <= xmax && ymin <= o.ymax && o.ymin <= ymax; }
+    /// Distance between two boxes (0 when they overlap): a lower bound for any shapes inside.
+    double distance(const Box& o) const {
+        const double dx = std::max({0.0, o.xmin - xmax, xmin - o.xmax});
+        const double dy = std::max({0.0, o.ymin - ymax, ymin - o.ymax});
+        return std::hypot(dx, dy);
+    }
+    Box inflated(double r) const { return {xmin - r, ymin - r, xmax + r, ymax + r}; }
+};
+
+/// A convex obstacle piece, counter-clockwise, with its outward edge normals (not normalised:
+/// the separating-axis test only compares projections on the same axis).
+struct Piece {
+    std::vector<Vec2> vertices;
+    std::vector<Vec2> normals;
+    Box box;
+    int owner;
+};
+
+/// A link's outline: 2 points (a segment) or 4 corners of a bar, counter-clockwise.
+struct LinkShape {
+    std::array<Vec2, 4> points;
+    int count = 2;
+    Box box;
+};
+
+LinkShape link_shape(const double* xy, std::size_t link, double half_width) {
+    LinkShape s;
+    const Vec2 a(xy[2 * link], xy[2 * link + 1]);
+    const Vec2 b(xy[2 * link + 2], xy[2 * link + 3]);
+    if (half_width > 0.0) {
+        Vec2 d = b - a;
+        const double len = d.norm();
+        const Vec2 n = len > 0 ? Vec2(-d.y(), d.x()) * (half_width / len) : Vec2(0.0, half_width);
+        s.points = {a - n, b - n, b + n, a + n};
+        s.count = 4;
+    } else {
+        s.points[0] = a;
+        s.points[1] = b;
+        s.count = 2;
+    }
+    s.box = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+             -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (int i = 0; i < s.count; ++i) {
+        s.box.xmin = std::min(s.box.xmin, s.points[i].x());
+        s.box.ymin = std::min(s.box.ymin, s.points[i].y());
+        s.box.xmax = std::max(s.box.xmax, s.points[i].x());
+        s.box.ymax = std::max(s.box.ymax, s.points[i].y());
+    }
+    return s;
+}
+
+inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Projection interval of points on axis.
+inline void project(const Vec2* pts, int count, const Vec2& axis, double& lo, double& hi) {
+    lo = hi = pts[0].dot(axis);
+    for (int i = 1; i < count; ++i) {
+        const double v = pts[i].dot(axis);
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+}
+
+/// Separating-axis test between two convex point sets given with the normals to test.
+/// Closed: shapes that touch overlap. `a_normals` may be empty for a segment's own axis handled
+/// through `extra_axes`.
+bool convex_overlap(const Vec2* a, int na, const Vec2* b, int nb, const Vec2* axes, int naxes) {
+    for (int i = 0; i < naxes; ++i) {
+        double alo, ahi, blo, bhi;
+        project(a, na, axes[i], alo, ahi);
+        project(b, nb, axes[i], blo, bhi);
+        if (ahi < blo || bhi < alo) return false;
+    }
+    return true;
+}
+
+bool link_hits_piece(const LinkShape& link, const Piece& piece) {
+    const int nv = static_cast<int>(piece.vertices.size());
+    // Piece edge normals: the link is separated when all its points lie strictly outside one edge.
+    for (int e = 0; e < nv; ++e) {
+        const Vec2& n = piece.normals[e];
+        const double limit = n.dot(piece.vertices[e]);
+        bool outside = true;
+        for (int i = 0; i < link.count && outside; ++i) outside = n.dot(link.points[i]) > limit;
+        if (outside) return false;
+    }
+    // The link's own axes: one for a segment, two for a bar.
+    const int link_axes = link.count == 2 ? 1 : 2;
+    for (int k = 0; k < link_axes; ++k) {
+        const Vec2 d = link.points[k + 1] - link.points[k];
+        const Vec2 axis(-d.y(), d.x());
+        double llo, lhi, plo, phi;
+        project(link.points.data(), link.count, axis, llo, lhi);
+        project(piece.vertices.data(), nv, axis, plo, phi);
+        if (lhi < plo || phi < llo) return false;
+    }
+    return true;
+}
+
+bool links_overlap(const LinkShape& a, const LinkShape& b) {
+    std::array<Vec2, 4> axes;
+    int n = 0;
+    for (const LinkShape* s : {&a, &b}) {
+        const int count = s->count == 2 ? 1 : 2;
+        for (int k = 0; k < count; ++k) {
+            const Vec2 d = s->points[k + 1] - s->points[k];
+            axes[n++] = Vec2(-d.y(), d.x());
+        }
+    }
+    if (!convex_overlap(a.points.data(), a.count, b.points.data(), b.count, axes.data(), n)) return false;
+    if (a.count == 2 && b.count == 2) {
+        // Two segments on one line pass both normal tests; their direction decides.
+        const Vec2 d = a.points[1] - a.points[0];
+        double alo, ahi, blo, bhi;
+        project(a.points.data(), 2, d, alo, ahi);
+        project(b.points.data(), 2, d, blo, bhi);
+        if (ahi < blo || bhi < alo) return false;
+    }
+    return true;
+}
+
+double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double len2 = d.squaredNorm();
+    double t = len2 > 0 ? (p - a).dot(d) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return (p - (a + t * d)).norm();
+}
+
+double segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
+                     point_segment_distance(d, a, b)});
+}
+
+/// Distance between two disjoint convex outlines: the closest pair of edges.
+double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
+    double best = std::numeric_limits<double>::infinity();
+    const int ea = na == 2 ? 1 : na;
+    const int eb = nb == 2 ? 1 : nb;
+    for (int i = 0; i < ea; ++i) {
+        for (int j = 0; j < eb; ++j) {
+            best = std::min(best, segment_distance(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]));
+        }
+    }
+    return best;
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+    Workspace workspace;
+    Robot robot;
+    double half_width = 0.0;
+    double tolerance = 0.0;
+    std::vector<Piece> pieces;
+    std::vector<std::vector<Vec2>> piece_rings;
+    std::vector<int> owners;
+
+    // Broadphase: Box2D's dynamic AABB tree, used when there are many pieces. Box2D stores
+    // floats, so coordinates are mapped to a box of about 100 units around the scene centre and
+    // every AABB is padded: the tree may report extra candidates, never miss one.
+    bool use_tree = false;
+    b2DynamicTree tree;
+    Vec2 centre = Vec2::Zero();
+    double scale = 1.0;
+    double pad = 0.0;
+
+    static constexpr std::size_t tree_threshold = 24;
+
+    b2AABB to_tree_box(const Box& b) const {
+        b2AABB out;
+        out.lowerBound.Set(static_cast<float>((b.xmin - centre.x()) * scale - pad),
+                           static_cast<float>((b.ymin - centre.y()) * scale - pad));
+        out.upperBound.Set(static_cast<float>((b.xmax - centre.x()) * scale + pad),
+                           static_cast<float>((b.ymax - centre.y()) * scale + pad));
+        return out;
+    }
+
+    /// Calls f(piece index) for each piece whose box may overlap `box`; f returns false to stop.
+    /// Returns false when f stopped the scan.
+    template <class F>
+    bool for_candidates(const Box& box, F&& f) const {
+        if (!use_tree) {
+            for (std::size_t i = 0; i < pieces.size(); ++i) {
+                if (pieces[i].box.overlaps(box) && !f(i)) return false;
+            }
+            return true;
+        }
+        struct Callback {
+            const Impl* impl;
+            const Box* box;
+            F* f;
+            bool stopped = false;
+            bool QueryCallback(int32 proxy) {
+                const auto index = reinterpret_cast<std::uintptr_t>(impl->tree.GetUserData(proxy));
+                if (!impl->pieces[index].box.overlaps(*box)) return true;
+                if (!(*f)(static_cast<std::size_t>(index))) {
+                    stopped = true;
+                    return false;
+                }
+                return true;
+            }
+        } callback{this, &box, &f};
+        tree.Query(&callback, to_tree_box(box));
+        return !callback.stopped;
+    }
+
+    bool outside_bounds(const LinkShape& s) const {
+        const Bounds& b = workspace.bounds;
+        return s.box.xmin < b.xmin || s.box.ymin < b.ymin || s.box.xmax > b.xmax || s.box.ymax > b.ymax;
+    }
+
+    double wall_distance(const LinkShape& s) const {
+        const Bounds& b = workspace.bounds;
+        return std::max(0.0, std::min({s.box.xmin - b.xmin, s.box.ymin - b.ymin, b.xmax - s.box.xmax,
+                                       b.ymax - s.box.ymax}));
+    }
+
+    /// First obstacle piece hit by the link, or -1.
+    int piece_hit(const LinkShape& s) const {
+        int hit = -1;
+        for_candidates(s.box, [&](std::size_t i) {
+            if (link_hits_piece(s, pieces[i])) {
+                hit = static_cast<int>(i);
+                return false;
+            }
+            return true;
+        });
+        return hit;
+    }
+
+    /// Walls, obstacles, then self-collision; the first problem found.
+    Contact first_contact(const double* xy) const {
+        const std::size_t k = robot.dof();
+        // One buffer per thread, grown once: no allocation per query.
+        thread_local std::vector<LinkShape> shapes;
+        shapes.resize(k);
+        for (std::size_t i = 0; i < k; ++i) {
+            shapes[i] = link_shape(xy, i, half_width);
+            if (outside_bounds(shapes[i])) return {Contact::Kind::wall, static_cast<int>(i), -1};
+        }
+        for (std::size_t i = 0; i < k; ++i) {
+            const int piece = piece_hit(shapes[i]);
+            if (piece >= 0) return {Contact::Kind::obstacle, static_cast<int>(i), pieces[piece].owner};
+        }
+        if (robot.self_collision) {
+            for (std::size_t i = 0; i + 2 < k; ++i) {
+                for (std::size_t j = i + 2; j < k; ++j) {
+                    if (shapes[i].box.overlaps(shapes[j].box) && links_overlap(shapes[i], shapes[j])) {
+                        return {Contact::Kind::self, static_cast<int>(i), static_cast<int>(j)};
+                    }
+                }
+            }
+        }
+        return {};
+    }
+
+    double link_clearance(const double* xy, std::size_t link) const {
+        const LinkShape s = link_shape(xy, link, half_width);
+        if (outside_bounds(s)) return 0.0;
+        double best = wall_distance(s);
+        if (best <= 0.0) return 0.0;
+        // Only pieces within the current best distance can improve it.
+        for_candidates(s.box.inflated(best), [&](std::size_t i) {
+            const Piece& p = pieces[i];
+            if (p.box.distance(s.box) >= best) return true;
+            if (link_hits_piece(s, p)) {
+                best = 0.0;
+                return false;
+            }
+            best = std::min(best, outline_distance(s.points.data(), s.count, p.vertices.data(),
+                                                   static_cast<int>(p.vertices.size())));
+            return true;
+        });
+        return best <= tolerance ? 0.0 : best;
+    }
+};
+
+CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robot) : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.workspace = workspace;
+    m.robot = robot;
+    m.half_width = 0.5 * robot.width;
+    m.tolerance = 1e-12 * workspace.bounds.diagonal();
+    for (std::size_t o = 0; o < workspace.obstacles.size(); ++o) {
+        for (std::vector<Vec2>& ring : convex_partition(workspace.obstacles[o].vertices, b2_maxPolygonVertices)) {
+            Piece piece;
+            piece.owner = static_cast<int>(o);
+            piece.box = {ring[0].x(), ring[0].y(), ring[0].x(), ring[0].y()};
+            for (std::size_t i = 0; i < ring.size(); ++i) {
+                const Vec2 d = ring[(i + 1) % ring.size()] - ring[i];
+                piece.normals.emplace_back(d.y(), -d.x());  // outward for counter-clockwise rings
+                piece.box.xmin = std::min(piece.box.xmin, ring[i].x());
+                piece.box.ymin = std::min(piece.box.ymin, ring[i].y());
+                piece.box.xmax = std::max(piece.box.xmax, ring[i].x());
+                piece.box.ymax = std::max(piece.box.ymax, ring[i].y());
+            }
+            piece.vertices = ring;
+            m.piece_rings.push_back(std::move(ring));
+            m.owners.push_back(piece.owner);
+            m.pieces.push_back(std::move(piece));
+        }
+    }
+    m.use_tree = m.pieces.size() > Impl::tree_threshold;
+    if (m.use_tree) {
+        const Bounds& b = workspace.bounds;
+        m.centre = Vec2(0.5 * (b.xmin + b.xmax), 0.5 * (b.ymin + b.ymax));
+        m.scale = 100.0 / std::max(b.width(), b.height());
+        m.pad = 1e-3;  // float rounding at |x| <= 100 is ~1e-5
+        for (std::size_t i = 0; i < m.pieces.size(); ++i) {
+            m.tree.CreateProxy(m.to_tree_box(m.pieces[i].box), reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
+        }
+    }
+}
+
+CollisionChecker::~CollisionChecker() = default;
+CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
+CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
+
+const Workspace& CollisionChecker::workspace() const { return impl_->workspace; }
+const Robot& CollisionChecker::robot() const { return impl_->robot; }
+std::size_t CollisionChecker::piece_count() const { return impl_->pieces.size(); }
+const std::vector<std::vector<Vec2>>& CollisionChecker::pieces() const { return impl_->piece_rings; }
+const std::vector<int>& CollisionChecker::piece_owner() const { return impl_->owners; }
+double CollisionChecker::tolerance() const { return impl_->tolerance; }
+
+bool CollisionChecker::collides_positions(const double* xy) const { return impl_->first_contact(xy).collides(); }
+
+bool CollisionChecker::collides(const double* q) const { return check(q).collides(); }
+
+Contact CollisionChecker::check(const double* q) const {
+    const Robot& robot = impl_->robot;
+    for (std::size_t i = 0; i < robot.dof(); ++i) {
+        if (!(q[i] >= robot.limits[i].lo && q[i] <= robot.limits[i].hi)) {
+            return {Contact::Kind::limits, static_cast<int>(i), -1};
+        }
+    }
+    thread_local std::vector<double> xy;
+    xy.resize(2 * (robot.dof() + 1));
+    forward_into(robot, q, xy.data());
+    return impl_->first_contact(xy.data());
+}
+
+std::string CollisionChecker::describe(const Contact& c) const {
+    const std::string link = "link " + std::to_string(c.link + 1);
+    switch (c.kind) {
+        case Contact::Kind::none: return "no collision";
+        case Contact::Kind::wall: return link + " leaves the workspace bounds";
+        case Contact::Kind::obstacle: return link + " hits " + impl_->workspace.obstacle_label(c.other);
+        case Contact::Kind::self: return link + " crosses link " + std::to_string(c.other + 1);
+        case Contact::Kind::limits: return "joint " + std::to_string(c.link + 1) + " is outside its limits";
+    }
+    return "unknown";
+}
+
+double CollisionChecker::clearance(const double* q) const {
+    const Robot& robot = impl_->robot;
+    thread_local std::vector<double> xy;
+    xy.resize(2 * (robot.dof() + 1));
+    forward_into(robot, q, xy.data());
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < robot.dof() && best > 0.0; ++i) best = std::min(best, impl_->link_clearance(xy.data(), i));
+    return best;
+}
+
+double CollisionChecker::link_clearance(const double* xy, std::size_t link) const {
+    return impl_->link_clearance(xy, link);
+}
+
+double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std::size_t b) const {
+    const LinkShape sa = link_shape(xy, a, impl_->half_width);
+    const LinkShape sb = link_shape(xy, b, impl_->half_width);
+    if (links_overlap(sa, sb)) return 0.0;
+    const double d = outline_distance(sa.points.data(), sa.count, sb.points.data(), sb.count);
+    return d <= impl_->tolerance ? 0.0 : d;
+}
+
+}  // namespace hgaplan

@@ -1,0 +1,355 @@
+// Scenario format v1: JSON in and out. All nlohmann_json use of the scenario area is here.
+#include "hgaplan/errors.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace hgaplan {
+namespace {
+
+using nlohmann::json;
+
+/// Maximum nesting of arrays and objects accepted (format v1 needs 4).
+constexpr int max_depth = 32;
+
+std::string type_name(const json& v) {
+    switch (v.type()) {
+        case json::value_t::null: return "null";
+        case json::value_t::boolean: return "a boolean";
+        case json::value_t::string: return "a string";
+        case json::value_t::array: return "an array";
+        case json::value_t::object: return "an object";
+        case json::value_t::number_float:
+        case json::value_t::number_integer:
+        case json::value_t::number_unsigned: return "a number";
+        default: return "an unsupported value";
+    }
+}
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) { throw ScenarioError(where + ": " + what); }
+
+void expect_object(const json& v, const std::string& where, const std::set<std::string>& allowed,
+                   const std::set<std::string>& required = {}) {
+    if (!v.is_object()) fail(where.empty() ? "document" : where, "expected an object, got " + type_name(v));
+    const std::string prefix = where.empty() ? "" : where + ".";
+    for (auto it = v.begin(); it != v.end(); ++it) {
+        if (!allowed.count(it.key())) {
+            std::string known;
+            for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
+            fail(prefix + it.key(), "unknown key (expected one of: " + known + ")");
+        }
+    }
+    for (const std::string& key : required) {
+        if (!v.contains(key)) fail(prefix + key, "missing required key");
+    }
+}
+
+double number(const json& v, const std::string& where) {
+    if (!v.is_number()) fail(where, "expected a number, got " + type_name(v));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(where, "must be a finite number");
+    if (std::abs(x) > ScenarioLimits::max_magnitude) {
+        std::ostringstream s;
+        s << "magnitude " << x << " is too large (at most 1e9)";
+        fail(where, s.str());
+    }
+    return x;
+}
+
+std::uint64_t whole_number(const json& v, const std::string& where, std::uint64_t max_value) {
+    if (v.is_number_unsigned()) {
+        const auto x = v.get<std::uint64_t>();
+        if (x > max_value) fail(where, "must be at most " + std::to_string(max_value) + ", got " + std::to_string(x));
+        return x;
+    }
+    if (v.is_number_integer()) fail(where, "must not be negative, got " + std::to_string(v.get<std::int64_t>()));
+    if (v.is_number_float()) {
+        const double x = v.get<double>();
+        if (std::isfinite(x) && x >= 0 && x <= static_cast<double>(max_value) && std::floor(x) == x) {
+            return static_cast<std::uint64_t>(x);
+        }
+        fail(where, "expected a whole number, got " + v.dump());
+    }
+    fail(where, "expected a whole number, got " + type_name(v));
+}
+
+Vec2 point(const json& v, const std::string& where) {
+    if (!v.is_array() || v.size() != 2) fail(where, "expected a point [x, y], got " + (v.is_array() ? "an array of " + std::to_string(v.size()) : type_name(v)));
+    return {number(v[0], where + "[0]"), number(v[1], where + "[1]")};
+}
+
+std::vector<double> numbers(const json& v, const std::string& where, std::size_t max_size) {
+    if (!v.is_array()) fail(where, "expected an array of numbers, got " + type_name(v));
+    if (v.size() > max_size) fail(where, "has " + std::to_string(v.size()) + " entries, at most " + std::to_string(max_size) + " are supported");
+    std::vector<double> out;
+    out.reserve(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
+    return out;
+}
+
+std::string text(const json& v, const std::string& where) {
+    if (!v.is_string()) fail(where, "expected a string, got " + type_name(v));
+    return v.get<std::string>();
+}
+
+bool boolean(const json& v, const std::string& where) {
+    if (!v.is_boolean()) fail(where, "expected true or false, got " + type_name(v));
+    return v.get<bool>();
+}
+
+std::optional<double> optional_number(const json& v, const std::string& where) {
+    if (v.is_null()) return std::nullopt;
+    return number(v, where);
+}
+
+/// Line and column (1-based) of a byte offset, for parse errors.
+std::string position(const std::string& text, std::size_t byte) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+json parse_json(const std::string& text, const std::string& what) {
+    if (text.size() > ScenarioLimits::max_document_bytes) {
+        throw ScenarioError(what + ": document of " + std::to_string(text.size()) + " bytes is larger than the 64 MiB limit");
+    }
+    // The callback bounds nesting so that a hostile document cannot exhaust the stack.
+    const json::parser_callback_t limit_depth = [&](int depth, json::parse_event_t, json&) {
+        if (depth > max_depth) throw ScenarioError(what + ": nesting deeper than " + std::to_string(max_depth) + " levels");
+        return true;
+    };
+    try {
+        return json::parse(text, limit_depth);
+    } catch (const json::parse_error& e) {
+        // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 2: ..."; keep the reason only.
+        std::string reason = e.what();
+        const auto colon = reason.find(": ", reason.find("parse error"));
+        if (colon != std::string::npos) reason = reason.substr(colon + 2);
+        throw ScenarioError(what + ": malformed JSON at " + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
+    }
+}
+
+GaMode parse_mode(const std::string& s, const std::string& where) {
+    if (s == "hga") return GaMode::hga;
+    if (s == "conventional") return GaMode::conventional;
+    fail(where, "expected \"hga\" or \"conventional\", got \"" + s + "\"");
+}
+
+CollisionCheck parse_check(const std::string& s, const std::string& where) {
+    if (s == "motion") return CollisionCheck::motion;
+    if (s == "configuration") return CollisionCheck::configuration;
+    fail(where, "expected \"motion\" or \"configuration\", got \"" + s + "\"");
+}
+
+RouteKind parse_route(const std::string& s, const std::string& where) {
+    if (s == "midpoint") return RouteKind::midpoint;
+    if (s == "optimised" || s == "optimized") return RouteKind::optimised;
+    fail(where, "expected \"midpoint\" or \"optimised\", got \"" + s + "\"");
+}
+
+void read_options(PlannerOptions& o, const json& v, const std::string& where) {
+    static const std::set<std::string> keys{"mode",           "population",         "max_generations",
+                                            "inherit_fraction", "mutation_rate_base", "mutation_rate_tip",
+                                            "mutation_step",  "crossover_rate",     "punishment",
+                                            "goal_tolerance", "seed",               "threads",
+                                            "smoothness_weight", "collision_check", "ig_spacing",
+                                            "route",          "time_limit"};
+    expect_object(v, where, keys);
+    const std::string p = where + ".";
+    for (auto it = v.begin(); it != v.end(); ++it) {
+        const std::string& key = it.key();
+        const json& x = it.value();
+        const std::string at = p + key;
+        if (key == "mode") o.mode = parse_mode(text(x, at), at);
+        else if (key == "population") o.population = whole_number(x, at, 100000);
+        else if (key == "max_generations") o.max_generations = whole_number(x, at, 100000000);
+        else if (key == "inherit_fraction") o.inherit_fraction = number(x, at);
+        else if (key == "mutation_rate_base") o.mutation_rate_base = number(x, at);
+        else if (key == "mutation_rate_tip") o.mutation_rate_tip = number(x, at);
+        else if (key == "mutation_step") o.mutation_step = number(x, at);
+        else if (key == "crossover_rate") o.crossover_rate = number(x, at);
+        else if (key == "punishment") o.punishment = number(x, at);
+        else if (key == "goal_tolerance") o.goal_tolerance = optional_number(x, at);
+        else if (key == "seed") o.seed = whole_number(x, at, std::numeric_limits<std::uint64_t>::max());
+        else if (key == "threads") o.threads = static_cast<unsigned>(whole_number(x, at, 1024));
+        else if (key == "smoothness_weight") o.smoothness_weight = number(x, at);
+        else if (key == "collision_check") o.collision_check = parse_check(text(x, at), at);
+        else if (key == "ig_spacing") o.ig_spacing = optional_number(x, at);
+        else if (key == "route") o.route = parse_route(text(x, at), at);
+        else if (key == "time_limit") o.time_limit = optional_number(x, at);
+    }
+}
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json options_json(const PlannerOptions& o) {
+    return json{{"mode", to_string(o.mode)},
+                {"population", o.population},
+                {"max_generations", o.max_generations},
+                {"inherit_fraction", o.inherit_fraction},
+                {"mutation_rate_base", o.mutation_rate_base},
+                {"mutation_rate_tip", o.mutation_rate_tip},
+                {"mutation_step", o.mutation_step},
+                {"crossover_rate", o.crossover_rate},
+                {"punishment", o.punishment},
+                {"goal_tolerance", optional_json(o.goal_tolerance)},
+                {"seed", o.seed},
+                {"threads", o.threads},
+                {"smoothness_weight", o.smoothness_weight},
+                {"collision_check", to_string(o.collision_check)},
+                {"ig_spacing", optional_json(o.ig_spacing)},
+                {"route", to_string(o.route)},
+                {"time_limit", optional_json(o.time_limit)}};
+}
+
+Scenario read_scenario(const json& doc) {
+    expect_object(doc, "", {"name", "workspace", "obstacles", "robot", "start", "goal", "planner", "format"},
+                  {"workspace", "robot", "start", "goal"});
+    Scenario s;
+    if (doc.contains("format") && whole_number(doc["format"], "format", 1000) != 1) {
+        fail("format", "only scenario format 1 is supported");
+    }
+    if (doc.contains("name")) s.name = text(doc["name"], "name");
+
+    const json& ws = doc["workspace"];
+    expect_object(ws, "workspace", {"bounds"}, {"bounds"});
+    const std::vector<double> b = numbers(ws["bounds"], "workspace.bounds", 4);
+    if (b.size() != 4) fail("workspace.bounds", "expected [xmin, ymin, xmax, ymax], got " + std::to_string(b.size()) + " numbers");
+    s.workspace.bounds = {b[0], b[1], b[2], b[3]};
+
+    if (doc.contains("obstacles")) {
+        const json& obstacles = doc["obstacles"];
+        if (!obstacles.is_array()) fail("obstacles", "expected an array of obstacles, got " + type_name(obstacles));
+        if (obstacles.size() > ScenarioLimits::max_obstacles) {
+            fail("obstacles", "has " + std::to_string(obstacles.size()) + " obstacles, at most " +
+                                  std::to_string(ScenarioLimits::max_obstacles) + " are supported");
+        }
+        std::size_t total = 0;
+        for (std::size_t i = 0; i < obstacles.size(); ++i) {
+            const std::string where = "obstacles[" + std::to_string(i) + "]";
+            const json& o = obstacles[i];
+            expect_object(o, where, {"name", "vertices"}, {"vertices"});
+            Polygon polygon;
+            if (o.contains("name")) polygon.name = text(o["name"], where + ".name");
+            const std::string label = polygon.name.empty() ? where : where + " (\"" + polygon.name + "\")";
+            const json& vs = o["vertices"];
+            if (!vs.is_array()) fail(label + ".vertices", "expected an array of points, got " + type_name(vs));
+            if (vs.size() > ScenarioLimits::max_vertices_per_obstacle) {
+                fail(label + ".vertices", "has " + std::to_string(vs.size()) + " vertices, at most " +
+                                              std::to_string(ScenarioLimits::max_vertices_per_obstacle) + " are supported");
+            }
+            total += vs.size();
+            if (total > ScenarioLimits::max_total_vertices) {
+                fail("obstacles", "more than " + std::to_string(ScenarioLimits::max_total_vertices) +
+                                      " vertices in all are not supported");
+            }
+            for (std::size_t j = 0; j < vs.size(); ++j) {
+                polygon.vertices.push_back(point(vs[j], label + ".vertices[" + std::to_string(j) + "]"));
+            }
+            s.workspace.obstacles.push_back(std::move(polygon));
+        }
+    }
+
+    const json& r = doc["robot"];
+    expect_object(r, "robot", {"base", "links", "width", "joint_limits", "self_collision"}, {"links"});
+    if (r.contains("base")) s.robot.base = point(r["base"], "robot.base");
+    s.robot.links = numbers(r["links"], "robot.links", ScenarioLimits::max_links);
+    if (r.contains("width")) s.robot.width = number(r["width"], "robot.width");
+    if (r.contains("self_collision")) s.robot.self_collision = boolean(r["self_collision"], "robot.self_collision");
+    const std::size_t k = s.robot.links.size();
+    if (r.contains("joint_limits")) {
+        const json& lim = r["joint_limits"];
+        if (!lim.is_array()) fail("robot.joint_limits", "expected [[lo, hi]] or one [lo, hi] per joint, got " + type_name(lim));
+        if (lim.size() != 1 && lim.size() != k) {
+            fail("robot.joint_limits", "has " + std::to_string(lim.size()) + " entries; expected 1 (for all joints) or " +
+                                           std::to_string(k) + " (one per joint)");
+        }
+        for (std::size_t i = 0; i < lim.size(); ++i) {
+            const std::string where = "robot.joint_limits[" + std::to_string(i) + "]";
+            const json& e = lim[i];
+            if (!e.is_array() || e.size() != 2) fail(where, "expected [lo, hi]");
+            s.robot.limits.push_back({number(e[0], where + "[0]"), number(e[1], where + "[1]")});
+        }
+        if (s.robot.limits.size() == 1 && k > 1) s.robot.limits.assign(k, s.robot.limits.front());
+    } else {
+        s.robot.limits.assign(k, JointLimit{});
+    }
+
+    s.start = numbers(doc["start"], "start", ScenarioLimits::max_links);
+    s.goal = point(doc["goal"], "goal");
+    if (doc.contains("planner")) read_options(s.options, doc["planner"], "planner");
+    return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& json_text) {
+    Scenario s = read_scenario(parse_json(json_text, "scenario"));
+    validate_scenario(s);
+    return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ScenarioError(path + ": cannot open the file");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    try {
+        return parse_scenario(buffer.str());
+    } catch (const ScenarioError& e) {
+        throw ScenarioError(path + ": " + e.what());
+    }
+}
+
+void apply_planner_options(PlannerOptions& options, const std::string& json_object_text, const std::string& context) {
+    PlannerOptions updated = options;
+    read_options(updated, parse_json(json_object_text, context), context);
+    updated.validate();
+    options = updated;
+}
+
+std::string planner_options_to_json(const PlannerOptions& options) { return options_json(options).dump(); }
+
+std::string scenario_to_json(const Scenario& s) {
+    json obstacles = json::array();
+    for (const Polygon& p : s.workspace.obstacles) {
+        json vs = json::array();
+        for (const Vec2& v : p.vertices) vs.push_back({v.x(), v.y()});
+        obstacles.push_back({{"name", p.name}, {"vertices", vs}});
+    }
+    json limits = json::array();
+    for (const JointLimit& l : s.robot.limits) limits.push_back({l.lo, l.hi});
+    json planner = options_json(s.options);
+    // Unset optionals are omitted so the document reads back to the same options.
+    for (const char* key : {"goal_tolerance", "ig_spacing", "time_limit"}) {
+        if (planner[key].is_null()) planner.erase(key);
+    }
+    const Bounds& b = s.workspace.bounds;
+    json doc{{"name", s.name},
+             {"workspace", {{"bounds", {b.xmin, b.ymin, b.xmax, b.ymax}}}},
+             {"obstacles", obstacles},
+             {"robot",
+              {{"base", {s.robot.base.x(), s.robot.base.y()}},
+               {"links", s.robot.links},
+               {"width", s.robot.width},
+               {"joint_limits", limits},
+               {"self_collision", s.robot.self_collision}}},
+             {"start", s.start},
+             {"goal", {s.goal.x(), s.goal.y()}},
+             {"planner", planner}};
+    return doc.dump(2);
+}
+
+}  // namespace hgaplan

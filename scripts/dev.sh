@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# One entry point for a fresh clone on Debian 12 or 13 (run as root, or with sudo available):
+#   bash scripts/dev.sh demo   install what is missing, then plan the built-in example
+#   bash scripts/dev.sh test   install what is missing, then run ctest and pytest
+# Safe to run again: each step skips what is already done and the build is incremental.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="$ROOT/.venv"
+BUILD_DIR="$ROOT/build/dev"
+MODE="${1:-demo}"
+shift || true
+
+APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-venv python3-dev
+              libcgal-dev libeigen3-dev libbox2d-dev nlohmann-json3-dev doctest-dev)
+# pybind11 >= 2.12 comes from PyPI: Debian 12's 2.10 crashes with numpy 2 when returning Eigen arrays.
+PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
+PIP_RUN=("matplotlib>=3.5" "pillow>=9")
+PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6")
+
+log() { printf '\033[1m[hgaplan]\033[0m %s\n' "$*" >&2; }
+
+install_system_packages() {
+    local missing=()
+    for p in "${APT_PACKAGES[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    done
+    [ ${#missing[@]} -eq 0 ] && return
+    log "installing Debian packages: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+setup_python() {
+    # The system Python (3.11 on Debian 12, 3.13 on Debian 13), in a virtual environment.
+    if [ ! -x "$VENV/bin/python" ]; then
+        log "creating the virtual environment $VENV"
+        /usr/bin/python3 -m venv "$VENV"
+    fi
+    local wanted=("${PIP_BUILD[@]}" "${PIP_RUN[@]}")
+    [ "$MODE" = "test" ] && wanted+=("${PIP_TEST[@]}")
+    log "installing Python packages"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check "${wanted[@]}"
+}
+
+build_package() {
+    # One CMake build tree serves the wheel and ctest, so the C++ is compiled once.
+    log "building and installing hgaplan (build tree: $BUILD_DIR)"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps \
+        --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.HGAPLAN_BUILD_TESTS=ON --config-settings=cmake.build-type=Release "$ROOT"
+}
+
+case "$MODE" in
+    demo)
+        install_system_packages
+        setup_python
+        build_package
+        cd "$ROOT"
+        "$VENV/bin/python" -m hgaplan demo --out "$ROOT/out" "$@"
+        ;;
+    test)
+        install_system_packages
+        setup_python
+        build_package
+        log "ctest"
+        ctest --test-dir "$BUILD_DIR" --output-on-failure -j2
+        log "pytest"
+        cd "$ROOT"
+        PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest "$@"
+        ;;
+    *)
+        echo "usage: bash scripts/dev.sh demo|test [extra arguments]" >&2
+        exit 2
+        ;;
+esac
