@@ -70,6 +70,17 @@ Decomposition decompose(const Workspace& workspace);
 std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
                                 RouteKind kind);
 
+/// Default margin of optimised crossings: this fraction of each link's length is kept clear at
+/// both of its ends.
+inline constexpr double kDefaultRouteMargin = 0.1;
+
+/// As above, with the optimised route's crossing on each link kept `margin` (a fraction of the
+/// link's length, 0 <= margin < 0.5) away from the link's ends. The link sequence is the midpoint
+/// route's; the optimised polyline is never longer than the midpoint one.
+/// @throws ScenarioError when margin is out of range.
+std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
+                                RouteKind kind, double margin);
+
 /// The route resampled every `spacing` units of arc length; the last point is the route's end.
 /// @throws ScenarioError when spacing is not > 0.
 std::vector<Vec2> intermediate_goals(const Route& route, double spacing);

@@ -1,0 +1,632 @@
+// MAKLINK free-link decomposition (the paper's section 2), exact and robust.
+//
+// This is the only CGAL translation unit of the global planner. The pipeline:
+//  1. Free space = bounds minus the union of the obstacles, with CGAL's Boolean set operations on
+//     an exact kernel (overlapping and touching obstacles merge; obstacles may reach the walls;
+//     enclosed pockets come out as separate free components). Its boundary rings are converted
+//     to double once, oriented with free space on their left.
+//  2. Corners: every occurrence of a vertex on a ring (a vertex where the boundary touches itself
+//     has several) with its free wedge, from the outgoing edge counter-clockwise to the incoming
+//     one. A corner whose wedge exceeds 180 degrees (a convex corner of an obstacle, seen from free
+//     space) needs free links; the rest (reflex obstacle vertices, collinear vertices, wall and
+//     bounds corners) do not.
+//  3. The paper's rule, corner by corner, candidates shortest first: the shortest valid link is
+//     taken; if both outside angles it leaves are at most 180 degrees it is the best free link and
+//     the corner is done, otherwise the shortest valid links that divide an angle over 180 degrees
+//     are added until none is left. Candidates join the corner to every other free-space vertex
+//     (including the same obstacle's: a non-convex obstacle's pocket needs them) and to the
+//     perpendicular feet on the four walls. A candidate is valid when its open segment lies
+//     strictly inside free space and meets no earlier link: so free links never cross, never run
+//     along an edge and never pass through a vertex (exactly aligned vertices are handled by
+//     linking to the nearest one).
+//  4. Repair: earlier links can hide every phase-3 candidate of a later corner and leave its
+//     region non-convex. Such a corner gets the shortest valid links to any vertex of the current
+//     arrangement, which includes the wall points of earlier links. This always succeeds: inside
+//     the face, the visibility polygon of the corner has a face vertex strictly inside every
+//     angle over 180 degrees, and that vertex is a valid candidate. When every corner has all its
+//     angles at most 180 degrees, every face is a convex polygon without holes.
+//  5. Faces of the planar graph (boundary edges, wall edges split at link feet, links) traced
+//     with free space on the left are the regions; each link borders two of them.
+//
+// All orientation and intersection decisions use CGAL's exact predicates on double coordinates
+// (Epick): link endpoints are input vertices, union vertices rounded once in step 1, or wall
+// feet, which are exact doubles. A uniform grid over the segments keeps candidate tests local.
+#include "hgaplan/errors.hpp"
+#include "hgaplan/global/global_planner.hpp"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hgaplan {
+namespace {
+
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using IK = CGAL::Exact_predicates_inexact_constructions_kernel;
+using EPolygon = CGAL::Polygon_2<EK>;
+using EPolygonWithHoles = CGAL::Polygon_with_holes_2<EK>;
+using EPolygonSet = CGAL::Polygon_set_2<EK>;
+using IPoint = IK::Point_2;
+using ISegment = IK::Segment_2;
+
+IPoint ip(const Vec2& v) { return IPoint(v.x(), v.y()); }
+
+int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+    switch (CGAL::orientation(ip(a), ip(b), ip(c))) {
+        case CGAL::LEFT_TURN: return 1;
+        case CGAL::RIGHT_TURN: return -1;
+        default: return 0;
+    }
+}
+
+int sign_of(double d) { return (d > 0) - (d < 0); }
+
+/// For collinear x, a, b (a, b != x): whether rays xa and xb point the same way. Exact.
+bool same_direction(const Vec2& x, const Vec2& a, const Vec2& b) {
+    return sign_of(a.x() - x.x()) == sign_of(b.x() - x.x()) && sign_of(a.y() - x.y()) == sign_of(b.y() - x.y());
+}
+
+/// The counter-clockwise angle from ray xa to ray xb, classified.
+enum class Turn { zero, less, straight, more };
+Turn turn(const Vec2& x, const Vec2& a, const Vec2& b) {
+    const int o = orient(x, a, b);
+    if (o > 0) return Turn::less;
+    if (o < 0) return Turn::more;
+    return same_direction(x, a, b) ? Turn::zero : Turn::straight;
+}
+
+/// Whether ray xr lies strictly inside the counter-clockwise angle from ray xa to ray xb;
+/// a zero angle counts as a full turn (a spike).
+bool strictly_inside(const Vec2& x, const Vec2& a, const Vec2& b, const Vec2& r) {
+    switch (turn(x, a, b)) {
+        case Turn::less: return orient(x, a, r) > 0 && orient(x, r, b) > 0;
+        case Turn::straight: return orient(x, a, r) > 0;
+        case Turn::more: return !(orient(x, b, r) >= 0 && orient(x, r, a) >= 0);
+        case Turn::zero: return !(orient(x, a, r) == 0 && same_direction(x, a, r));
+    }
+    return false;
+}
+
+/// Ring vertices without repeats (consecutive or across the wrap).
+std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
+    std::vector<Vec2> out;
+    out.reserve(ring.size());
+    for (const Vec2& p : ring)
+        if (out.empty() || p != out.back()) out.push_back(p);
+    while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+    return out;
+}
+
+double ring_twice_area(const std::vector<Vec2>& ring) {
+    double s = 0.0;
+    for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+        const Vec2& a = ring[i];
+        const Vec2& b = ring[(i + 1) % n];
+        s += a.x() * b.y() - a.y() * b.x();
+    }
+    return s;
+}
+
+/// Step 1: the boundary rings of the free space, each with free space on its left.
+std::vector<std::vector<Vec2>> free_space_rings(const Workspace& ws) {
+    const Bounds& b = ws.bounds;
+    if (!(b.xmin < b.xmax && b.ymin < b.ymax) || !std::isfinite(b.xmin) || !std::isfinite(b.xmax) ||
+        !std::isfinite(b.ymin) || !std::isfinite(b.ymax))
+        throw ScenarioError("workspace.bounds: not a rectangle of positive area");
+    std::vector<EPolygon> polygons;
+    polygons.reserve(ws.obstacles.size());
+    for (std::size_t i = 0; i < ws.obstacles.size(); ++i) {
+        const std::vector<Vec2> ring = without_repeats(ws.obstacles[i].vertices);
+        EPolygon poly;
+        for (const Vec2& p : ring) {
+            if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+                throw ScenarioError(ws.obstacle_label(i) + ": a vertex is not finite");
+            poly.push_back(EK::Point_2(p.x(), p.y()));
+        }
+        if (ring.size() < 3) throw ScenarioError(ws.obstacle_label(i) + ": fewer than 3 distinct vertices");
+        if (!poly.is_simple()) {
+            bool collinear = true;
+            for (std::size_t k = 2; k < ring.size() && collinear; ++k) collinear = orient(ring[0], ring[1], ring[k]) == 0;
+            throw ScenarioError(ws.obstacle_label(i) +
+                                (collinear ? ": the polygon has zero area" : ": the polygon is not simple (edges cross)"));
+        }
+        const CGAL::Orientation o = poly.orientation();
+        if (o == CGAL::COLLINEAR) throw ScenarioError(ws.obstacle_label(i) + ": the polygon has zero area");
+        if (o == CGAL::CLOCKWISE) poly.reverse_orientation();
+        polygons.push_back(std::move(poly));
+    }
+    EPolygon rect;
+    rect.push_back(EK::Point_2(b.xmin, b.ymin));
+    rect.push_back(EK::Point_2(b.xmax, b.ymin));
+    rect.push_back(EK::Point_2(b.xmax, b.ymax));
+    rect.push_back(EK::Point_2(b.xmin, b.ymax));
+    EPolygonSet free_set(rect);
+    if (!polygons.empty()) {
+        EPolygonSet union_set;
+        union_set.join(polygons.begin(), polygons.end());
+        free_set.difference(union_set);
+    }
+    std::vector<EPolygonWithHoles> pieces;
+    free_set.polygons_with_holes(std::back_inserter(pieces));
+
+    std::vector<std::vector<Vec2>> rings;
+    auto convert = [&rings](const EPolygon& poly, bool outer) {
+        std::vector<Vec2> ring;
+        ring.reserve(poly.size());
+        for (auto it = poly.vertices_begin(); it != poly.vertices_end(); ++it)
+            ring.emplace_back(CGAL::to_double(it->x()), CGAL::to_double(it->y()));
+        ring = without_repeats(ring);
+        if (ring.size() < 3) return;
+        // Outer boundaries counter-clockwise, holes clockwise: free space on the left.
+        const double a = ring_twice_area(ring);
+        if ((outer && a < 0) || (!outer && a > 0)) std::reverse(ring.begin(), ring.end());
+        rings.push_back(std::move(ring));
+    };
+    for (const EPolygonWithHoles& piece : pieces) {
+        convert(piece.outer_boundary(), true);
+        for (auto h = piece.holes_begin(); h != piece.holes_end(); ++h) convert(*h, false);
+    }
+    return rings;
+}
+
+/// A uniform grid of segment ids: each segment is listed in every cell it may touch.
+class SegmentGrid {
+public:
+    SegmentGrid(const Bounds& b, std::size_t expected_segments) : x0_(b.xmin), y0_(b.ymin) {
+        const double side = std::sqrt(b.width() * b.height() / static_cast<double>(std::max<std::size_t>(expected_segments, 1)));
+        nx_ = std::clamp(static_cast<int>(std::ceil(b.width() / side)), 1, 1024);
+        ny_ = std::clamp(static_cast<int>(std::ceil(b.height() / side)), 1, 1024);
+        cw_ = b.width() / nx_;
+        ch_ = b.height() / ny_;
+        pad_ = 1e-9 * b.diagonal();
+        cells_.resize(static_cast<std::size_t>(nx_) * ny_);
+    }
+
+    void insert(int id, const Vec2& a, const Vec2& b) {
+        for_cells(a, b, [&](std::vector<int>& cell) { cell.push_back(id); });
+        if (static_cast<std::size_t>(id) >= stamp_.size()) stamp_.resize(id + 1, 0);
+    }
+
+    /// Calls f(id) once for each segment that may touch segment ab; stops and returns true when f
+    /// does.
+    template <class F>
+    bool any(const Vec2& a, const Vec2& b, F&& f) {
+        ++query_;
+        bool hit = false;
+        for_cells(a, b, [&](std::vector<int>& cell) {
+            if (hit) return;
+            for (int id : cell) {
+                if (stamp_[id] == query_) continue;
+                stamp_[id] = query_;
+                if (f(id)) {
+                    hit = true;
+                    return;
+                }
+            }
+        });
+        return hit;
+    }
+
+private:
+    template <class F>
+    void for_cells(const Vec2& a, const Vec2& b, F&& f) {
+        const int i0 = cx(std::min(a.x(), b.x()) - pad_), i1 = cx(std::max(a.x(), b.x()) + pad_);
+        const int j0 = cy(std::min(a.y(), b.y()) - pad_), j1 = cy(std::max(a.y(), b.y()) + pad_);
+        const Vec2 d = b - a;
+        for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+                if (i1 > i0 && j1 > j0) {
+                    // Conservative segment-vs-cell test: the cell's corners all strictly on one
+                    // side of the segment's line (by more than the padding) means no contact.
+                    const double lx = x0_ + i * cw_ - pad_, hx = x0_ + (i + 1) * cw_ + pad_;
+                    const double ly = y0_ + j * ch_ - pad_, hy = y0_ + (j + 1) * ch_ + pad_;
+                    const double s1 = d.x() * (ly - a.y()) - d.y() * (lx - a.x());
+                    const double s2 = d.x() * (ly - a.y()) - d.y() * (hx - a.x());
+                    const double s3 = d.x() * (hy - a.y()) - d.y() * (lx - a.x());
+                    const double s4 = d.x() * (hy - a.y()) - d.y() * (hx - a.x());
+                    const double tol = 1e-12 * (std::abs(d.x()) + std::abs(d.y())) * (cw_ + ch_ + std::abs(lx) + std::abs(ly));
+                    if ((s1 > tol && s2 > tol && s3 > tol && s4 > tol) || (s1 < -tol && s2 < -tol && s3 < -tol && s4 < -tol))
+                        continue;
+                }
+                f(cells_[static_cast<std::size_t>(j) * nx_ + i]);
+            }
+        }
+    }
+    int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0_) / cw_)), 0, nx_ - 1); }
+    int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / ch_)), 0, ny_ - 1); }
+
+    double x0_, y0_, cw_ = 1, ch_ = 1, pad_ = 0;
+    int nx_ = 1, ny_ = 1;
+    std::vector<std::vector<int>> cells_;
+    std::vector<std::uint32_t> stamp_;
+    std::uint32_t query_ = 0;
+};
+
+/// A free edge lying on a wall, directed with free space on its left.
+struct WallEdge {
+    int from = -1, to = -1;
+    double lo = 0, hi = 0;  // its extent along the wall
+};
+
+class Maklink {
+public:
+    explicit Maklink(const Workspace& ws) : bounds_(ws.bounds), rings_(free_space_rings(ws)) {}
+
+    Decomposition run() {
+        build_boundary();
+        std::vector<int> reflex;
+        for (std::size_t c = 0; c < corners_.size(); ++c)
+            if (!resolved(static_cast<int>(c))) reflex.push_back(static_cast<int>(c));
+        for (int c : reflex) link_corner(c, /*repair=*/false);
+        for (int c : reflex)
+            if (!resolved(c)) link_corner(c, /*repair=*/true);
+        return extract_faces();
+    }
+
+private:
+    struct Corner {
+        int v, next, prev;
+        /// Far ends of the links in this wedge, counter-clockwise from `next`.
+        std::vector<int> rays;
+    };
+    struct Segment {
+        int a, b;
+    };
+
+    int vertex_id(const Vec2& p) {
+        const auto key = std::make_pair(p.x() + 0.0, p.y() + 0.0);  // +0.0: -0.0 and 0.0 are one key
+        auto it = index_.find(key);
+        if (it != index_.end()) return it->second;
+        const int id = static_cast<int>(pts_.size());
+        pts_.push_back(Vec2(key.first, key.second));
+        corners_at_.emplace_back();
+        index_.emplace(key, id);
+        return id;
+    }
+    int find_vertex(const Vec2& p) const {
+        auto it = index_.find(std::make_pair(p.x() + 0.0, p.y() + 0.0));
+        return it == index_.end() ? -1 : it->second;
+    }
+
+    /// 0..3: x = xmin, x = xmax, y = ymin, y = ymax; -1 when the segment is not on a wall.
+    int wall_of(const Vec2& a, const Vec2& b) const {
+        if (a.x() == bounds_.xmin && b.x() == bounds_.xmin) return 0;
+        if (a.x() == bounds_.xmax && b.x() == bounds_.xmax) return 1;
+        if (a.y() == bounds_.ymin && b.y() == bounds_.ymin) return 2;
+        if (a.y() == bounds_.ymax && b.y() == bounds_.ymax) return 3;
+        return -1;
+    }
+    static double along(int wall, const Vec2& p) { return wall < 2 ? p.y() : p.x(); }
+
+    void build_boundary() {
+        std::size_t n_edges = 0;
+        for (const auto& ring : rings_) n_edges += ring.size();
+        grid_.emplace(bounds_, 3 * n_edges + 16);
+        for (const auto& ring : rings_) {
+            std::vector<int> ids;
+            ids.reserve(ring.size());
+            for (const Vec2& p : ring) ids.push_back(vertex_id(p));
+            const std::size_t n = ids.size();
+            for (std::size_t i = 0; i < n; ++i) {
+                const int v = ids[i], next = ids[(i + 1) % n], prev = ids[(i + n - 1) % n];
+                corners_at_[v].push_back(static_cast<int>(corners_.size()));
+                corners_.push_back(Corner{v, next, prev, {}});
+                boundary_.push_back(Segment{v, next});
+                const int wall = wall_of(pts_[v], pts_[next]);
+                if (wall >= 0) {
+                    double lo = along(wall, pts_[v]), hi = along(wall, pts_[next]);
+                    if (lo > hi) std::swap(lo, hi);
+                    walls_[wall].push_back(WallEdge{v, next, lo, hi});
+                } else {
+                    // Wall edges need no intersection tests: a segment inside the bounds meets a
+                    // wall only at an endpoint, and the wedge tests settle those.
+                    add_segment(v, next);
+                }
+            }
+        }
+        for (auto& w : walls_)
+            std::sort(w.begin(), w.end(), [](const WallEdge& a, const WallEdge& b) { return a.lo < b.lo; });
+        n_boundary_vertices_ = static_cast<int>(pts_.size());
+    }
+
+    void add_segment(int a, int b) {
+        segs_.push_back(Segment{a, b});
+        grid_->insert(static_cast<int>(segs_.size()) - 1, pts_[a], pts_[b]);
+    }
+
+    /// The gaps of corner c: consecutive rays next, rays..., prev.
+    template <class F>
+    void for_gaps(int c, F&& f) const {
+        const Corner& k = corners_[c];
+        int from = k.next;
+        for (int r : k.rays) {
+            f(from, r);
+            from = r;
+        }
+        f(from, k.prev);
+    }
+
+    bool resolved(int c) const {
+        bool ok = true;
+        const Corner& k = corners_[c];
+        const bool single = k.rays.empty();
+        for_gaps(c, [&](int a, int b) {
+            const Turn t = turn(pts_[k.v], pts_[a], pts_[b]);
+            if (t == Turn::more || (t == Turn::zero && single)) ok = false;
+        });
+        return ok;
+    }
+
+    /// Whether ray v->r lies strictly inside a gap of corner c (an angle over 180 degrees only,
+    /// when reflex_only).
+    bool in_gap(int c, const Vec2& r, bool reflex_only) const {
+        const Corner& k = corners_[c];
+        const Vec2& x = pts_[k.v];
+        bool found = false;
+        const bool single = k.rays.empty();
+        for_gaps(c, [&](int a, int b) {
+            if (found) return;
+            const Turn t = turn(x, pts_[a], pts_[b]);
+            if (t == Turn::zero && !single) return;  // two rays cannot coincide; defensive
+            if (reflex_only && !(t == Turn::more || t == Turn::zero)) return;
+            if (strictly_inside(x, pts_[a], pts_[b], r)) found = true;
+        });
+        return found;
+    }
+
+    /// The corner of vertex t whose wedge strictly holds the ray toward p, or -1.
+    int corner_toward(int t, const Vec2& p) const {
+        for (int c : corners_at_[t])
+            if (in_gap(c, p, false)) return c;
+        return -1;
+    }
+
+    /// Whether the open segment ab meets no boundary edge or link (exact).
+    bool segment_clear(const Vec2& a, const Vec2& b) {
+        const ISegment s(ip(a), ip(b));
+        return !grid_->any(a, b, [&](int id) {
+            const Vec2& p = pts_[segs_[id].a];
+            const Vec2& q = pts_[segs_[id].b];
+            const bool pa = p == a || p == b, qa = q == a || q == b;
+            if (pa && qa) return true;  // the same segment
+            if (pa || qa) {
+                // Sharing one endpoint s: they meet elsewhere only if they overlap.
+                const Vec2& shared = pa ? p : q;
+                const Vec2& other = pa ? q : p;
+                const Vec2& mine = shared == a ? b : a;
+                return orient(shared, other, mine) == 0 && same_direction(shared, other, mine);
+            }
+            return CGAL::do_intersect(s, ISegment(ip(p), ip(q)));
+        });
+    }
+
+    void insert_ray(int c, int target) {
+        Corner& k = corners_[c];
+        const Vec2& x = pts_[k.v];
+        const Vec2& n = pts_[k.next];
+        auto half = [&](const Vec2& r) {
+            const int o = orient(x, n, r);
+            return (o > 0 || (o == 0 && same_direction(x, n, r))) ? 0 : 1;
+        };
+        k.rays.push_back(target);
+        std::sort(k.rays.begin(), k.rays.end(), [&](int r1, int r2) {
+            const int h1 = half(pts_[r1]), h2 = half(pts_[r2]);
+            if (h1 != h2) return h1 < h2;
+            return orient(x, pts_[r1], pts_[r2]) > 0;
+        });
+    }
+
+    struct Candidate {
+        double d2;
+        int target;      // a vertex id, or -1 for a wall foot not yet a vertex
+        int wall;        // for a new foot: which wall
+        std::size_t wall_edge;
+        Vec2 foot;
+    };
+
+    /// The free wall edge whose open extent holds foot point f on `wall`, or -1.
+    int wall_edge_at(int wall, double t) const {
+        const auto& w = walls_[wall];
+        auto it = std::upper_bound(w.begin(), w.end(), t, [](double v, const WallEdge& e) { return v < e.lo; });
+        if (it == w.begin()) return -1;
+        --it;
+        return (t > it->lo && t < it->hi) ? static_cast<int>(it - w.begin()) : -1;
+    }
+
+    /// Steps 3 (repair false: the paper's rule) and 4 (repair true) for one corner.
+    void link_corner(int c, bool repair) {
+        if (resolved(c)) return;
+        const int v = corners_[c].v;
+        const Vec2 x = pts_[v];
+        std::vector<Candidate> cands;
+        const int n_targets = repair ? static_cast<int>(pts_.size()) : n_boundary_vertices_;
+        cands.reserve(n_targets + 4);
+        for (int t = 0; t < n_targets; ++t)
+            if (t != v) cands.push_back(Candidate{(pts_[t] - x).squaredNorm(), t, -1, 0, Vec2::Zero()});
+        const Vec2 feet[4] = {{bounds_.xmin, x.y()}, {bounds_.xmax, x.y()}, {x.x(), bounds_.ymin}, {x.x(), bounds_.ymax}};
+        for (int w = 0; w < 4; ++w) {
+            if (feet[w] == x) continue;
+            const int existing = find_vertex(feet[w]);
+            if (existing >= 0) {
+                if (existing >= n_targets) cands.push_back(Candidate{(feet[w] - x).squaredNorm(), existing, -1, 0, feet[w]});
+                continue;
+            }
+            const int e = wall_edge_at(w, along(w, feet[w]));
+            if (e >= 0) cands.push_back(Candidate{(feet[w] - x).squaredNorm(), -1, w, static_cast<std::size_t>(e), feet[w]});
+        }
+        // Shortest first; ties by target id for determinism. A heap: few candidates are popped.
+        auto worse = [](const Candidate& a, const Candidate& b) {
+            if (a.d2 != b.d2) return a.d2 > b.d2;
+            return a.target > b.target;
+        };
+        std::make_heap(cands.begin(), cands.end(), worse);
+        while (!cands.empty() && !resolved(c)) {
+            std::pop_heap(cands.begin(), cands.end(), worse);
+            const Candidate cand = cands.back();
+            cands.pop_back();
+            const Vec2 p = cand.target >= 0 ? pts_[cand.target] : cand.foot;
+            const bool first = !repair && corners_[c].rays.empty();
+            if (!in_gap(c, p, !first)) continue;
+            int far_corner = -1;
+            if (cand.target >= 0) {
+                far_corner = corner_toward(cand.target, x);
+                if (far_corner < 0) continue;
+            } else {
+                const WallEdge& we = walls_[cand.wall][cand.wall_edge];
+                if (orient(p, pts_[we.to], x) <= 0) continue;  // cannot happen inside the bounds
+            }
+            if (!segment_clear(x, p)) continue;
+            int t = cand.target;
+            if (t < 0) {
+                // A new wall foot: a vertex on the wall edge, its wedge the half-plane inside.
+                const WallEdge& we = walls_[cand.wall][cand.wall_edge];
+                t = vertex_id(p);
+                far_corner = static_cast<int>(corners_.size());
+                corners_at_[t].push_back(far_corner);
+                corners_.push_back(Corner{t, we.to, we.from, {}});
+                feet_.push_back({t, {we.from, we.to}});
+            }
+            links_.push_back(Segment{v, t});
+            add_segment(v, t);
+            insert_ray(c, t);
+            insert_ray(far_corner, v);
+        }
+    }
+
+    Decomposition extract_faces() {
+        Decomposition out;
+        // Undirected edges as half-edge pairs (2e: as stored, 2e+1: reversed). Boundary edges are
+        // stored with free space on the left; links are free on both sides.
+        std::vector<Segment> half;
+        std::vector<char> free_side;
+        auto add_edge = [&](int a, int b, bool both) {
+            half.push_back(Segment{a, b});
+            half.push_back(Segment{b, a});
+            free_side.push_back(1);
+            free_side.push_back(both ? 1 : 0);
+        };
+        // Wall edges split at the feet of links on them.
+        std::map<std::pair<int, int>, std::vector<int>> feet_on;
+        for (const auto& f : feet_) feet_on[f.second].push_back(f.first);
+        for (const Segment& s : boundary_) {
+            auto it = feet_on.find({s.a, s.b});
+            if (it == feet_on.end()) {
+                add_edge(s.a, s.b, false);
+                continue;
+            }
+            std::vector<int> chain = it->second;
+            // Order along the wall from s.a to s.b (exact: compare the coordinate that varies).
+            const int w = wall_of(pts_[s.a], pts_[s.b]);
+            const bool up = along(w, pts_[s.b]) > along(w, pts_[s.a]);
+            std::sort(chain.begin(), chain.end(), [&](int a, int b) {
+                return up ? along(w, pts_[a]) < along(w, pts_[b]) : along(w, pts_[a]) > along(w, pts_[b]);
+            });
+            int prev = s.a;
+            for (int f : chain) {
+                add_edge(prev, f, false);
+                prev = f;
+            }
+            add_edge(prev, s.b, false);
+        }
+        const int first_link_half = static_cast<int>(half.size());
+        for (const Segment& l : links_) add_edge(l.a, l.b, true);
+
+        // Outgoing half-edges around each vertex, counter-clockwise (exact).
+        const std::size_t nv = pts_.size();
+        std::vector<std::vector<int>> around(nv);
+        for (std::size_t h = 0; h < half.size(); ++h) around[half[h].a].push_back(static_cast<int>(h));
+        std::vector<int> pos(half.size(), 0);
+        for (std::size_t v = 0; v < nv; ++v) {
+            const Vec2& x = pts_[v];
+            auto upper = [&](const Vec2& p) { return p.y() > x.y() || (p.y() == x.y() && p.x() > x.x()); };
+            std::sort(around[v].begin(), around[v].end(), [&](int h1, int h2) {
+                const Vec2& p1 = pts_[half[h1].b];
+                const Vec2& p2 = pts_[half[h2].b];
+                const bool u1 = upper(p1), u2 = upper(p2);
+                if (u1 != u2) return u1;
+                return orient(x, p1, p2) > 0;
+            });
+            for (std::size_t i = 0; i < around[v].size(); ++i) pos[around[v][i]] = static_cast<int>(i);
+        }
+        // Face on the left: after arriving at x along h, leave by the edge just clockwise of h's twin.
+        auto next_of = [&](int h) {
+            const int twin = h ^ 1;
+            const auto& ring = around[half[h].b];
+            const int i = pos[twin];
+            return ring[(i + static_cast<int>(ring.size()) - 1) % static_cast<int>(ring.size())];
+        };
+        std::vector<int> face(half.size(), -1);
+        for (std::size_t h0 = 0; h0 < half.size(); ++h0) {
+            if (!free_side[h0] || face[h0] != -1) continue;
+            std::vector<int> cycle;
+            bool all_free = true;
+            int h = static_cast<int>(h0);
+            const int id = static_cast<int>(out.regions.size());
+            do {
+                face[h] = id;
+                cycle.push_back(h);
+                all_free = all_free && free_side[h];
+                h = next_of(h);
+            } while (h != static_cast<int>(h0) && cycle.size() <= half.size());
+            std::vector<Vec2> poly;
+            poly.reserve(cycle.size());
+            for (int e : cycle) poly.push_back(pts_[half[e].a]);
+            if (!all_free || ring_twice_area(poly) <= 0) {
+                for (int e : cycle) face[e] = -2;  // not a region (cannot happen with consistent input)
+                continue;
+            }
+            out.regions.push_back(std::move(poly));
+        }
+        for (std::size_t l = 0; l < links_.size(); ++l) {
+            const int h = first_link_half + 2 * static_cast<int>(l);
+            out.free_links.push_back(FreeLink{pts_[links_[l].a], pts_[links_[l].b]});
+            const int fa = std::max(face[h], -1), fb = std::max(face[h + 1], -1);
+            out.edges.push_back(RegionEdge{std::min(fa, fb), std::max(fa, fb), static_cast<int>(l)});
+        }
+        return out;
+    }
+
+    Bounds bounds_;
+    std::vector<std::vector<Vec2>> rings_;
+    std::vector<Vec2> pts_;
+    std::map<std::pair<double, double>, int> index_;
+    std::vector<std::vector<int>> corners_at_;
+    std::vector<Corner> corners_;
+    std::vector<Segment> boundary_;
+    std::vector<WallEdge> walls_[4];
+    std::vector<Segment> segs_;
+    std::vector<Segment> links_;
+    /// Wall feet created for links: (vertex, the wall edge (from, to) it splits).
+    std::vector<std::pair<int, std::pair<int, int>>> feet_;
+    std::optional<SegmentGrid> grid_;
+    int n_boundary_vertices_ = 0;
+};
+
+}  // namespace
+
+Decomposition decompose(const Workspace& workspace) { return Maklink(workspace).run(); }
+
+int Decomposition::locate(const Vec2& p) const {
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+        const auto& poly = regions[r];
+        bool inside = true;
+        for (std::size_t i = 0, n = poly.size(); i < n && inside; ++i)
+            inside = orient(poly[i], poly[(i + 1) % n], p) >= 0;
+        if (inside) return static_cast<int>(r);
+    }
+    return -1;
+}
+
+}  // namespace hgaplan
