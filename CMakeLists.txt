@@ -3,7 +3,12 @@ project(hgaplan VERSION 0.1.0 DESCRIPTION "Hierarchical genetic path planner for
 
 # Options are declared only here, all prefixed HGAPLAN_.
 option(HGAPLAN_BUILD_TESTS "Build the C++ test suite (doctest, run by ctest)" ON)
-option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${SKBUILD})
+if(SKBUILD)
+  set(HGAPLAN_PYTHON_DEFAULT ON)
+else()
+  set(HGAPLAN_PYTHON_DEFAULT OFF)
+endif()
+option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${HGAPLAN_PYTHON_DEFAULT})
 option(HGAPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HGAPLAN_WERROR "Treat compiler warnings as errors" OFF)
 

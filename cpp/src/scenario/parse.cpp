@@ -138,6 +138,12 @@ json parse_json(const std::string& text, const std::string& what) {
         const auto colon = reason.find(": ", reason.find("parse error"));
         if (colon != std::string::npos) reason = reason.substr(colon + 2);
         throw ScenarioError(what + ": malformed JSON at " + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
+    } catch (const json::exception& e) {
+        // Number overflow (1e400) and invalid UTF-8 surface here, without a position.
+        std::string reason = e.what();
+        const auto bracket = reason.find("] ");
+        if (bracket != std::string::npos) reason = reason.substr(bracket + 2);
+        throw ScenarioError(what + ": " + reason);
     }
 }
 

@@ -1,0 +1,18 @@
+# cmake -DEXE=... -DARGS=a|b|c -DEXPECT_CODE=N [-DEXPECT_STDERR=regex] [-DEXPECT_STDOUT=regex] -P run_and_expect.cmake
+# Runs a program and checks its exit code and output: ctest alone can check one or the other.
+string(REPLACE "|" ";" arg_list "${ARGS}")
+execute_process(COMMAND "${EXE}" ${arg_list} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT "${code}" STREQUAL "${EXPECT_CODE}")
+  message(FATAL_ERROR "exit code ${code}, expected ${EXPECT_CODE}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(DEFINED EXPECT_STDERR AND NOT err MATCHES "${EXPECT_STDERR}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT_STDERR}':\n${err}")
+endif()
+if(DEFINED EXPECT_STDOUT AND NOT out MATCHES "${EXPECT_STDOUT}")
+  message(FATAL_ERROR "stdout does not match '${EXPECT_STDOUT}':\n${out}")
+endif()
+string(REGEX MATCHALL "\n" lines "${err}")
+list(LENGTH lines line_count)
+if(EXPECT_CODE EQUAL 2 AND line_count GREATER 1)
+  message(FATAL_ERROR "the error should be one line, got ${line_count}:\n${err}")
+endif()

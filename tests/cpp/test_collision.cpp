@@ -1,0 +1,140 @@
+// Collision and clearance: exact touching, walls, self-collision, bars, scale invariance.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace hgaplan;
+
+namespace {
+
+Workspace box_world(double scale = 1.0) {
+    Workspace w;
+    w.bounds = {-4 * scale, -4 * scale, 4 * scale, 4 * scale};
+    // A unit square with its left edge at x = 2, and an L (non-convex) lower left.
+    w.obstacles.push_back({"square", {{2 * scale, -0.5 * scale}, {3 * scale, -0.5 * scale}, {3 * scale, 0.5 * scale}, {2 * scale, 0.5 * scale}}});
+    w.obstacles.push_back({"L", {{-3 * scale, -3 * scale}, {-1 * scale, -3 * scale}, {-1 * scale, -2.5 * scale}, {-2.5 * scale, -2.5 * scale},
+                                 {-2.5 * scale, -1 * scale}, {-3 * scale, -1 * scale}}});
+    return w;
+}
+
+Robot line_arm(std::size_t k, double length, double scale = 1.0) {
+    Robot r;
+    r.links.assign(k, length * scale);
+    r.limits.assign(k, JointLimit{});
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("touching counts as collision, a near miss does not") {
+    const Workspace w = box_world();
+    // Two links of 1: the tip reaches exactly x = 2, the square's left edge.
+    const CollisionChecker touching(w, line_arm(2, 1.0));
+    const double q[2] = {0.0, 0.0};
+    CHECK(touching.collides(q));
+    const Contact c = touching.check(q);
+    CHECK(c.kind == Contact::Kind::obstacle);
+    CHECK(c.link == 1);
+    CHECK(c.other == 0);
+    CHECK(touching.describe(c) == "link 2 hits obstacles[0] (\"square\")");
+
+    Robot shorter = line_arm(2, 1.0);
+    shorter.links[1] = 1.0 - 1e-9;
+    const CollisionChecker near(w, shorter);
+    CHECK_FALSE(near.collides(q));
+    CHECK(near.clearance(q) == doctest::Approx(1e-9).epsilon(1e-6));
+}
+
+TEST_CASE("the concave corner of the L is found by its convex pieces") {
+    const Workspace w = box_world();
+    Robot r = line_arm(1, 1.0);
+    r.base = Vec2(-2.7, -2.7);  // inside the L's notch? no: (-2.7,-2.7) is inside the L
+    const CollisionChecker inside(w, r);
+    const double q[1] = {0.0};
+    CHECK(inside.collides(q));
+    r.base = Vec2(-2.0, -2.0);  // in the notch of the L: free
+    const CollisionChecker notch(w, r);
+    const double up[1] = {M_PI / 2};
+    CHECK_FALSE(notch.collides(up));
+    const double down[1] = {-M_PI / 2};
+    CHECK(notch.collides(down));  // reaches y = -3
+    CHECK(notch.clearance(up) == doctest::Approx(0.5));  // to x = -2.5
+    CHECK(inside.piece_count() >= 3);
+}
+
+TEST_CASE("walls: leaving the bounds is a collision, lying on them is not") {
+    const Workspace w = box_world();
+    Robot r = line_arm(1, 4.0);
+    const CollisionChecker checker(w, r);
+    const double up[1] = {M_PI / 2};
+    CHECK_FALSE(checker.collides(up));  // tip on the wall y = 4 (up to rounding)
+    const double left[1] = {M_PI};
+    CHECK_FALSE(checker.collides(left));
+    r.links[0] = 4.5;
+    const CollisionChecker longer(w, r);
+    CHECK(longer.check(up).kind == Contact::Kind::wall);
+}
+
+TEST_CASE("self-collision: non-adjacent links may not cross, adjacent ones may fold") {
+    Workspace w;
+    w.bounds = {-5, -5, 5, 5};
+    Robot r = line_arm(4, 1.0);
+    r.links[3] = 1.5;
+    const CollisionChecker checker(w, r);
+    // Three sides of a square, then link 4 comes down through link 1.
+    const double loop[4] = {0.0, M_PI / 2, M_PI / 2, M_PI / 2 + 0.3};
+    CHECK(checker.check(loop).kind == Contact::Kind::self);
+    const double open[4] = {0.0, M_PI / 2, M_PI / 2, 0.3};
+    CHECK_FALSE(checker.collides(open));
+    r.self_collision = false;
+    const CollisionChecker relaxed(w, r);
+    CHECK_FALSE(relaxed.collides(loop));
+}
+
+TEST_CASE("joint limits are part of validity") {
+    Workspace w;
+    w.bounds = {-5, -5, 5, 5};
+    Robot r = line_arm(2, 1.0);
+    r.limits[1] = {-0.5, 0.5};
+    const CollisionChecker checker(w, r);
+    const double q[2] = {0.0, 0.6};
+    CHECK(checker.check(q).kind == Contact::Kind::limits);
+}
+
+TEST_CASE("bars (width > 0) hit what a segment would miss") {
+    const Workspace w = box_world();
+    Robot r = line_arm(2, 1.0);
+    r.base = Vec2(0.0, 0.6);  // 0.1 above the square's top edge, the tip inside x in [2, 3]? no: tip at x = 2
+    r.links = {1.25, 1.25};   // tip at x = 2.5, 0.1 above the square
+    const double q[2] = {0.0, 0.0};
+    CHECK_FALSE(CollisionChecker(w, r).collides(q));
+    CHECK(CollisionChecker(w, r).clearance(q) == doctest::Approx(0.1));
+    r.width = 0.3;
+    CHECK(CollisionChecker(w, r).collides(q));
+    r.width = 0.1;
+    CHECK(CollisionChecker(w, r).clearance(q) == doctest::Approx(0.05));
+}
+
+TEST_CASE("answers do not depend on the scene's scale") {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    for (double scale : {0.01, 100.0}) {
+        const CollisionChecker unit(box_world(), line_arm(5, 0.9));
+        const CollisionChecker scaled(box_world(scale), line_arm(5, 0.9, scale));
+        int collisions = 0;
+        for (int n = 0; n < 2000; ++n) {
+            double q[5];
+            for (double& x : q) x = angle(rng);
+            const bool hit = unit.collides(q);
+            collisions += hit;
+            CHECK(hit == scaled.collides(q));
+            CHECK(scaled.clearance(q) == doctest::Approx(unit.clearance(q) * scale).epsilon(1e-9));
+        }
+        CHECK(collisions > 100);
+        CHECK(collisions < 1900);
+    }
+}
