@@ -276,6 +276,14 @@ TEST_CASE("degenerate but valid input") {
         const Workspace ws = make_ws(paper_bounds(), {box(0, 0, 1, 1), box(1, 0, 2, 1), box(2, 1, 3, 2)});
         check_invariants(ws, hgaplan::decompose(ws), true);
     }
+    SUBCASE("a checkerboard: obstacles touching only at vertices") {
+        const Workspace ws = make_ws(paper_bounds(), {box(0, 0, 1, 1), box(1, 1, 2, 2), box(0, 2, 1, 3), box(2, 0, 3, 1),
+                                                      box(2, 2, 3, 3), box(3, 3, 4, 4)});
+        const Decomposition d = hgaplan::decompose(ws);
+        check_invariants(ws, d, true);
+        CHECK(components(d) == 1);
+        CHECK(d.locate({1.5, 0.5}) != d.locate({1.5, 2.5}));
+    }
     SUBCASE("overlapping obstacles are merged") {
         const Workspace ws = make_ws(paper_bounds(), {box(0, 0, 2, 2), box(1, 1, 3, 3), {{1.5, -0.5}, {2.5, 0.5}, {0.5, 0.5}}});
         const Decomposition d = hgaplan::decompose(ws);
@@ -358,6 +366,15 @@ TEST_CASE("seeded random scenes keep every invariant") {
             CHECK(opt->links == mid->links);
             CHECK(opt->length <= mid->length);
         }
+    }
+}
+
+TEST_CASE("dense random scenes with many overlaps") {
+    for (unsigned seed = 100; seed < 160; ++seed) {
+        CAPTURE(seed);
+        const bool overlap = seed % 3 != 0;
+        const Workspace ws = random_scene(seed, 10 + static_cast<int>(seed % 30), overlap, 0.6 + (seed % 5) * 0.3);
+        check_invariants(ws, hgaplan::decompose(ws), !overlap, seed, 600);
     }
 }
 

@@ -338,6 +338,36 @@ private:
         }
         for (auto& w : walls_)
             std::sort(w.begin(), w.end(), [](const WallEdge& a, const WallEdge& b) { return a.lo < b.lo; });
+        // Where the boundary passes a vertex more than once (obstacles touching at a point), each
+        // ring's own wedge there overlaps the others: the free wedge runs from an outgoing edge to
+        // the next edge counter-clockwise among all edges at the vertex.
+        for (std::size_t v = 0; v < corners_at_.size(); ++v) {
+            if (corners_at_[v].size() < 2) continue;
+            struct Ray {
+                int to, corner;
+                bool out;
+            };
+            std::vector<Ray> rays;
+            for (int c : corners_at_[v]) {
+                rays.push_back(Ray{corners_[c].next, c, true});
+                rays.push_back(Ray{corners_[c].prev, c, false});
+            }
+            const Vec2& x = pts_[v];
+            auto upper = [&](const Vec2& p) { return p.y() > x.y() || (p.y() == x.y() && p.x() > x.x()); };
+            std::sort(rays.begin(), rays.end(), [&](const Ray& r1, const Ray& r2) {
+                const Vec2& p1 = pts_[r1.to];
+                const Vec2& p2 = pts_[r2.to];
+                const bool u1 = upper(p1), u2 = upper(p2);
+                if (u1 != u2) return u1;
+                const int o = orient(x, p1, p2);
+                if (o != 0) return o > 0;
+                return !r1.out && r2.out;  // same direction (inconsistent input): incoming first
+            });
+            for (std::size_t i = 0; i < rays.size(); ++i) {
+                const Ray& following = rays[(i + 1) % rays.size()];
+                if (rays[i].out && !following.out) corners_[rays[i].corner].prev = following.to;
+            }
+        }
         n_boundary_vertices_ = static_cast<int>(pts_.size());
     }
 
