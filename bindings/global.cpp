@@ -1,6 +1,188 @@
-// Placeholder until the global bindings land (owned by the engineer of that issue).
+// The global path planner for Python: MAKLINK decomposition, route, intermediate goals.
+// Thin: conversion to numpy at the boundary, the GIL released around the geometry.
 #include "common.hpp"
 
+#include "hgaplan/errors.hpp"
+#include "hgaplan/global/global_planner.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+
 namespace hgaplan::python {
-void init_global(pybind11::module_&) {}
+namespace {
+
+using PointArray = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+py::array_t<double> points_array(const std::vector<Vec2>& pts) {
+    py::array_t<double> out({static_cast<py::ssize_t>(pts.size()), static_cast<py::ssize_t>(2)});
+    auto a = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        a(i, 0) = pts[i].x();
+        a(i, 1) = pts[i].y();
+    }
+    return out;
+}
+
+RouteKind route_kind(const std::string& name) {
+    if (name == "midpoint") return RouteKind::midpoint;
+    if (name == "optimised" || name == "optimized") return RouteKind::optimised;
+    throw ScenarioError("route must be \"midpoint\" or \"optimised\", got \"" + name + "\"");
+}
+
+Workspace make_workspace(const std::vector<double>& bounds, const std::vector<PointArray>& obstacles) {
+    if (bounds.size() != 4) throw ScenarioError("bounds: expected [xmin, ymin, xmax, ymax]");
+    Workspace ws;
+    ws.bounds = Bounds{bounds[0], bounds[1], bounds[2], bounds[3]};
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        Polygon p;
+        for (Eigen::Index r = 0; r < obstacles[i].rows(); ++r) p.vertices.emplace_back(obstacles[i](r, 0), obstacles[i](r, 1));
+        ws.obstacles.push_back(std::move(p));
+    }
+    return ws;
+}
+
+Vec2 scenario_start_point(const ScenarioHandle& h) {
+    return end_effector(h.scenario.robot, h.scenario.start.data());
+}
+
+}  // namespace
+
+void init_global(py::module_& m) {
+    py::class_<Decomposition>(m, "Decomposition", R"pbdoc(The free space cut into convex regions by MAKLINK
+free links (the paper's Figures 2 and 3): regions are the vertices of the graph G, free links its
+edges. Build one with hgaplan.decompose().)pbdoc")
+        .def_property_readonly("free_links", [](const Decomposition& d) {
+            py::array_t<double> out({static_cast<py::ssize_t>(d.free_links.size()), static_cast<py::ssize_t>(2),
+                                     static_cast<py::ssize_t>(2)});
+            auto a = out.mutable_unchecked<3>();
+            for (std::size_t i = 0; i < d.free_links.size(); ++i) {
+                a(i, 0, 0) = d.free_links[i].a.x();
+                a(i, 0, 1) = d.free_links[i].a.y();
+                a(i, 1, 0) = d.free_links[i].b.x();
+                a(i, 1, 1) = d.free_links[i].b.y();
+            }
+            return out;
+        }, "Free links as an (M, 2, 2) array: link i joins [i, 0] and [i, 1].")
+        .def_property_readonly("regions", [](const Decomposition& d) {
+            py::list out;
+            for (const auto& r : d.regions) out.append(points_array(r));
+            return out;
+        }, "Convex regions: a list of (n, 2) vertex arrays, counter-clockwise.")
+        .def_property_readonly("edges", [](const Decomposition& d) {
+            py::array_t<int> out({static_cast<py::ssize_t>(d.edges.size()), static_cast<py::ssize_t>(3)});
+            auto a = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < d.edges.size(); ++i) {
+                a(i, 0) = d.edges[i].region_a;
+                a(i, 1) = d.edges[i].region_b;
+                a(i, 2) = d.edges[i].link;
+            }
+            return out;
+        }, "Graph edges as an (M, 3) int array of [region_a, region_b, free_link_index]; row i is link i.")
+        .def_property_readonly("adjacency", [](const Decomposition& d) {
+            std::vector<std::vector<int>> adj(d.regions.size());
+            for (const RegionEdge& e : d.edges) {
+                if (e.region_a < 0 || e.region_b < 0) continue;
+                adj[e.region_a].push_back(e.region_b);
+                adj[e.region_b].push_back(e.region_a);
+            }
+            for (auto& a : adj) {
+                std::sort(a.begin(), a.end());
+                a.erase(std::unique(a.begin(), a.end()), a.end());
+            }
+            return adj;
+        }, "For each region, the sorted indices of the regions sharing a free link with it.")
+        .def_property_readonly("region_count", [](const Decomposition& d) { return d.regions.size(); })
+        .def_property_readonly("link_count", [](const Decomposition& d) { return d.free_links.size(); })
+        .def("locate", [](const Decomposition& d, const Eigen::Vector2d& p) { return d.locate(p); }, py::arg("point"),
+             "Index of the region whose closed area holds point (the lowest if on a shared link), or -1.")
+        .def("__repr__", [](const Decomposition& d) {
+            return "Decomposition(" + std::to_string(d.regions.size()) + " regions, " + std::to_string(d.free_links.size()) +
+                   " free links)";
+        });
+
+    py::class_<Route>(m, "Route", "The end-effector route (the paper's Figure 4).")
+        .def_readonly("regions", &Route::regions, "Regions visited, start region first.")
+        .def_readonly("links", &Route::links, "Free links crossed, in order.")
+        .def_property_readonly("points", [](const Route& r) { return points_array(r.points); },
+                               "The polyline as an (n, 2) array: start, one crossing per link, goal.")
+        .def_readonly("length", &Route::length)
+        .def("__repr__", [](const Route& r) {
+            return "Route(" + std::to_string(r.links.size()) + " links, length " + std::to_string(r.length) + ")";
+        });
+
+    py::class_<GlobalPath>(m, "GlobalPath", "Everything the global planner produces for one query.")
+        .def_readonly("decomposition", &GlobalPath::decomposition)
+        .def_readonly("start_region", &GlobalPath::start_region, "-1 when the start is not in free space.")
+        .def_readonly("goal_region", &GlobalPath::goal_region, "-1 when the goal is not in free space.")
+        .def_property_readonly("route", [](const GlobalPath& p) -> std::optional<Route> {
+            if (!p.found()) return std::nullopt;
+            return p.route;
+        }, "The Route, or None when the goal's region is not connected to the start's.")
+        .def_property_readonly("intermediate_goals", [](const GlobalPath& p) { return points_array(p.intermediate_goals); },
+                               "IG_1..IG_n as an (n, 2) array; the last is the goal.")
+        .def_property_readonly("found", &GlobalPath::found)
+        .def("__repr__", [](const GlobalPath& p) {
+            return "GlobalPath(found=" + std::string(p.found() ? "True" : "False") + ", " +
+                   std::to_string(p.route.links.size()) + " links, " + std::to_string(p.intermediate_goals.size()) + " IGs)";
+        });
+
+    m.def("decompose", [](const ScenarioHandle& h) {
+        py::gil_scoped_release release;
+        return decompose(h.scenario.workspace);
+    }, py::arg("scenario"), R"pbdoc(MAKLINK decomposition of a scenario's free space.)pbdoc");
+    m.def("decompose", [](const std::vector<double>& bounds, const std::vector<PointArray>& obstacles) {
+        const Workspace ws = make_workspace(bounds, obstacles);
+        py::gil_scoped_release release;
+        return decompose(ws);
+    }, py::arg("bounds"), py::arg("obstacles"), R"pbdoc(MAKLINK decomposition of the rectangle
+bounds = (xmin, ymin, xmax, ymax) minus the obstacles, each an (n, 2) array of a simple polygon
+(either orientation; they may touch or overlap). Raises ScenarioError for a bad polygon.)pbdoc");
+
+    m.def("find_route", [](const Decomposition& d, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                           const std::string& kind, double margin) {
+        const RouteKind k = route_kind(kind);
+        py::gil_scoped_release release;
+        return find_route(d, start, goal, k, margin);
+    }, py::arg("decomposition"), py::arg("start"), py::arg("goal"), py::arg("kind") = "midpoint",
+          py::arg("margin") = kDefaultRouteMargin, R"pbdoc(Shortest route from start to goal through free
+links: kind "midpoint" (the paper: through link midpoints) or "optimised" (the same links, each
+crossed where the route is shortest, margin * the link's length away from its ends). None when
+start or goal is not in free space or their regions are not connected.)pbdoc");
+
+    m.def("intermediate_goals", [](const Eigen::Ref<const PointArray>& points, double spacing) {
+        Route r;
+        for (Eigen::Index i = 0; i < points.rows(); ++i) r.points.emplace_back(points(i, 0), points(i, 1));
+        return points_array(intermediate_goals(r, spacing));
+    }, py::arg("route_points"), py::arg("spacing"), R"pbdoc(A polyline ((n, 2) array) resampled in
+equal steps of at most spacing along its length; the last point is the polyline's end.)pbdoc");
+
+    m.def("plan_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
+        const RouteKind k = kind ? route_kind(*kind) : h.scenario.options.route;
+        const double s = spacing ? *spacing : h.scenario.options.ig_spacing.value_or(0.5 * h.scenario.robot.mean_link());
+        const Vec2 start = scenario_start_point(h);
+        py::gil_scoped_release release;
+        return plan_global_path(h.scenario.workspace, start, h.scenario.goal, k, s);
+    }, py::arg("scenario"), py::arg("kind") = py::none(), py::arg("spacing") = py::none(), R"pbdoc(The global
+planner for a scenario: from the start configuration's end effector to the goal. kind and spacing
+default to the scenario's planner.route and planner.ig_spacing (else half the mean link length).)pbdoc");
+    m.def("plan_global_path", [](const std::vector<double>& bounds, const std::vector<PointArray>& obstacles,
+                                 const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double spacing,
+                                 const std::string& kind) {
+        const Workspace ws = make_workspace(bounds, obstacles);
+        const RouteKind k = route_kind(kind);
+        py::gil_scoped_release release;
+        return plan_global_path(ws, start, goal, k, spacing);
+    }, py::arg("bounds"), py::arg("obstacles"), py::arg("start"), py::arg("goal"), py::arg("spacing"),
+          py::arg("kind") = "midpoint", "The global planner on raw geometry (see decompose()).");
+}
+
 }  // namespace hgaplan::python
