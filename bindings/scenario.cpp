@@ -1,6 +1,7 @@
 // Scenario loading, kinematics and collision queries for Python, numpy in and out.
 #include "common.hpp"
 
+#include "hgaplan/collision/box2d_reference.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -158,6 +159,17 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
             for (Eigen::Index n = 0; n < Q.rows(); ++n) out(n) = h.checker->clearance(Q.row(n).data());
             return out;
         }, py::arg("Q"), "clearance() for each row of an (N, k) array: an (N,) array.");
+
+    m.def("box2d_reference_collides_batch", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q) {
+        check_batch(h, Q);
+        const Box2DReferenceChecker reference(*h.checker);
+        Eigen::Matrix<bool, Eigen::Dynamic, 1> out(Q.rows());
+        py::gil_scoped_release release;
+        for (Eigen::Index n = 0; n < Q.rows(); ++n) out(n) = reference.collides(Q.row(n).data());
+        return out;
+    }, py::arg("scenario"), py::arg("Q"), R"pbdoc(The benchmarks' yardstick: Box2D b2TestOverlap on every
+link-piece and link-link pair, no broadphase, no early exit. Box2D's 0.01 skin per shape makes
+near misses under ~0.02 units count as hits.)pbdoc");
 
     m.def("parse_scenario", [](const std::string& text) { return std::make_shared<ScenarioHandle>(parse_scenario(text)); },
           py::arg("text"), "Parse and validate scenario JSON text. Raises ScenarioError.");
