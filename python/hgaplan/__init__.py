@@ -5,13 +5,21 @@ files, strings and dicts, plotting, experiments and benchmark reports.
 """
 
 from ._core import Contact, Scenario, ScenarioError, __version__
+from ._core import Decomposition, GlobalPath, Route, decompose, find_route, intermediate_goals, plan_global_path
 from .scenario import example_path, examples, load_scenario
 
 __all__ = [
     "Contact",
+    "Decomposition",
+    "GlobalPath",
+    "Route",
     "Scenario",
     "ScenarioError",
     "__version__",
+    "decompose",
+    "find_route",
+    "intermediate_goals",
+    "plan_global_path",
     "example_path",
     "examples",
     "load_scenario",
