@@ -26,8 +26,51 @@ Contact limits_contact(const Robot& robot, const double* q) {
 
 }  // namespace
 
+namespace {
+
+// The constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs.
+void list_pairs(const Robot& robot, MotionScratch& s) {
+    const std::size_t k = robot.dof();
+    s.pair_a.clear();
+    s.pair_b.clear();
+    if (!robot.self_collision) return;
+    for (std::size_t a = 0; a < k; ++a) {
+        for (std::size_t b = a + 2; b < k; ++b) {
+            s.pair_a.push_back(static_cast<int>(a));
+            s.pair_b.push_back(static_cast<int>(b));
+        }
+    }
+}
+
+// A lower bound of the distance between links a and b (segments, or bars of full width w): the
+// midpoints' distance minus both half-lengths and the width.
+double pair_lower_bound(const Robot& robot, const double* xy, std::size_t a, std::size_t b) {
+    const double ax = 0.5 * (xy[2 * a] + xy[2 * a + 2]), ay = 0.5 * (xy[2 * a + 1] + xy[2 * a + 3]);
+    const double bx = 0.5 * (xy[2 * b] + xy[2 * b + 2]), by = 0.5 * (xy[2 * b + 1] + xy[2 * b + 3]);
+    return std::hypot(ax - bx, ay - by) - 0.5 * (robot.links[a] + robot.links[b]) - robot.width;
+}
+
+}  // namespace
+
+MotionStart prepare_motion_start(const CollisionChecker& checker, const double* q0) {
+    const Robot& robot = checker.robot();
+    const std::size_t k = robot.dof();
+    MotionStart start;
+    start.q.assign(q0, q0 + k);
+    MotionScratch s;
+    list_pairs(robot, s);
+    std::vector<double> xy(2 * (k + 1));
+    forward_into(robot, q0, xy.data());
+    start.distance.resize(k + s.pair_a.size());
+    for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
+    for (std::size_t p = 0; p < s.pair_a.size(); ++p)
+        start.distance[k + p] = checker.link_pair_distance(xy.data(), static_cast<std::size_t>(s.pair_a[p]),
+                                                           static_cast<std::size_t>(s.pair_b[p]));
+    return start;
+}
+
 MotionResult check_motion(const CollisionChecker& checker, const double* q0, const double* q1,
-                          const MotionCheckOptions& options, MotionScratch* scratch) {
+                          const MotionCheckOptions& options, MotionScratch* scratch, const MotionStart* start) {
     const Robot& robot = checker.robot();
     const std::size_t k = robot.dof();
     MotionScratch local;
@@ -43,17 +86,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
     }
 
-    // Constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs.
-    s.pair_a.clear();
-    s.pair_b.clear();
-    if (robot.self_collision) {
-        for (std::size_t a = 0; a < k; ++a) {
-            for (std::size_t b = a + 2; b < k; ++b) {
-                s.pair_a.push_back(static_cast<int>(a));
-                s.pair_b.push_back(static_cast<int>(b));
-            }
-        }
-    }
+    list_pairs(robot, s);
     const std::size_t m = k + s.pair_a.size();
     s.q.resize(k);
     s.xy.resize(2 * (k + 1));
@@ -82,12 +115,45 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         s.bound[k + p] = bb;
     }
 
+    // Fast rejection: a collision found at a sample is a real one, and most motions that collide
+    // do so at one of a few samples. The samples follow the van der Corput sequence (1/2, 1/4,
+    // 3/4, 1/8, ...) and end at t = 1: 2 for a motion whose tip moves at most one shortest
+    // link, more for longer sweeps, at most 16. Only a motion whose samples are all free pays for
+    // the certificate below.
+    const double sweep = k ? s.bound[k - 1] : 0.0;  // the tip's bound is the largest
+    constexpr std::size_t max_probes = 16;
+    std::size_t probes = 2;
+    while (probes < max_probes && static_cast<double>(probes) * 0.5 * robot.shortest_link() < sweep) probes *= 2;
+    for (std::size_t n = 1; n <= probes; ++n) {
+        double tp = 1.0;
+        if (n < probes) {
+            tp = 0.0;
+            double f = 0.5;
+            for (std::size_t b = n; b; b >>= 1, f *= 0.5)
+                if (b & 1) tp += f;
+        }
+        for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + tp * s.dq[i];
+        forward_into(robot, s.q.data(), s.xy.data());
+        ++result.queries;
+        if (checker.collides_positions(s.xy.data())) {
+            result.status = MotionStatus::contact;
+            result.t = tp;
+            result.contact = checker.check(s.q.data());
+            return result;
+        }
+    }
+
     const double tol = checker.tolerance();
-    auto measure = [&](std::size_t c) {
+    // The distance of constraint c at the current t: exact, or for a link pair a cheap lower
+    // bound when that already certifies the rest of the motion.
+    auto measure = [&](std::size_t c, double t_now) {
         ++result.queries;
         if (c < k) return checker.link_clearance(s.xy.data(), c);
-        return checker.link_pair_distance(s.xy.data(), static_cast<std::size_t>(s.pair_a[c - k]),
-                                          static_cast<std::size_t>(s.pair_b[c - k]));
+        const auto a = static_cast<std::size_t>(s.pair_a[c - k]);
+        const auto b = static_cast<std::size_t>(s.pair_b[c - k]);
+        const double lower = pair_lower_bound(robot, s.xy.data(), a, b);
+        if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
+        return checker.link_pair_distance(s.xy.data(), a, b);
     };
     auto fail = [&](double t, std::size_t c) {
         result.status = MotionStatus::contact;
@@ -110,8 +176,9 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     double t = 0.0;
     std::copy(q0, q0 + k, s.q.begin());
     forward_into(robot, s.q.data(), s.xy.data());
+    const bool have_start = start && start->distance.size() == m && start->q.size() == k;
     for (std::size_t c = 0; c < m; ++c) {
-        const double d = measure(c);
+        const double d = have_start ? start->distance[c] : measure(c, 0.0);
         if (!(d > tol)) return fail(0.0, c);
         s.horizon[c] = s.bound[c] > 0.0 ? d / s.bound[c] : infinity;
     }
@@ -128,7 +195,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 result.t = t;
                 return result;
             }
-            const double d = measure(c);
+            const double d = measure(c, t);
             if (!(d > tol)) return fail(t, c);
             // Strictly increasing: d > tol > 0 and bound > 0 (a zero bound never expires).
             s.horizon[c] = t + d / s.bound[c];
@@ -140,7 +207,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
 }
 
 bool motion_free(const CollisionChecker& checker, const double* q0, const double* q1, MotionScratch* scratch) {
-    return check_motion(checker, q0, q1, MotionCheckOptions{}, scratch).free();
+    return check_motion(checker, q0, q1, MotionCheckOptions{}, scratch, nullptr).free();
 }
 
 }  // namespace hgaplan

@@ -67,12 +67,15 @@ void crossover_genes(double* a, double* b, std::size_t k, double rate, Rng& rng)
 }
 
 void mutate_genes(double* genes, const std::vector<JointLimit>& limits, const std::vector<double>& rates,
-                  double step, Rng& rng) {
+                  double step, Rng& rng, const std::vector<double>* min_steps) {
     for (std::size_t i = 0; i < limits.size(); ++i) {
-        // Draw both numbers for every gene so that one gene's outcome never shifts the stream
-        // of the next.
+        // Draw the same numbers for every gene, mutated or not, so that one gene's outcome never
+        // shifts the stream of the next.
         const bool mutate = rng.bernoulli(rates[i]);
-        const double delta = step * rng.normal();
+        double sigma = step;
+        const double u = rng.uniform();
+        if (min_steps && (*min_steps)[i] < step) sigma = step * std::pow((*min_steps)[i] / step, u);
+        const double delta = sigma * rng.normal();
         if (mutate) genes[i] = reflect_into(genes[i] + delta, limits[i].lo, limits[i].hi);
     }
 }
@@ -82,7 +85,17 @@ GeneticSolver::GeneticSolver(const CollisionChecker& checker, const PlannerOptio
     options_.validate();
     if (!options_.goal_tolerance) throw ScenarioError("planner.goal_tolerance: must be resolved before solving");
     tolerance_ = *options_.goal_tolerance;
+    motion_options_.max_queries = motion_query_budget;
     rates_ = mutation_rates(k_, options_.mutation_rate_base, options_.mutation_rate_tip);
+    // The smallest useful step of joint i turns the rest of the arm (at most R_i long) so that the
+    // end effector moves by one goal tolerance.
+    const Robot& robot = checker.robot();
+    min_steps_.assign(k_, options_.mutation_step);
+    double rest = 0.0;
+    for (std::size_t i = k_; i-- > 0;) {
+        rest += robot.links[i];
+        min_steps_[i] = std::min(options_.mutation_step, tolerance_ / rest);
+    }
     genes_.assign(options_.population * k_, 0.0);
     evals_.assign(options_.population, Evaluation{});
 }
@@ -101,7 +114,7 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     e.joint_change = change;
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
     if (e.valid && options_.collision_check == CollisionCheck::motion)
-        e.valid = check_motion(checker_, query.previous, q, MotionCheckOptions{}, &scratch).free();
+        e.valid = check_motion(checker_, query.previous, q, motion_options_, &scratch, &motion_start_).free();
     e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + options_.smoothness_weight * change;
     return e;
 }
@@ -142,6 +155,7 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     const std::uint64_t goal = query.index;
     const std::size_t threads = pool_.size();
     GoalResult result;
+    if (options_.collision_check == CollisionCheck::motion) motion_start_ = prepare_motion_start(checker_, query.previous);
 
     // Step 0: the initial population. hga: the best inherit_fraction of the last generation
     // (already sorted best first) keeps its slots; the rest is random.
@@ -193,8 +207,8 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 std::copy_n(genes_.data() + pa * k_, k_, a.data());
                 std::copy_n(genes_.data() + pb * k_, k_, b.data());
                 crossover_genes(a.data(), b.data(), k_, options_.crossover_rate, rng);
-                mutate_genes(a.data(), limits, rates_, options_.mutation_step, rng);
-                mutate_genes(b.data(), limits, rates_, options_.mutation_step, rng);
+                mutate_genes(a.data(), limits, rates_, options_.mutation_step, rng, &min_steps_);
+                mutate_genes(b.data(), limits, rates_, options_.mutation_step, rng, &min_steps_);
                 const std::size_t s0 = kept + 2 * p;
                 std::copy_n(a.data(), k_, genes_.data() + s0 * k_);
                 evals_[s0] = evaluate(a.data(), query, scratch, xy);

@@ -52,11 +52,25 @@ struct MotionScratch {
     std::vector<int> pair_a, pair_b;
 };
 
+/// The distances at a motion's start configuration, shared by every motion that starts there
+/// (the GA checks a whole population of motions from the previous IG's configuration).
+struct MotionStart {
+    std::vector<double> q;
+    /// Per constraint: link clearances, then non-adjacent link-pair distances (pairs in order
+    /// (0,2), (0,3), ..., (1,3), ...).
+    std::vector<double> distance;
+};
+
+/// Measures the constraints at q0 once.
+MotionStart prepare_motion_start(const CollisionChecker& checker, const double* q0);
+
 /// Checks the straight motion from q0 to q1 (k angles each). Both ends must be within the joint
-/// limits (the segment between them then is too); a end outside them is a `limits` contact.
+/// limits (the segment between them then is too); an end outside them is a `limits` contact.
+/// `start`, when given, must come from prepare_motion_start(checker, q0).
 /// Thread safety: as CollisionChecker (const); `scratch` must not be shared between threads.
 MotionResult check_motion(const CollisionChecker& checker, const double* q0, const double* q1,
-                          const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr);
+                          const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr,
+                          const MotionStart* start = nullptr);
 
 /// Convenience: check_motion(...).free().
 bool motion_free(const CollisionChecker& checker, const double* q0, const double* q1,

@@ -65,10 +65,12 @@ void random_genes(double* genes, const std::vector<JointLimit>& limits, Rng& rng
 /// position independently with probability 1/2; gene i only ever moves between a[i] and b[i].
 void crossover_genes(double* a, double* b, std::size_t k, double rate, Rng& rng);
 
-/// Mutation: gene i, with probability rates[i], moves by a normal step of standard deviation
-/// `step`, reflected back into [lo, hi]. Genes stay within the limits.
+/// Mutation: gene i, with probability rates[i], moves by a normal step, reflected back into
+/// [lo, hi]; genes stay within the limits. The step's standard deviation is `step`, or, with
+/// `min_steps`, drawn log-uniformly between (*min_steps)[i] and `step` for each gene: a
+/// multi-scale mutation that explores and refines in the same generation.
 void mutate_genes(double* genes, const std::vector<JointLimit>& limits, const std::vector<double>& rates,
-                  double step, Rng& rng);
+                  double step, Rng& rng, const std::vector<double>* min_steps = nullptr);
 
 /// One IG to solve.
 struct GoalQuery {
@@ -129,6 +131,12 @@ public:
     std::size_t population() const { return options_.population; }
     std::size_t dof() const { return k_; }
 
+    /// Distance queries one candidate's motion check may spend. A motion that needs more (a long
+    /// sweep, or one grazing an obstacle) counts as invalid: such candidates cost up to a thousand
+    /// queries each and make poor trajectories anyway. The planner's final re-check uses the full
+    /// MotionCheckOptions budget.
+    static constexpr std::size_t motion_query_budget = 300;
+
     /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread).
     Evaluation evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
                         std::vector<double>& xy) const;
@@ -139,10 +147,13 @@ private:
 
     const CollisionChecker& checker_;
     PlannerOptions options_;
+    MotionCheckOptions motion_options_;
+    MotionStart motion_start_;  // distances at query.previous, for every candidate's motion
     ThreadPool& pool_;
     std::size_t k_;
     double tolerance_;
     std::vector<double> rates_;
+    std::vector<double> min_steps_;
     std::vector<double> genes_;
     std::vector<Evaluation> evals_;
     std::vector<double> scratch_genes_;

@@ -1,0 +1,158 @@
+// The certified straight joint-space motion check.
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/genetic/random.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace hgaplan;
+
+namespace {
+
+Robot make_arm(std::vector<double> links, double width = 0.0, double limit = 3.14159265358979323846) {
+    Robot r;
+    r.base = Vec2(0.0, 0.0);
+    r.links = std::move(links);
+    r.width = width;
+    r.limits.assign(r.links.size(), JointLimit{-limit, limit});
+    r.self_collision = true;
+    return r;
+}
+
+// A sliver along the ray at angle `angle` from r1 to r2 from the origin, `w` wide.
+Polygon sliver(double angle, double r1, double r2, double w) {
+    const Vec2 d(std::cos(angle), std::sin(angle));
+    const Vec2 n(-d.y(), d.x());
+    Polygon p;
+    p.name = "sliver";
+    p.vertices = {r1 * d - 0.5 * w * n, r2 * d - 0.5 * w * n, r2 * d + 0.5 * w * n, r1 * d + 0.5 * w * n};
+    return p;
+}
+
+Workspace box(double half) {
+    Workspace ws;
+    ws.bounds = {-half, -half, half, half};
+    return ws;
+}
+
+}  // namespace
+
+TEST_CASE("a thin obstacle between two coarse samples is caught") {
+    Workspace ws = box(5.0);
+    // The link sweeps from -0.5 to 0.6 rad; the sliver sits at 0.105 rad, between the samples at
+    // t = 0.5 (0.05 rad) and t = 0.6 (0.16 rad), and is only 1e-3 rad wide.
+    ws.obstacles.push_back(sliver(0.105, 1.0, 1.8, 1e-3));
+    const CollisionChecker checker(ws, make_arm({2.0}));
+    const double q0[] = {-0.5}, q1[] = {0.6};
+    for (int i = 0; i <= 10; ++i) {
+        const double q[] = {q0[0] + 0.1 * i * (q1[0] - q0[0])};
+        CHECK_FALSE(checker.collides(q));  // sampling at 11 points sees nothing
+    }
+    const MotionResult r = check_motion(checker, q0, q1);
+    CHECK(r.status == MotionStatus::contact);
+    CHECK(r.contact.kind == Contact::Kind::obstacle);
+    CHECK(r.contact.link == 0);
+    // The contact is where the link meets the sliver's near edge.
+    const double angle = q0[0] + r.t * (q1[0] - q0[0]);
+    CHECK(angle == doctest::Approx(0.105 - 0.5e-3 / 1.0).epsilon(1e-3));
+    CHECK_FALSE(motion_free(checker, q0, q1));
+    // Reversed, the same.
+    CHECK(check_motion(checker, q1, q0).status == MotionStatus::contact);
+}
+
+TEST_CASE("a thin obstacle is caught on a 6-link arm sweeping past it") {
+    Workspace ws = box(8.0);
+    ws.obstacles.push_back(sliver(0.8, 4.0, 5.5, 2e-3));
+    const CollisionChecker checker(ws, make_arm({1, 1, 1, 1, 1, 1}));
+    const double q0[] = {0.2, 0.05, 0.05, 0.05, 0.05, 0.05};
+    const double q1[] = {1.2, 0.05, 0.05, 0.05, 0.05, 0.05};
+    CHECK_FALSE(checker.collides(q0));
+    CHECK_FALSE(checker.collides(q1));
+    CHECK(check_motion(checker, q0, q1).status == MotionStatus::contact);
+}
+
+TEST_CASE("a clear motion is certified free with a modest number of queries") {
+    Workspace ws = box(5.0);
+    ws.obstacles.push_back(sliver(1.5, 1.0, 1.8, 1e-3));
+    const CollisionChecker checker(ws, make_arm({1.0, 1.0}));
+    const double q0[] = {-0.5, 0.2}, q1[] = {0.6, -0.3};
+    const MotionResult r = check_motion(checker, q0, q1);
+    CHECK(r.status == MotionStatus::free);
+    CHECK(r.t == 1.0);
+    CHECK(r.queries > 0);
+    CHECK(r.queries < 200);
+    // No motion at all: just the configuration.
+    const MotionResult still = check_motion(checker, q0, q0);
+    CHECK(still.free());
+}
+
+TEST_CASE("ends outside the limits are contacts; the budget is a clear third outcome") {
+    Workspace ws = box(5.0);
+    ws.obstacles.push_back(sliver(1.0, 2.5, 3.0, 0.2));
+    const CollisionChecker checker(ws, make_arm({1.0, 1.0}, 0.0, 2.0));
+    const double in[] = {0.0, 0.0}, out[] = {0.0, 2.5};
+    const MotionResult r = check_motion(checker, in, out);
+    CHECK(r.status == MotionStatus::contact);
+    CHECK(r.contact.kind == Contact::Kind::limits);
+    CHECK(r.contact.link == 1);
+    const double a[] = {-1.9, 0.0}, b[] = {1.9, 0.0};
+    MotionCheckOptions tight;
+    tight.max_queries = 3;
+    const MotionResult budget = check_motion(checker, a, b, tight);
+    CHECK(budget.status == MotionStatus::budget);
+    CHECK_FALSE(budget.free());
+    CHECK(budget.t < 1.0);
+}
+
+TEST_CASE("certified answers agree with dense sampling on random motions (segments and bars)") {
+    for (double width : {0.0, 0.15}) {
+        Workspace ws;
+        ws.bounds = {-7.0, -1.0, 7.0, 7.0};
+        Polygon a{"A", {{3.2, 5.0}, {4.4, 5.0}, {4.4, 6.2}, {3.2, 6.2}}};
+        Polygon b{"B", {{1.8, 3.7}, {1.4, 4.3928}, {0.6, 4.3928}, {0.2, 3.7}, {0.6, 3.0072}, {1.4, 3.0072}}};
+        Polygon c{"C", {{-2.6, 1.0}, {-1.4, 0.8}, {-1.2, 2.0}, {-2.3, 2.3}}};
+        ws.obstacles = {a, b, c};
+        const Robot robot = make_arm({1, 1, 1, 1, 1, 1}, width);
+        const CollisionChecker checker(ws, robot);
+        Rng rng(42);
+        int free_motions = 0, blocked = 0, sampled_hits = 0;
+        std::vector<double> q0(6), q1(6), q(6);
+        while (free_motions + blocked < 300) {
+            for (std::size_t i = 0; i < 6; ++i) {
+                q0[i] = rng.uniform(-1.2, 1.2) + (i == 0 ? 1.57 : 0.0);
+                q1[i] = q0[i] + rng.uniform(-0.6, 0.6);
+            }
+            if (checker.collides(q0.data()) || checker.collides(q1.data())) continue;
+            const MotionResult r = check_motion(checker, q0.data(), q1.data());
+            bool hit = false;
+            for (int s = 0; s <= 2000 && !hit; ++s) {
+                const double t = s / 2000.0;
+                for (std::size_t i = 0; i < 6; ++i) q[i] = q0[i] + t * (q1[i] - q0[i]);
+                hit = checker.collides(q.data());
+            }
+            sampled_hits += hit;
+            // Soundness: a motion that sampling sees collide is never certified free.
+            if (hit) CHECK_FALSE(r.free());
+            (r.free() ? free_motions : blocked) += 1;
+            if (r.status == MotionStatus::contact) {
+                // At the reported t the arm is in contact or within the tolerance of it.
+                for (std::size_t i = 0; i < 6; ++i) q[i] = q0[i] + r.t * (q1[i] - q0[i]);
+                std::vector<double> xy(14);
+                forward_into(robot, q.data(), xy.data());
+                if (r.contact.kind == Contact::Kind::self) {
+                    CHECK(checker.link_pair_distance(xy.data(), std::size_t(r.contact.link),
+                                                     std::size_t(r.contact.other)) <= 1e-6);
+                } else {
+                    CHECK(checker.clearance(q.data()) <= 1e-6);
+                }
+            }
+        }
+        CHECK(free_motions > 20);
+        CHECK(sampled_hits > 20);
+        // Tightness: most motions sampling finds free are certified free too.
+        CHECK(blocked <= sampled_hits + 30);
+    }
+}
