@@ -44,6 +44,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -254,6 +255,30 @@ private:
     std::uint32_t query_ = 0;
 };
 
+/// A uniform grid of point ids, for nearest-first candidate enumeration.
+struct PointGrid {
+    void build(const Bounds& b, const std::vector<Vec2>& pts, int n) {
+        x0 = b.xmin;
+        y0 = b.ymin;
+        const double side = std::sqrt(b.width() * b.height() / std::max(1.0, n / 2.0));
+        nx = std::clamp(static_cast<int>(std::ceil(b.width() / side)), 1, 2048);
+        ny = std::clamp(static_cast<int>(std::ceil(b.height() / side)), 1, 2048);
+        cw = b.width() / nx;
+        ch = b.height() / ny;
+        cells.assign(static_cast<std::size_t>(nx) * ny, {});
+        for (int i = 0; i < n; ++i) cells[static_cast<std::size_t>(cy(pts[i].y())) * nx + cx(pts[i].x())].push_back(i);
+    }
+    int cx(double px) const { return std::clamp(static_cast<int>(std::floor((px - x0) / cw)), 0, nx - 1); }
+    int cy(double py) const { return std::clamp(static_cast<int>(std::floor((py - y0) / ch)), 0, ny - 1); }
+    double x(int i) const { return x0 + i * cw; }
+    double y(int j) const { return y0 + j * ch; }
+    const std::vector<int>& cell(int i, int j) const { return cells[static_cast<std::size_t>(j) * nx + i]; }
+
+    double x0 = 0, y0 = 0, cw = 1, ch = 1;
+    int nx = 1, ny = 1;
+    std::vector<std::vector<int>> cells;
+};
+
 /// A free edge lying on a wall, directed with free space on its left.
 struct WallEdge {
     int from = -1, to = -1;
@@ -369,6 +394,7 @@ private:
             }
         }
         n_boundary_vertices_ = static_cast<int>(pts_.size());
+        vgrid_.build(bounds_, pts_, n_boundary_vertices_);
     }
 
     void add_segment(int a, int b) {
@@ -480,29 +506,61 @@ private:
         if (resolved(c)) return;
         const int v = corners_[c].v;
         const Vec2 x = pts_[v];
+        // Candidates come shortest first from a heap fed ring by ring from the vertex grid: a
+        // candidate is taken only once every vertex that could be nearer has been pushed.
         std::vector<Candidate> cands;
-        const int n_targets = repair ? static_cast<int>(pts_.size()) : n_boundary_vertices_;
-        cands.reserve(n_targets + 4);
-        for (int t = 0; t < n_targets; ++t)
-            if (t != v) cands.push_back(Candidate{(pts_[t] - x).squaredNorm(), t, -1, 0, Vec2::Zero()});
         const Vec2 feet[4] = {{bounds_.xmin, x.y()}, {bounds_.xmax, x.y()}, {x.x(), bounds_.ymin}, {x.x(), bounds_.ymax}};
         for (int w = 0; w < 4; ++w) {
             if (feet[w] == x) continue;
             const int existing = find_vertex(feet[w]);
             if (existing >= 0) {
-                if (existing >= n_targets) cands.push_back(Candidate{(feet[w] - x).squaredNorm(), existing, -1, 0, feet[w]});
+                if (existing >= n_boundary_vertices_ && !repair)
+                    cands.push_back(Candidate{(feet[w] - x).squaredNorm(), existing, -1, 0, feet[w]});
                 continue;
             }
             const int e = wall_edge_at(w, along(w, feet[w]));
             if (e >= 0) cands.push_back(Candidate{(feet[w] - x).squaredNorm(), -1, w, static_cast<std::size_t>(e), feet[w]});
         }
-        // Shortest first; ties by target id for determinism. A heap: few candidates are popped.
+        if (repair)  // the wall feet of earlier links are vertices of the arrangement too
+            for (int t = n_boundary_vertices_; t < static_cast<int>(pts_.size()); ++t)
+                cands.push_back(Candidate{(pts_[t] - x).squaredNorm(), t, -1, 0, Vec2::Zero()});
+        // Shortest first; ties by target id for determinism.
         auto worse = [](const Candidate& a, const Candidate& b) {
             if (a.d2 != b.d2) return a.d2 > b.d2;
             return a.target > b.target;
         };
         std::make_heap(cands.begin(), cands.end(), worse);
-        while (!cands.empty() && !resolved(c)) {
+        const int ci = vgrid_.cx(x.x()), cj = vgrid_.cy(x.y());
+        const int max_ring = std::max({ci, vgrid_.nx - 1 - ci, cj, vgrid_.ny - 1 - cj});
+        int ring = -1;
+        double safe2 = -1.0;
+        auto expand = [&]() {
+            ++ring;
+            for (int j = cj - ring; j <= cj + ring; ++j) {
+                if (j < 0 || j >= vgrid_.ny) continue;
+                const bool edge_row = j == cj - ring || j == cj + ring;
+                for (int i = ci - ring; i <= ci + ring; i += (edge_row || ring == 0) ? 1 : 2 * ring) {
+                    if (i < 0 || i >= vgrid_.nx) continue;
+                    for (int t : vgrid_.cell(i, j)) {
+                        if (t == v) continue;
+                        cands.push_back(Candidate{(pts_[t] - x).squaredNorm(), t, -1, 0, Vec2::Zero()});
+                        std::push_heap(cands.begin(), cands.end(), worse);
+                    }
+                }
+            }
+            // Every vertex nearer than the covered square's nearest side is in the heap now.
+            double safe = std::numeric_limits<double>::infinity();
+            if (ci - ring > 0) safe = std::min(safe, x.x() - vgrid_.x(ci - ring));
+            if (ci + ring < vgrid_.nx - 1) safe = std::min(safe, vgrid_.x(ci + ring + 1) - x.x());
+            if (cj - ring > 0) safe = std::min(safe, x.y() - vgrid_.y(cj - ring));
+            if (cj + ring < vgrid_.ny - 1) safe = std::min(safe, vgrid_.y(cj + ring + 1) - x.y());
+            safe -= 1e-9 * (vgrid_.cw + vgrid_.ch);
+            safe2 = ring >= max_ring ? std::numeric_limits<double>::infinity() : (safe > 0 ? safe * safe : -1.0);
+        };
+        expand();
+        while (!resolved(c)) {
+            while (ring < max_ring && (cands.empty() || cands.front().d2 > safe2)) expand();
+            if (cands.empty()) break;
             std::pop_heap(cands.begin(), cands.end(), worse);
             const Candidate cand = cands.back();
             cands.pop_back();
@@ -641,6 +699,7 @@ private:
     /// Wall feet created for links: (vertex, the wall edge (from, to) it splits).
     std::vector<std::pair<int, std::pair<int, int>>> feet_;
     std::optional<SegmentGrid> grid_;
+    PointGrid vgrid_;
     int n_boundary_vertices_ = 0;
 };
 
