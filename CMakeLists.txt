@@ -25,6 +25,10 @@ include(HgaplanWarnings)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)
+if(box2d_VERSION VERSION_GREATER_EQUAL 3)
+  # Box2D 3 is a different (C) API; the collision code uses 2.4's b2DynamicTree and shapes.
+  message(FATAL_ERROR "hgaplan needs Box2D 2.4 (Debian's libbox2d-dev), found ${box2d_VERSION}")
+endif()
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -68,7 +68,20 @@ LinkShape link_shape(const double* xy, std::size_t link, double half_width) {
     return s;
 }
 
-inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+/// Scratch space on the stack for arms of up to N links, on the heap beyond: the hot queries
+/// then allocate nothing for common arms and stay re-entrant (no thread_local state).
+template <class T, std::size_t N>
+class Scratch {
+public:
+    explicit Scratch(std::size_t n) {
+        if (n > N) heap_.resize(n);
+    }
+    T* data() { return heap_.empty() ? stack_.data() : heap_.data(); }
+
+private:
+    std::array<T, N> stack_;
+    std::vector<T> heap_;
+};
 
 /// Projection interval of points on axis.
 inline void project(const Vec2* pts, int count, const Vec2& axis, double& lo, double& hi) {
@@ -251,9 +264,8 @@ struct CollisionChecker::Impl {
     /// Walls, obstacles, then self-collision; the first problem found.
     Contact first_contact(const double* xy) const {
         const std::size_t k = robot.dof();
-        // One buffer per thread, grown once: no allocation per query.
-        thread_local std::vector<LinkShape> shapes;
-        shapes.resize(k);
+        Scratch<LinkShape, 32> scratch(k);
+        LinkShape* shapes = scratch.data();
         for (std::size_t i = 0; i < k; ++i) {
             shapes[i] = link_shape(xy, i, half_width);
             if (outside_bounds(shapes[i])) return {Contact::Kind::wall, static_cast<int>(i), -1};
@@ -354,8 +366,7 @@ Contact CollisionChecker::check(const double* q) const {
             return {Contact::Kind::limits, static_cast<int>(i), -1};
         }
     }
-    thread_local std::vector<double> xy;
-    xy.resize(2 * (robot.dof() + 1));
+    Scratch<double, 66> xy(2 * (robot.dof() + 1));
     forward_into(robot, q, xy.data());
     return impl_->first_contact(xy.data());
 }
@@ -374,8 +385,7 @@ std::string CollisionChecker::describe(const Contact& c) const {
 
 double CollisionChecker::clearance(const double* q) const {
     const Robot& robot = impl_->robot;
-    thread_local std::vector<double> xy;
-    xy.resize(2 * (robot.dof() + 1));
+    Scratch<double, 66> xy(2 * (robot.dof() + 1));
     forward_into(robot, q, xy.data());
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < robot.dof() && best > 0.0; ++i) best = std::min(best, impl_->link_clearance(xy.data(), i));
