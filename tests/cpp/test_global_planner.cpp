@@ -455,6 +455,33 @@ TEST_CASE("bad obstacles are rejected with the obstacle named") {
                          doctest::Contains("zero area"), hgaplan::ScenarioError);
 }
 
+TEST_CASE("the decomposition does not depend on the scene's scale") {
+    // Scaling by powers of two is exact, so exact predicates must give the same links.
+    const Workspace base = random_scene(21, 14, true);
+    const Decomposition d0 = hgaplan::decompose(base);
+    for (double k : {std::ldexp(1.0, -20), std::ldexp(1.0, -7), std::ldexp(1.0, 12), std::ldexp(1.0, 30)}) {
+        CAPTURE(k);
+        Workspace ws = base;
+        ws.bounds = Bounds{base.bounds.xmin * k, base.bounds.ymin * k, base.bounds.xmax * k, base.bounds.ymax * k};
+        for (auto& o : ws.obstacles)
+            for (auto& v : o.vertices) v *= k;
+        const Decomposition d = hgaplan::decompose(ws);
+        REQUIRE(d.free_links.size() == d0.free_links.size());
+        CHECK(d.regions.size() == d0.regions.size());
+        for (std::size_t i = 0; i < d.free_links.size(); ++i) {
+            CHECK(d.free_links[i].a == d0.free_links[i].a * k);
+            CHECK(d.free_links[i].b == d0.free_links[i].b * k);
+        }
+        check_invariants(ws, d, false, 3, 300);
+    }
+    // And a decimal scale (inexact), checked by the invariants alone.
+    Workspace ws = base;
+    ws.bounds = Bounds{0, 0, 10e-3, 8e-3};
+    for (auto& o : ws.obstacles)
+        for (auto& v : o.vertices) v *= 1e-3;
+    check_invariants(ws, hgaplan::decompose(ws), false, 4, 300);
+}
+
 TEST_CASE("same input gives the same decomposition") {
     const Workspace ws = random_scene(11, 12, true);
     const Decomposition a = hgaplan::decompose(ws), b = hgaplan::decompose(ws);

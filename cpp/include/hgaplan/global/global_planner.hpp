@@ -63,9 +63,23 @@ struct GlobalPath {
 };
 
 /// Cuts the free space of a (valid) workspace into convex regions with MAKLINK free links.
+/// Overlapping or touching obstacles are merged first (exact Boolean operations); obstacles may
+/// reach the walls. Each convex obstacle corner (a free-space angle over 180 degrees) gets the
+/// paper's links: the shortest valid one, then the shortest ones dividing any angle still over
+/// 180 degrees; links join vertices of the free space or a vertex and its perpendicular foot on a
+/// wall, lie strictly in free space and never cross. Every region is convex, counter-clockwise;
+/// regions of different free components share no link. Orientation and intersection decisions
+/// are exact; union vertices where obstacle edges cross are rounded to double once.
+/// Deterministic; thread-safe (no shared state). About 20 ms for 1000 obstacle vertices.
+/// @throws ScenarioError naming the obstacle when one has fewer than 3 distinct vertices, zero
+/// area or crossing edges, or when the bounds are not a proper rectangle.
 Decomposition decompose(const Workspace& workspace);
 
 /// Shortest route from start to goal through free links (midpoints, or optimised crossings).
+/// midpoint: Dijkstra over the links' midpoints (start -> midpoints of the start region's links
+/// -> midpoints of links bounding a common region -> goal). optimised: the same links, crossed
+/// where the polyline is shortest, kDefaultRouteMargin of each link's length from its ends.
+/// Start and goal in one region: the straight segment, no links.
 /// std::nullopt when the regions are not connected or a point is not in free space.
 std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
                                 RouteKind kind);
@@ -82,10 +96,16 @@ std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& 
                                 RouteKind kind, double margin);
 
 /// The route resampled every `spacing` units of arc length; the last point is the route's end.
-/// @throws ScenarioError when spacing is not > 0.
+/// The route's length L is cut into ceil(L / spacing) equal steps (so each step is at most
+/// spacing), IG_1 one step from the start; the start itself is not included. Every IG lies on
+/// the route, hence in free space. Empty for a route without points.
+/// @throws ScenarioError when spacing is not a finite number > 0, or would give over 1e6 IGs.
 std::vector<Vec2> intermediate_goals(const Route& route, double spacing);
 
 /// Runs decomposition, location, route and resampling. `spacing` as for intermediate_goals.
+/// No route (a point outside free space, or regions not connected) is a GlobalPath whose
+/// found() is false, not an exception.
+/// @throws ScenarioError for a bad spacing or obstacle (see decompose).
 GlobalPath plan_global_path(const Workspace& workspace, const Vec2& start, const Vec2& goal, RouteKind kind,
                             double spacing);
 
