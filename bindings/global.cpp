@@ -147,6 +147,24 @@ edges. Build one with hgaplan.decompose().)pbdoc")
 bounds = (xmin, ymin, xmax, ymax) minus the obstacles, each an (n, 2) array of a simple polygon
 (either orientation; they may touch or overlap). Raises ScenarioError for a bad polygon.)pbdoc");
 
+    m.def("decompose_with_stats", [](const std::vector<double>& bounds, const std::vector<PointArray>& obstacles) {
+        const Workspace ws = make_workspace(bounds, obstacles);
+        DecompositionStats st;
+        Decomposition d;
+        {
+            py::gil_scoped_release release;
+            d = decompose(ws, st);
+        }
+        py::dict stats;
+        stats["corners"] = st.corners;
+        stats["reflex_corners"] = st.reflex_corners;
+        stats["paper_links"] = st.paper_links;
+        stats["repair_links"] = st.repair_links;
+        stats["unresolved_corners"] = st.unresolved_corners;
+        return py::make_tuple(d, stats);
+    }, py::arg("bounds"), py::arg("obstacles"), R"pbdoc(decompose() on raw geometry, with what it did:
+(Decomposition, {"corners", "reflex_corners", "paper_links", "repair_links", "unresolved_corners"}).)pbdoc");
+
     m.def("find_route", [](const Decomposition& d, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
                            const std::string& kind, double margin) {
         const RouteKind k = route_kind(kind);

@@ -374,7 +374,13 @@ TEST_CASE("dense random scenes with many overlaps") {
         CAPTURE(seed);
         const bool overlap = seed % 3 != 0;
         const Workspace ws = random_scene(seed, 10 + static_cast<int>(seed % 30), overlap, 0.6 + (seed % 5) * 0.3);
-        check_invariants(ws, hgaplan::decompose(ws), !overlap, seed, 600);
+        hgaplan::DecompositionStats stats;
+        const Decomposition d = hgaplan::decompose(ws, stats);
+        check_invariants(ws, d, !overlap, seed, 600);
+        CHECK(stats.unresolved_corners == 0);
+        CHECK(stats.paper_links + stats.repair_links == d.free_links.size());
+        CHECK(stats.reflex_corners <= stats.corners);
+        CHECK(stats.reflex_corners <= 2 * d.free_links.size());  // each has a link, a link has two ends
     }
 }
 

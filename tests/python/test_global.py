@@ -252,8 +252,10 @@ def float_scene(draw):
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(grid_scene())
 def test_random_grid_scenes(obstacles):
-    d = hgaplan.decompose(GRID_BOUNDS, obstacles)
+    d, stats = hgaplan._core.decompose_with_stats(GRID_BOUNDS, obstacles)
     check_decomposition(GRID_BOUNDS, obstacles, d)
+    assert stats["unresolved_corners"] == 0
+    assert stats["paper_links"] + stats["repair_links"] == d.link_count
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -289,14 +289,20 @@ class Maklink {
 public:
     explicit Maklink(const Workspace& ws) : bounds_(ws.bounds), rings_(free_space_rings(ws)) {}
 
-    Decomposition run() {
+    Decomposition run(DecompositionStats& stats) {
         build_boundary();
         std::vector<int> reflex;
         for (std::size_t c = 0; c < corners_.size(); ++c)
             if (!resolved(static_cast<int>(c))) reflex.push_back(static_cast<int>(c));
+        stats.corners = corners_.size();
+        stats.reflex_corners = reflex.size();
         for (int c : reflex) link_corner(c, /*repair=*/false);
+        stats.paper_links = links_.size();
         for (int c : reflex)
             if (!resolved(c)) link_corner(c, /*repair=*/true);
+        stats.repair_links = links_.size() - stats.paper_links;
+        stats.unresolved_corners = 0;
+        for (int c : reflex) stats.unresolved_corners += resolved(c) ? 0 : 1;
         return extract_faces();
     }
 
@@ -705,7 +711,15 @@ private:
 
 }  // namespace
 
-Decomposition decompose(const Workspace& workspace) { return Maklink(workspace).run(); }
+Decomposition decompose(const Workspace& workspace, DecompositionStats& stats) {
+    stats = DecompositionStats{};
+    return Maklink(workspace).run(stats);
+}
+
+Decomposition decompose(const Workspace& workspace) {
+    DecompositionStats stats;
+    return decompose(workspace, stats);
+}
 
 int Decomposition::locate(const Vec2& p) const {
     for (std::size_t r = 0; r < regions.size(); ++r) {

@@ -75,6 +75,22 @@ struct GlobalPath {
 /// area or crossing edges, or when the bounds are not a proper rectangle.
 Decomposition decompose(const Workspace& workspace);
 
+/// What decompose() did, for tests and benchmarks.
+struct DecompositionStats {
+    /// Corners of the free-space boundary (a vertex where the boundary touches itself counts once
+    /// per free wedge) and those over 180 degrees, which need links.
+    std::size_t corners = 0;
+    std::size_t reflex_corners = 0;
+    /// Links added by the paper's rule, and by the repair step for corners it left unresolved.
+    std::size_t paper_links = 0;
+    std::size_t repair_links = 0;
+    /// Corners still over 180 degrees at the end: always 0 unless rounding broke the input.
+    std::size_t unresolved_corners = 0;
+};
+
+/// As decompose(workspace), also filling `stats`.
+Decomposition decompose(const Workspace& workspace, DecompositionStats& stats);
+
 /// Shortest route from start to goal through free links (midpoints, or optimised crossings).
 /// midpoint: Dijkstra over the links' midpoints (start -> midpoints of the start region's links
 /// -> midpoints of links bounding a common region -> goal). optimised: the same links, crossed
