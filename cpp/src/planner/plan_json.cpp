@@ -10,7 +10,8 @@ namespace hgaplan {
 
 namespace {
 
-using nlohmann::json;
+// ordered_json: the keys come out in the documented order, not sorted.
+using json = nlohmann::ordered_json;
 
 // JSON has no infinity or NaN: write them as null.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }

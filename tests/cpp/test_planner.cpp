@@ -1,0 +1,243 @@
+// The whole plan: global planner + GA + re-check, on several scenes; determinism; time limit,
+// cancellation, progress; the JSON document.
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/errors.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/planner/planner.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cstring>
+#include <set>
+#include <string>
+#include <thread>
+
+using namespace hgaplan;
+
+namespace {
+
+const char* three_obstacles = R"({"name": "three-obstacles-between", "workspace": {"bounds": [-7, -1, 7, 7]},
+ "obstacles": [{"name": "A", "vertices": [[3.2, 5.0], [4.4, 5.0], [4.4, 6.2], [3.2, 6.2]]},
+  {"name": "B", "vertices": [[1.8, 3.7], [1.4, 4.3928], [0.6, 4.3928], [0.2, 3.7], [0.6, 3.0072], [1.4, 3.0072]]},
+  {"name": "C", "vertices": [[-2.6, 1.0], [-1.4, 0.8], [-1.2, 2.0], [-2.3, 2.3]]}],
+ "robot": {"base": [0, 0], "links": [1, 1, 1, 1, 1, 1]},
+ "start": [0.3, 0.1, 0.1, 0.1, 0.1, 0.1], "goal": [-2.0, 3.2], "planner": {"seed": 1}})";
+
+const char* two_obstacles = R"({"name": "two-obstacles", "workspace": {"bounds": [-7, -1, 7, 7]},
+ "obstacles": [{"name": "big", "vertices": [[-1.0, 4.2], [1.5, 4.2], [1.5, 6.0], [-1.0, 6.0]]},
+               {"name": "small", "vertices": [[4.0, 3.2], [4.8, 3.2], [4.8, 4.0], [4.0, 4.0]]}],
+ "robot": {"base": [0, 0], "links": [1, 1, 1, 1, 1, 1]},
+ "start": [0.2, 0.1, 0.1, 0.1, 0.1, 0.1], "goal": [-4.0, 2.5], "planner": {"seed": 1}})";
+
+const char* three_links = R"({"name": "three-links", "workspace": {"bounds": [-4, -1, 4, 4]},
+ "obstacles": [{"name": "P", "vertices": [[-0.5, 2.2], [0.5, 2.2], [0.5, 3.0], [-0.5, 3.0]]},
+               {"name": "Q", "vertices": [[2.2, -0.8], [3.0, -0.8], [3.0, -0.2], [2.2, -0.2]]}],
+ "robot": {"base": [0, 0], "links": [1.2, 1.0, 0.8]},
+ "start": [0.2, 0.3, 0.3], "goal": [-2.0, 1.2], "planner": {"seed": 1}})";
+
+// A wall from side to side: the goal (within reach) is in another free region than the start.
+const char* walled_off = R"({"name": "walled-off", "workspace": {"bounds": [-5, -1, 5, 5]},
+ "obstacles": [{"name": "wall", "vertices": [[-5, 2.0], [5, 2.0], [5, 2.3], [-5, 2.3]]}],
+ "robot": {"base": [0, 0], "links": [0.6, 0.6, 0.6, 0.6, 0.6, 0.6]},
+ "start": [0, 0, 0, 0, 0, 0], "goal": [0.0, 3.0]})";
+
+bool same_plan(const Plan& a, const Plan& b) {
+    if (a.configurations.rows() != b.configurations.rows() || a.configurations.cols() != b.configurations.cols())
+        return false;
+    if (std::memcmp(a.configurations.data(), b.configurations.data(),
+                    sizeof(double) * static_cast<std::size_t>(a.configurations.size())) != 0)
+        return false;
+    if (a.per_goal.size() != b.per_goal.size()) return false;
+    for (std::size_t i = 0; i < a.per_goal.size(); ++i) {
+        if (a.per_goal[i].generations != b.per_goal[i].generations) return false;
+        if (a.per_goal[i].evaluations != b.per_goal[i].evaluations) return false;
+    }
+    return a.success == b.success;
+}
+
+}  // namespace
+
+TEST_CASE("plans succeed and every configuration and motion is valid") {
+    for (const char* text : {three_obstacles, two_obstacles, three_links}) {
+        const Scenario s = parse_scenario(text);
+        CAPTURE(s.name);
+        const Plan plan = hgaplan::plan(s);
+        CHECK_MESSAGE(plan.success, plan.reason);
+        CHECK(plan.reason.empty());
+        const std::size_t n = plan.intermediate_goals.size();
+        REQUIRE(n > 0);
+        REQUIRE(static_cast<std::size_t>(plan.configurations.rows()) == n + 1);
+        REQUIRE(plan.per_goal.size() == n);
+        CHECK(static_cast<std::size_t>(plan.configurations.cols()) == s.robot.dof());
+        for (std::size_t i = 0; i < s.robot.dof(); ++i) CHECK(plan.configurations(0, Eigen::Index(i)) == s.start[i]);
+        CHECK(plan.options.goal_tolerance.has_value());
+        CHECK(plan.options.ig_spacing.has_value());
+        const double tol = *plan.options.goal_tolerance;
+        CHECK(tol == doctest::Approx(0.02 * s.robot.shortest_link()));
+        CHECK((plan.intermediate_goals.back() - s.goal).norm() < 1e-9);
+        const CollisionChecker checker(s.workspace, s.robot);
+        for (std::size_t r = 1; r <= n; ++r) {
+            const Eigen::VectorXd q = plan.configurations.row(Eigen::Index(r)).transpose();
+            const Eigen::VectorXd p = plan.configurations.row(Eigen::Index(r - 1)).transpose();
+            CHECK_FALSE(checker.collides(q.data()));
+            CHECK(check_motion(checker, p.data(), q.data()).free());
+            CHECK((end_effector(s.robot, q.data()) - plan.intermediate_goals[r - 1]).norm() <= tol);
+            CHECK(plan.per_goal[r - 1].reached);
+            CHECK(plan.per_goal[r - 1].valid);
+        }
+        const PlanMetrics& m = plan.metrics;
+        CHECK(m.invalid_configurations == 0);
+        CHECK(m.invalid_motions == 0);
+        CHECK(m.goals_reached == n);
+        CHECK(m.min_clearance > 0.0);
+        CHECK(m.link_variation.size() == s.robot.dof());
+        CHECK(m.max_joint_change <= m.total_joint_change);
+        CHECK(m.end_effector_path_length > 0.0);
+        CHECK(plan.timings.total_seconds >= plan.timings.local_seconds);
+    }
+}
+
+TEST_CASE("plans are bit-identical for 1, 2 and 4 threads; seeds matter") {
+    Scenario s = parse_scenario(three_obstacles);
+    s.options.threads = 1;
+    const Plan one = Planner(s.options).plan(s);
+    for (unsigned threads : {2u, 4u}) {
+        s.options.threads = threads;
+        CAPTURE(threads);
+        CHECK(same_plan(one, Planner(s.options).plan(s)));
+    }
+    s.options.threads = 1;
+    CHECK(same_plan(one, Planner(s.options).plan(s)));
+    s.options.seed = 2;
+    CHECK_FALSE(same_plan(one, Planner(s.options).plan(s)));
+    s.options.mode = GaMode::conventional;
+    s.options.threads = 1;
+    const Plan c1 = Planner(s.options).plan(s);
+    s.options.threads = 4;
+    CHECK(same_plan(c1, Planner(s.options).plan(s)));
+}
+
+TEST_CASE("one planner serves several plans, also from two threads at once") {
+    const Scenario a = parse_scenario(three_links);
+    const Scenario b = parse_scenario(two_obstacles);
+    PlannerOptions o;
+    o.threads = 2;
+    Planner planner(o);
+    const Plan pa = planner.plan(a), pb = planner.plan(b);
+    Plan qa, qb;
+    std::thread t1([&] { qa = planner.plan(a); });
+    std::thread t2([&] { qb = planner.plan(b); });
+    t1.join();
+    t2.join();
+    CHECK(same_plan(pa, qa));
+    CHECK(same_plan(pb, qb));
+}
+
+TEST_CASE("no route is a planning failure with a reason") {
+    const Scenario s = parse_scenario(walled_off);
+    const Plan plan = hgaplan::plan(s);
+    CHECK_FALSE(plan.success);
+    CHECK(plan.reason.find("no route") != std::string::npos);
+    CHECK(plan.configurations.rows() == 1);
+    CHECK(plan.per_goal.empty());
+}
+
+TEST_CASE("time limit, cancellation and progress") {
+    Scenario s = parse_scenario(two_obstacles);
+    s.options.time_limit = 1e-4;
+    const Plan limited = hgaplan::plan(s);
+    CHECK_FALSE(limited.success);
+    CHECK(limited.reason.find("time limit") != std::string::npos);
+    CHECK(std::size_t(limited.configurations.rows()) == limited.per_goal.size() + 1);
+    s.options.time_limit.reset();
+
+    std::atomic<bool> cancel{false};
+    PlanControl control;
+    control.cancel = &cancel;
+    std::size_t generations = 0;
+    const auto planning_thread = std::this_thread::get_id();
+    bool other_thread = false;
+    std::vector<Progress::Event> events;
+    control.progress = [&](const Progress& p) {
+        if (std::this_thread::get_id() != planning_thread) other_thread = true;
+        if (events.empty() || events.back() != p.event) events.push_back(p.event);
+        if (p.event == Progress::Event::generation && ++generations == 30) cancel = true;
+    };
+    s.options.threads = 2;
+    Planner planner(s.options);
+    CHECK_THROWS_AS(planner.plan(s, control), Cancelled);
+    CHECK(generations == 30);
+    CHECK_FALSE(other_thread);
+
+    cancel = false;
+    events.clear();
+    control.progress = [&](const Progress& p) {
+        if (std::this_thread::get_id() != planning_thread) other_thread = true;
+        if (events.empty() || events.back() != p.event) events.push_back(p.event);
+    };
+    const Plan plan = planner.plan(s, control);
+    CHECK(plan.success);
+    CHECK_FALSE(other_thread);
+    REQUIRE(events.size() > 3);
+    CHECK(events.front() == Progress::Event::global_done);
+    CHECK(events[1] == Progress::Event::goal_started);
+    CHECK(events.back() == Progress::Event::verified);
+    // An exception from the callback leaves plan() as it is.
+    control.progress = [](const Progress& p) {
+        if (p.event == Progress::Event::goal_finished) throw std::runtime_error("stop here");
+    };
+    CHECK_THROWS_WITH(planner.plan(s, control), "stop here");
+    // The planner is still usable afterwards.
+    CHECK(planner.plan(s).success);
+}
+
+TEST_CASE("configuration mode plans and still reports the motions re-checked") {
+    Scenario s = parse_scenario(three_links);
+    s.options.collision_check = CollisionCheck::configuration;
+    const Plan plan = hgaplan::plan(s);
+    CHECK(plan.metrics.invalid_configurations == 0);
+    CHECK(plan.metrics.goals_reached == plan.intermediate_goals.size());
+    if (plan.metrics.invalid_motions > 0) {
+        CHECK_FALSE(plan.success);
+        CHECK(plan.reason.find("motions") != std::string::npos);
+    } else {
+        CHECK(plan.success);
+    }
+}
+
+TEST_CASE("bad options and scenarios throw ScenarioError") {
+    PlannerOptions o;
+    o.population = 1;
+    CHECK_THROWS_WITH_AS(Planner{o}, doctest::Contains("planner.population"), ScenarioError);
+    Scenario s = parse_scenario(three_links);
+    s.start = {0.0, 0.0};  // wrong size
+    CHECK_THROWS_AS(hgaplan::plan(s), ScenarioError);
+}
+
+TEST_CASE("the JSON document has exactly the documented top-level keys") {
+    const Scenario s = parse_scenario(three_links);
+    const Plan plan = hgaplan::plan(s);
+    const nlohmann::json doc = nlohmann::json::parse(plan.to_json());
+    std::set<std::string> keys;
+    for (auto it = doc.begin(); it != doc.end(); ++it) keys.insert(it.key());
+    CHECK(keys == std::set<std::string>{"success", "reason", "configurations", "intermediate_goals", "route",
+                                        "free_links", "per_goal", "metrics", "timings", "options"});
+    CHECK(doc["success"].get<bool>() == plan.success);
+    CHECK(doc["configurations"].size() == std::size_t(plan.configurations.rows()));
+    CHECK(doc["configurations"][0].size() == 3);
+    CHECK(doc["configurations"][1][2].get<double>() == plan.configurations(1, 2));  // full precision
+    for (const auto& g : doc["per_goal"]) {
+        CHECK(g.contains("generations"));
+        CHECK(g.contains("evaluations"));
+        CHECK(g.contains("best_fitness"));
+        CHECK(g.contains("reached"));
+    }
+    CHECK(doc["options"]["seed"].get<std::uint64_t>() == 1);
+    CHECK(doc["options"]["goal_tolerance"].get<double>() == doctest::Approx(0.016));
+    CHECK(doc["options"]["mode"].get<std::string>() == "hga");
+    CHECK(doc["metrics"]["link_variation"].size() == 3);
+    CHECK(nlohmann::json::parse(plan.to_json(-1)) == doc);
+}
