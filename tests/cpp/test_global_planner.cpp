@@ -408,6 +408,32 @@ TEST_CASE("the optimised route is the exact optimum over the crossing points") {
         CHECK(opt->length <= len + 1e-12);
     }
     CHECK_THROWS_AS(hgaplan::find_route(d, s, g, RouteKind::optimised, 0.5), hgaplan::ScenarioError);
+    // With margin 0 the optimum is the geodesic: taut around the box's corners on its side.
+    double y = 0.0;
+    for (const Vec2& p : opt->points) y += p.y() / static_cast<double>(opt->points.size());
+    const double over = 2.0 * std::hypot(3.0, 1.0) + 4.0, under = 2.0 * std::hypot(3.0, 4.0) + 4.0;
+    CHECK(opt->length == doctest::Approx(y > 3.5 ? over : under).epsilon(1e-12));
+}
+
+TEST_CASE("an optimised route with a clear line of sight is the straight segment") {
+    const Workspace ws = make_ws(paper_bounds(), {box(-6, 5, -5, 6), box(5, -0.5, 6, 0.5), box(-1, 5.5, 1, 6.5)});
+    const Decomposition d = hgaplan::decompose(ws);
+    const Vec2 s(-6.5, 0.0), g(6.5, 4.0);
+    const auto opt = hgaplan::find_route(d, s, g, RouteKind::optimised, 0.0);
+    const auto mid = hgaplan::find_route(d, s, g, RouteKind::midpoint);
+    REQUIRE(opt);
+    if (!opt->links.empty()) CHECK(mid->length > opt->length);
+    // Exact up to rounding, unless the link sequence of the midpoint route bends around something.
+    CHECK(opt->length <= mid->length);
+    CHECK(opt->length >= (g - s).norm() * (1 - 1e-12));
+    bool straight_possible = true;
+    for (int l : opt->links) {
+        const auto& fl = d.free_links[l];
+        const double c1 = cross(s, g, fl.a), c2 = cross(s, g, fl.b);
+        straight_possible = straight_possible && ((c1 <= 0 && c2 >= 0) || (c1 >= 0 && c2 <= 0));
+    }
+    REQUIRE(straight_possible);  // in this scene the midpoint route's links all cross the segment
+    CHECK(opt->length == doctest::Approx((g - s).norm()).epsilon(1e-12));
 }
 
 TEST_CASE("start and goal in one region: the straight segment") {
