@@ -34,6 +34,14 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(cpp)
 
+# The benchmarks' OMPL peer is optional (Debian's libompl-dev).
+find_package(ompl CONFIG QUIET)
+if(ompl_FOUND)
+  add_subdirectory(cpp/ompl)
+else()
+  message(STATUS "OMPL not found: hga_ompl is skipped")
+endif()
+
 if(HGAPLAN_BUILD_TESTS)
   enable_testing()
   find_package(doctest REQUIRED)
