@@ -296,6 +296,16 @@ TEST_CASE("degenerate but valid input") {
         const Workspace ws = make_ws(paper_bounds(), {box(0, -1, 1, 0), box(6, 5, 7, 7), {{-7, 2}, {-6, 3}, {-7, 4}}});
         check_invariants(ws, hgaplan::decompose(ws), true);
     }
+    SUBCASE("an obstacle crossing a wall is clipped (raw input the validator would reject)") {
+        const Workspace ws = make_ws(paper_bounds(), {{{-8, 2}, {-5, 2.5}, {-6, 4}}, box(6.5, 6.5, 9, 9)});
+        const Decomposition d = hgaplan::decompose(ws);
+        check_invariants(ws, d, false);
+        double sum = 0.0;
+        for (const auto& poly : d.regions) sum += area(poly);
+        // Only the parts inside count: the box's 0.5 x 0.5 corner and part of the triangle (area 2.5).
+        CHECK(sum < 14.0 * 8.0 - 0.25 - 1.0);
+        CHECK(sum > 14.0 * 8.0 - 0.25 - 2.5);
+    }
     SUBCASE("exactly aligned vertices") {
         const Workspace ws = make_ws(paper_bounds(), {box(-4, 0, -3, 1), box(-1, 0, 0, 1), box(2, 0, 3, 1), box(-1, 3, 0, 4)});
         check_invariants(ws, hgaplan::decompose(ws), true);

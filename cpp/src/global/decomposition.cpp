@@ -110,16 +110,6 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
     return out;
 }
 
-double ring_twice_area(const std::vector<Vec2>& ring) {
-    double s = 0.0;
-    for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
-        const Vec2& a = ring[i];
-        const Vec2& b = ring[(i + 1) % n];
-        s += a.x() * b.y() - a.y() * b.x();
-    }
-    return s;
-}
-
 /// Step 1: the boundary rings of the free space, each with free space on its left.
 std::vector<std::vector<Vec2>> free_space_rings(const Workspace& ws) {
     const Bounds& b = ws.bounds;
@@ -171,7 +161,7 @@ std::vector<std::vector<Vec2>> free_space_rings(const Workspace& ws) {
         ring = without_repeats(ring);
         if (ring.size() < 3) return;
         // Outer boundaries counter-clockwise, holes clockwise: free space on the left.
-        const double a = ring_twice_area(ring);
+        const double a = twice_signed_area(ring);
         if ((outer && a < 0) || (!outer && a > 0)) std::reverse(ring.begin(), ring.end());
         rings.push_back(std::move(ring));
     };
@@ -677,7 +667,7 @@ private:
             std::vector<Vec2> poly;
             poly.reserve(cycle.size());
             for (int e : cycle) poly.push_back(pts_[half[e].a]);
-            if (!all_free || ring_twice_area(poly) <= 0) {
+            if (!all_free || twice_signed_area(poly) <= 0) {
                 for (int e : cycle) face[e] = -2;  // not a region (cannot happen with consistent input)
                 continue;
             }
