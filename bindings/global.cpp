@@ -182,6 +182,8 @@ start or goal is not in free space or their regions are not connected.)pbdoc");
         return points_array(intermediate_goals(r, spacing));
     }, py::arg("route_points"), py::arg("spacing"), R"pbdoc(A polyline ((n, 2) array) resampled in
 equal steps of at most spacing along its length; the last point is the polyline's end.)pbdoc");
+    m.def("intermediate_goals", [](const Route& route, double spacing) { return points_array(intermediate_goals(route, spacing)); },
+          py::arg("route"), py::arg("spacing"), "intermediate_goals() of a Route's points.");
 
     m.def("plan_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
         const RouteKind k = kind ? route_kind(*kind) : h.scenario.options.route;

@@ -198,6 +198,13 @@ def test_intermediate_goals_resample_by_arc_length():
     igs = hgaplan.intermediate_goals(np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]), 1.0)
     assert igs.shape == (7, 2)
     assert np.allclose(igs, [[1, 0], [2, 0], [3, 0], [3, 1], [3, 2], [3, 3], [3, 4]])
+    d = hgaplan.decompose(PAPER_BOUNDS, paper_scenes()["three"])
+    route = hgaplan.find_route(d, (-6, 0), (6, 6), "optimised")
+    from_route = hgaplan.intermediate_goals(route, 0.3)
+    assert np.array_equal(from_route, hgaplan.intermediate_goals(route.points, 0.3))
+    assert np.array_equal(from_route[-1], [6, 6])
+    steps = np.linalg.norm(np.diff(np.vstack([[-6, 0], from_route]), axis=0), axis=1)
+    assert steps.max() <= 0.3 + 1e-12  # equal arc-length steps; chords across a bend are shorter
 
 
 # --- property-based: random scenes with exact touching, overlaps and alignments -----------------
