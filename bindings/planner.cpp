@@ -1,4 +1,5 @@
-// The planner for Python: hgaplan.plan(...), Planner, Plan and Progress. The GIL is released
+// The planner for Python: hgaplan.plan(...), Planner and Plan (metrics, timings, per-goal
+// statistics and progress reports as dicts with the JSON document's keys). The GIL is released
 // while C++ plans; the progress hook re-acquires it on the planning thread only (the thread
 // that called plan; workers never touch Python) to run the user's callback and to check for
 // Ctrl-C, which cancels the plan and raises KeyboardInterrupt.
@@ -38,6 +39,63 @@ const char* event_name(Progress::Event e) {
     return "?";
 }
 
+py::dict progress_dict(const Progress& p) {
+    py::dict d;
+    d["event"] = event_name(p.event);
+    d["goal_index"] = p.goal_index;
+    d["goal_count"] = p.goal_count;
+    d["generation"] = p.generation;
+    d["best_distance"] = p.best_distance;
+    d["best_valid"] = p.best_valid;
+    d["reached"] = p.reached;
+    d["elapsed"] = p.elapsed;
+    return d;
+}
+
+py::dict goal_dict(const GoalStats& g) {
+    py::dict d;
+    d["generations"] = g.generations;
+    d["evaluations"] = g.evaluations;
+    d["best_fitness"] = g.best_fitness;
+    d["reached"] = g.reached;
+    d["distance"] = g.distance;
+    d["valid"] = g.valid;
+    d["seconds"] = g.seconds;
+    return d;
+}
+
+Eigen::VectorXd vector(const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+// The same keys as the "metrics" object of the JSON document.
+py::dict metrics_dict(const PlanMetrics& m) {
+    py::dict d;
+    d["link_variation"] = vector(m.link_variation);
+    d["average_variation"] = m.average_variation;
+    d["joint_variation"] = vector(m.joint_variation);
+    d["total_joint_change"] = m.total_joint_change;
+    d["max_joint_change"] = m.max_joint_change;
+    d["end_effector_path_length"] = m.end_effector_path_length;
+    d["min_clearance"] = m.min_clearance;
+    d["invalid_configurations"] = m.invalid_configurations;
+    d["invalid_motions"] = m.invalid_motions;
+    d["goals_reached"] = m.goals_reached;
+    d["total_generations"] = m.total_generations;
+    d["total_evaluations"] = m.total_evaluations;
+    d["evaluations_per_second"] = m.evaluations_per_second;
+    return d;
+}
+
+py::dict timings_dict(const PlanTimings& t) {
+    py::dict d;
+    d["global_seconds"] = t.global_seconds;
+    d["local_seconds"] = t.local_seconds;
+    d["verify_seconds"] = t.verify_seconds;
+    d["total_seconds"] = t.total_seconds;
+    return d;
+}
+
 PlannerOptions options_with(PlannerOptions base, const std::optional<std::string>& overrides) {
     if (overrides) apply_planner_options(base, *overrides, "planner");
     base.validate();
@@ -59,7 +117,7 @@ Plan run(Planner& planner, const Scenario& scenario, const py::object& progress)
         last = now;
         py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: KeyboardInterrupt
-        if (has_callback) progress(p);
+        if (has_callback) progress(progress_dict(p));
     };
     py::gil_scoped_release release;
     return planner.plan(scenario, control);
@@ -68,59 +126,6 @@ Plan run(Planner& planner, const Scenario& scenario, const py::object& progress)
 }  // namespace
 
 void init_planner(py::module_& m) {
-    py::class_<Progress>(m, "Progress", R"pbdoc(A progress report passed to the callback of plan().
-
-event is "global_done", "goal_started", "generation" (at most every 20 ms), "goal_finished" or
-"verified"; goal_index is 0-based.)pbdoc")
-        .def_property_readonly("event", [](const Progress& p) { return event_name(p.event); })
-        .def_readonly("goal_index", &Progress::goal_index)
-        .def_readonly("goal_count", &Progress::goal_count)
-        .def_readonly("generation", &Progress::generation)
-        .def_readonly("best_distance", &Progress::best_distance)
-        .def_readonly("best_valid", &Progress::best_valid)
-        .def_readonly("reached", &Progress::reached)
-        .def_readonly("elapsed", &Progress::elapsed, "Seconds since the plan started.")
-        .def("__repr__", [](const Progress& p) {
-            return "Progress(" + std::string(event_name(p.event)) + ", goal " + std::to_string(p.goal_index + 1) +
-                   " of " + std::to_string(p.goal_count) + ", generation " + std::to_string(p.generation) + ")";
-        });
-
-    py::class_<GoalStats>(m, "GoalStats", "The GA's run for one intermediate goal.")
-        .def_readonly("generations", &GoalStats::generations)
-        .def_readonly("evaluations", &GoalStats::evaluations)
-        .def_readonly("best_fitness", &GoalStats::best_fitness)
-        .def_readonly("distance", &GoalStats::distance)
-        .def_readonly("valid", &GoalStats::valid)
-        .def_readonly("reached", &GoalStats::reached)
-        .def_readonly("seconds", &GoalStats::seconds)
-        .def("__repr__", [](const GoalStats& g) {
-            return "GoalStats(generations=" + std::to_string(g.generations) + ", reached=" +
-                   (g.reached ? "True" : "False") + ")";
-        });
-
-    py::class_<PlanMetrics>(m, "PlanMetrics", R"pbdoc(Quality of a trajectory (radians and workspace units).
-link_variation is the paper's average variation of each link's absolute angle between
-contiguous configurations (Figures 8, 9, 12).)pbdoc")
-        .def_readonly("link_variation", &PlanMetrics::link_variation)
-        .def_readonly("average_variation", &PlanMetrics::average_variation)
-        .def_readonly("joint_variation", &PlanMetrics::joint_variation)
-        .def_readonly("total_joint_change", &PlanMetrics::total_joint_change)
-        .def_readonly("max_joint_change", &PlanMetrics::max_joint_change)
-        .def_readonly("end_effector_path_length", &PlanMetrics::end_effector_path_length)
-        .def_readonly("min_clearance", &PlanMetrics::min_clearance)
-        .def_readonly("invalid_configurations", &PlanMetrics::invalid_configurations)
-        .def_readonly("invalid_motions", &PlanMetrics::invalid_motions)
-        .def_readonly("goals_reached", &PlanMetrics::goals_reached)
-        .def_readonly("total_generations", &PlanMetrics::total_generations)
-        .def_readonly("total_evaluations", &PlanMetrics::total_evaluations)
-        .def_readonly("evaluations_per_second", &PlanMetrics::evaluations_per_second);
-
-    py::class_<PlanTimings>(m, "PlanTimings", "Wall-clock seconds of each stage.")
-        .def_readonly("global_seconds", &PlanTimings::global_seconds)
-        .def_readonly("local_seconds", &PlanTimings::local_seconds)
-        .def_readonly("verify_seconds", &PlanTimings::verify_seconds)
-        .def_readonly("total_seconds", &PlanTimings::total_seconds);
-
     py::class_<Plan>(m, "Plan", R"pbdoc(The result of a plan. success means every intermediate goal
 was reached and every configuration and motion is valid on re-check; otherwise reason says why.)pbdoc")
         .def_readonly("success", &Plan::success)
@@ -142,14 +147,24 @@ was reached and every configuration and motion is valid on re-check; otherwise r
             }
             return out;
         }, "(M, 2, 2) array of free-link segments.")
-        .def_readonly("per_goal", &Plan::per_goal)
+        .def_property_readonly("per_goal", [](const Plan& p) {
+            py::list out;
+            for (const GoalStats& g : p.per_goal) out.append(goal_dict(g));
+            return out;
+        }, "Per IG: a dict with generations, evaluations, best_fitness, reached, distance, valid, seconds.")
         .def_property_readonly("generations", [](const Plan& p) {
             Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1> g(static_cast<Eigen::Index>(p.per_goal.size()));
             for (std::size_t i = 0; i < p.per_goal.size(); ++i) g(static_cast<Eigen::Index>(i)) = static_cast<std::int64_t>(p.per_goal[i].generations);
             return g;
         }, "Generations per IG, as an array.")
-        .def_readonly("metrics", &Plan::metrics)
-        .def_readonly("timings", &Plan::timings)
+        .def_property_readonly("metrics", [](const Plan& p) { return metrics_dict(p.metrics); },
+                               R"pbdoc(A dict with the keys of the JSON document's "metrics": link_variation (the
+paper's average variation of each link's absolute angle between contiguous configurations, an
+array), average_variation, joint_variation, total_joint_change, max_joint_change,
+end_effector_path_length, min_clearance, invalid_configurations, invalid_motions, goals_reached,
+total_generations, total_evaluations, evaluations_per_second.)pbdoc")
+        .def_property_readonly("timings", [](const Plan& p) { return timings_dict(p.timings); },
+                               "A dict: global_seconds, local_seconds, verify_seconds, total_seconds.")
         .def_property_readonly("options_json", [](const Plan& p) { return planner_options_to_json(p.options); })
         .def_property_readonly("options", [](const Plan& p) {
             return py::module_::import("json").attr("loads")(planner_options_to_json(p.options));
@@ -175,7 +190,10 @@ serialised; use one per thread to plan in parallel.)pbdoc")
                  return run(planner, h.scenario, progress);
              },
              py::arg("scenario"), py::arg("progress") = py::none(),
-             "Plans the scenario; progress(Progress) is called on this thread. Ctrl-C raises KeyboardInterrupt.");
+             R"pbdoc(Plans the scenario. progress, if given, is called on this thread with a dict: event
+("global_done", "goal_started", "generation" at most every 20 ms, "goal_finished", "verified"),
+goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, elapsed
+(seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc");
 
     m.def("_plan", [](const ScenarioHandle& h, const std::optional<std::string>& options_json, const py::object& progress) {
               Scenario scenario = h.scenario;

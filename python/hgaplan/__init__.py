@@ -7,6 +7,7 @@ files, strings and dicts, plotting, experiments and benchmark reports.
 from ._core import Contact, Scenario, ScenarioError, __version__
 from ._core import Decomposition, GlobalPath, Route, decompose, find_route, intermediate_goals, plan_global_path
 from .scenario import example_path, examples, load_scenario
+from .planning import Plan, Planner, plan, planner
 
 __all__ = [
     "Contact",
@@ -23,4 +24,8 @@ __all__ = [
     "example_path",
     "examples",
     "load_scenario",
+    "Plan",
+    "Planner",
+    "plan",
+    "planner",
 ]

@@ -4,7 +4,8 @@ Every function draws on a given ``matplotlib.axes.Axes`` and returns it, or buil
 ``matplotlib.figure.Figure`` without pyplot, so library code never touches the global pyplot
 state or a GUI backend (no ``plt.show()``): save with ``fig.savefig(path)``.
 
-Sections: the workspace; the global planner (the paper's Figures 2 to 4).
+Sections: the workspace; the global planner (the paper's Figures 2 to 4); the local planner
+(arm configurations and trajectories, Figures 7, 10, 11, 15, 16, and an animated GIF).
 """
 
 from __future__ import annotations
@@ -19,6 +20,13 @@ __all__ = [
     "plot_graph",
     "plot_route",
     "global_path_figure",
+    "arm_points",
+    "plot_arm",
+    "plot_plan",
+    "plan_figure",
+    "save_plan_figure",
+    "interpolate_plan",
+    "save_plan_animation",
 ]
 
 OBSTACLE_STYLE = {"facecolor": "0.55", "edgecolor": "0.2", "linewidth": 1.0, "zorder": 2}
@@ -170,3 +178,143 @@ def global_path_figure(scene: Any, path=None, *, kind: Optional[str] = None, fig
     else:
         axes[2].set_title("no route: the goal is not connected to the start")
     return fig
+
+
+# --- the local planner: arm configurations and trajectories (the paper's Figures 7, 10, 11, 15, 16)
+# and an animated GIF of the motion. `plan` is a hgaplan.Plan or the dict of a result JSON file.
+
+
+def _plan_part(plan: Any, name: str) -> np.ndarray:
+    value = plan[name] if isinstance(plan, dict) else getattr(plan, name)
+    return np.asarray(value, dtype=float)
+
+
+def arm_points(scenario: Any, q) -> np.ndarray:
+    """Joint positions of configuration ``q``: a (k+1, 2) array, base first, end effector last."""
+    return np.asarray(scenario.forward(np.asarray(q, dtype=float)), dtype=float)
+
+
+def plot_arm(scenario: Any, q, ax=None, *, color="tab:blue", alpha: float = 1.0, linewidth: Optional[float] = None,
+             joints: bool = True, zorder: int = 7):
+    """One configuration of the arm: links as lines (bars drawn at their width), joints as dots."""
+    ax = _new_axes(ax)
+    xy = arm_points(scenario, q)
+    width = float(getattr(scenario, "width", 0.0) or 0.0)
+    if width > 0.0:
+        from matplotlib.patches import Polygon as PolygonPatch
+
+        for a, b in zip(xy[:-1], xy[1:]):
+            d = b - a
+            n = np.array([-d[1], d[0]]) / max(np.hypot(*d), 1e-300) * (0.5 * width)
+            ax.add_patch(PolygonPatch([a - n, b - n, b + n, a + n], closed=True, facecolor=color, edgecolor=color,
+                                      alpha=alpha * 0.6, linewidth=0.5, zorder=zorder))
+    ax.plot(xy[:, 0], xy[:, 1], "-", color=color, alpha=alpha, linewidth=linewidth or 1.4, zorder=zorder,
+            solid_capstyle="round")
+    if joints:
+        ax.plot(xy[:-1, 0], xy[:-1, 1], "o", color=color, alpha=alpha, markersize=2.5, zorder=zorder + 1)
+        ax.plot(xy[-1:, 0], xy[-1:, 1], "s", color=color, alpha=alpha, markersize=3.0, zorder=zorder + 1)
+    return ax
+
+
+def plot_plan(scenario: Any, plan: Any, ax=None, *, every: int = 1, rows: Optional[Sequence[int]] = None,
+              route: bool = True, cmap: str = "viridis", names: bool = False):
+    """The workspace, the route and its intermediate goals, and the arm's configurations overlaid,
+    coloured from the start (dark) to the last (light), like the paper's trajectory figures.
+    ``every`` keeps one configuration in so many (the start and the last are always drawn);
+    ``rows`` picks configurations explicitly (a partial trajectory, as in Figure 7(a)-(c))."""
+    from matplotlib import colormaps
+
+    ax = plot_workspace(scenario, ax, names=names)
+    configs = _plan_part(plan, "configurations")
+    n = len(configs)
+    if route:
+        points = _plan_part(plan, "route").reshape(-1, 2)
+        if len(points):
+            igs = _plan_part(plan, "intermediate_goals").reshape(-1, 2)
+            plot_route(points, ax, intermediate_goals=igs)
+    if rows is None:
+        rows = sorted(set(range(0, n, max(1, int(every)))) | ({n - 1} if n else set()))
+    colours = colormaps[cmap]
+    for r in rows:
+        plot_arm(scenario, configs[r], ax, color=colours(0.85 * r / max(1, n - 1)), alpha=0.85, linewidth=1.1,
+                 joints=False)
+    if n:
+        plot_arm(scenario, configs[0], ax, color="black", linewidth=1.6)
+        plot_arm(scenario, configs[-1], ax, color="tab:red", linewidth=1.6)
+        ee = np.array([arm_points(scenario, q)[-1] for q in configs])
+        ax.plot(ee[:, 0], ee[:, 1], "-", color="tab:red", linewidth=0.8, alpha=0.7, zorder=8)
+    goal = np.asarray(scenario.goal, dtype=float)
+    ax.plot([goal[0]], [goal[1]], marker="*", color="gold", markeredgecolor="black", markersize=12, zorder=9)
+    return ax
+
+
+def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(8.0, 5.0), title: Optional[str] = None):
+    """A Figure of the whole trajectory (see plot_plan), titled with the outcome."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax = fig.add_subplot(1, 1, 1)
+    plot_plan(scenario, plan, ax, every=every)
+    if title is None:
+        success = plan["success"] if isinstance(plan, dict) else plan.success
+        reason = plan["reason"] if isinstance(plan, dict) else plan.reason
+        name = getattr(scenario, "name", "") or "plan"
+        n = len(_plan_part(plan, "configurations"))
+        title = f"{name}: {n} configurations, " + ("success" if success else f"FAILED ({reason})")
+    ax.set_title(title, fontsize=9)
+    return fig
+
+
+def save_plan_figure(scenario: Any, plan: Any, path, *, dpi: int = 150, **kwargs) -> None:
+    """Writes plan_figure(scenario, plan, **kwargs) to ``path`` (PNG, SVG, PDF by its suffix)."""
+    plan_figure(scenario, plan, **kwargs).savefig(path, dpi=dpi)
+
+
+def interpolate_plan(plan: Any, frames_per_motion: int = 4) -> np.ndarray:
+    """The trajectory as executed: every motion between contiguous configurations is the straight
+    joint-space motion the planner certified, sampled ``frames_per_motion`` times. (N, k) array."""
+    configs = _plan_part(plan, "configurations")
+    if len(configs) < 2:
+        return configs.copy()
+    steps = max(1, int(frames_per_motion))
+    t = np.arange(steps) / steps
+    frames = [a + t[:, None] * (b - a) for a, b in zip(configs[:-1], configs[1:])]
+    return np.vstack(frames + [configs[-1:]])
+
+
+def save_plan_animation(scenario: Any, plan: Any, path, *, frames_per_motion: int = 4, fps: float = 12.0,
+                        figsize=(6.4, 4.0), dpi: int = 80, trail: bool = True) -> int:
+    """An animated GIF of the arm moving along the plan (Pillow writes it; matplotlib's Agg canvas
+    renders each frame, no pyplot). Returns the number of frames."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    frames = interpolate_plan(plan, frames_per_motion)
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    plot_workspace(scenario, ax)
+    points = _plan_part(plan, "route").reshape(-1, 2)
+    if len(points):
+        ax.plot(points[:, 0], points[:, 1], **ROUTE_STYLE)
+    goal = np.asarray(scenario.goal, dtype=float)
+    ax.plot([goal[0]], [goal[1]], marker="*", color="gold", markeredgecolor="black", markersize=12, zorder=9)
+    (arm_line,) = ax.plot([], [], "-o", color="tab:blue", linewidth=2.0, markersize=3, zorder=7)
+    (trail_line,) = ax.plot([], [], "-", color="tab:red", linewidth=0.8, alpha=0.7, zorder=6)
+    ee = []
+    images = []
+    for r, q in enumerate(frames):
+        xy = arm_points(scenario, q)
+        arm_line.set_data(xy[:, 0], xy[:, 1])
+        ee.append(xy[-1])
+        if trail:
+            e = np.asarray(ee)
+            trail_line.set_data(e[:, 0], e[:, 1])
+        ax.set_title(f"frame {r + 1} of {len(frames)}", fontsize=8)
+        canvas.draw()
+        rgba = np.asarray(canvas.buffer_rgba())
+        images.append(Image.fromarray(rgba[:, :, :3].copy()).convert("P", palette=Image.ADAPTIVE))
+    duration = int(round(1000.0 / fps))
+    images[0].save(path, save_all=True, append_images=images[1:], duration=duration, loop=0, optimize=False)
+    return len(images)

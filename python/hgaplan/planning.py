@@ -1,0 +1,52 @@
+"""Planning from Python: ``hgaplan.plan(scenario, **options) -> Plan``."""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Callable, Optional
+
+from . import _core
+from ._core import Plan, Planner
+from .scenario import ScenarioSource, load_scenario
+
+ProgressCallback = Callable[[dict], Any]
+"""Called on the planning thread with a dict: event ("global_done", "goal_started",
+"generation" (at most every 20 ms), "goal_finished", "verified"), goal_index (0-based),
+goal_count, generation, best_distance, best_valid, reached, elapsed (seconds)."""
+
+
+def _plain(value: Any) -> Any:
+    # numpy scalars (np.int64(3), np.float64(0.1)) become Python numbers for the JSON text.
+    if hasattr(value, "item") and not isinstance(value, (list, tuple, dict)):
+        return value.item()
+    return value
+
+
+def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, **options: Any) -> Plan:
+    """Plan a collision-free trajectory for ``scenario``.
+
+    ``scenario`` is a Scenario, a path to a JSON file, a JSON text or a dict (see
+    load_scenario). Keyword arguments override the scenario's planner options by their names
+    (``mode="conventional"``, ``seed=3``, ``threads=2``, ``population=200``, ``time_limit=5``,
+    ...); ``None`` for goal_tolerance, ig_spacing or time_limit means the default. The GIL is
+    released while C++ plans, so other Python threads run meanwhile; Ctrl-C stops the plan
+    within a few milliseconds and raises KeyboardInterrupt.
+
+    Returns a Plan: ``success``, ``reason``, ``configurations`` ((n+1, k) array, the start
+    first), ``intermediate_goals``, ``route``, ``free_links``, ``per_goal``, ``metrics``,
+    ``timings``, ``options`` and ``to_json()`` (the document ``hga_plan plan`` writes).
+    A planning failure is a Plan with success False; bad input raises ScenarioError.
+    """
+    handle = load_scenario(scenario)
+    options_json = json.dumps({k: _plain(v) for k, v in options.items()}) if options else None
+    return _core._plan(handle, options_json, progress)
+
+
+def planner(**options: Any) -> Planner:
+    """A reusable Planner with these options over the defaults (its thread pool lives as long as
+    it does); ``planner(...).plan(scenario, progress=None)`` ignores the scenario's own options."""
+    options_json = json.dumps({k: _plain(v) for k, v in options.items()}) if options else None
+    return Planner(options_json)
+
+
+__all__ = ["Plan", "Planner", "ProgressCallback", "plan", "planner"]
