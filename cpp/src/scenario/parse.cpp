@@ -70,8 +70,12 @@ std::uint64_t whole_number(const json& v, const std::string& where, std::uint64_
     if (v.is_number_integer()) fail(where, "must not be negative, got " + std::to_string(v.get<std::int64_t>()));
     if (v.is_number_float()) {
         const double x = v.get<double>();
-        if (std::isfinite(x) && x >= 0 && x <= static_cast<double>(max_value) && std::floor(x) == x) {
-            return static_cast<std::uint64_t>(x);
+        // Compare with 2^64 before casting: static_cast<double>(UINT64_MAX) rounds up to 2^64, so
+        // `x <= max_value` would let 2^64 through and the cast (undefined) would give 0.
+        constexpr double two_to_64 = 18446744073709551616.0;
+        if (std::isfinite(x) && x >= 0 && std::floor(x) == x) {
+            if (x < two_to_64 && static_cast<std::uint64_t>(x) <= max_value) return static_cast<std::uint64_t>(x);
+            fail(where, "must be at most " + std::to_string(max_value) + ", got " + v.dump());
         }
         fail(where, "expected a whole number, got " + v.dump());
     }
