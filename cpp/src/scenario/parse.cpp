@@ -125,6 +125,25 @@ std::string position(const std::string& text, std::size_t byte) {
     return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
+/// The text with bytes outside printable ASCII as \xNN: nlohmann's "last read: '...'" quotes raw
+/// input bytes, and a message that is not valid UTF-8 reaches Python as an empty ScenarioError.
+std::string printable(const std::string& text) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+        const auto b = static_cast<unsigned char>(c);
+        if (b >= 0x20 && b < 0x7f) {
+            out += c;
+        } else {
+            out += "\\x";
+            out += hex[b >> 4];
+            out += hex[b & 15];
+        }
+    }
+    return out;
+}
+
 json parse_json(const std::string& text, const std::string& what) {
     if (text.size() > ScenarioLimits::max_document_bytes) {
         throw ScenarioError(what + ": document of " + std::to_string(text.size()) + " bytes is larger than the 64 MiB limit");
@@ -141,13 +160,14 @@ json parse_json(const std::string& text, const std::string& what) {
         std::string reason = e.what();
         const auto colon = reason.find(": ", reason.find("parse error"));
         if (colon != std::string::npos) reason = reason.substr(colon + 2);
-        throw ScenarioError(what + ": malformed JSON at " + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
+        throw ScenarioError(what + ": malformed JSON at " + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
+                            printable(reason));
     } catch (const json::exception& e) {
         // Number overflow (1e400) and invalid UTF-8 surface here, without a position.
         std::string reason = e.what();
         const auto bracket = reason.find("] ");
         if (bracket != std::string::npos) reason = reason.substr(bracket + 2);
-        throw ScenarioError(what + ": " + reason);
+        throw ScenarioError(what + ": " + printable(reason));
     }
 }
 
