@@ -5,15 +5,18 @@
 //     an exact kernel (overlapping and touching obstacles merge; obstacles may reach the walls;
 //     enclosed pockets come out as separate free components). Its boundary rings are converted
 //     to double once, oriented with free space on their left.
-//  2. Corners: every occurrence of a vertex on a ring (a vertex where the boundary touches itself
-//     has several) with its free wedge, from the outgoing edge counter-clockwise to the incoming
-//     one. A corner whose wedge exceeds 180 degrees (a convex corner of an obstacle, seen from free
-//     space) needs free links; the rest (reflex obstacle vertices, collinear vertices, wall and
-//     bounds corners) do not.
-//  3. The paper's rule, corner by corner, candidates shortest first: the shortest valid link is
-//     taken; if both outside angles it leaves are at most 180 degrees it is the best free link and
-//     the corner is done, otherwise the shortest valid links that divide an angle over 180 degrees
-//     are added until none is left. Candidates join the corner to every other free-space vertex
+//  2. Corners: every occurrence of a vertex on a ring with its free wedge, from the outgoing edge
+//     counter-clockwise to the next edge at that vertex (at a vertex where the boundary touches
+//     itself, e.g. obstacles meeting at a point, the next among all its edges, so wedges never
+//     overlap). A corner whose wedge exceeds 180 degrees (a convex corner of an obstacle, seen
+//     from free space) needs free links; the rest (reflex obstacle vertices, collinear vertices,
+//     wall contacts and bounds corners) do not.
+//  3. The paper's rule, corner by corner in boundary order, candidates shortest first (found
+//     nearest-first from a vertex grid): the shortest valid link in the corner's wedge is taken;
+//     if both outside angles it leaves are at most 180 degrees it is the best free link and the
+//     corner is done, otherwise the shortest valid links that divide an angle still over 180
+//     degrees are added until none is left. Links other corners already made to this one count.
+//     Candidates join the corner to every other free-space vertex
 //     (including the same obstacle's: a non-convex obstacle's pocket needs them) and to the
 //     perpendicular feet on the four walls. A candidate is valid when its open segment lies
 //     strictly inside free space and meets no earlier link: so free links never cross, never run
@@ -24,7 +27,8 @@
 //     arrangement, which includes the wall points of earlier links. This always succeeds: inside
 //     the face, the visibility polygon of the corner has a face vertex strictly inside every
 //     angle over 180 degrees, and that vertex is a valid candidate. When every corner has all its
-//     angles at most 180 degrees, every face is a convex polygon without holes.
+//     angles at most 180 degrees, every face is a convex polygon without holes. (In thousands of
+//     random scenes step 3 never left a corner to repair; the step keeps the guarantee.)
 //  5. Faces of the planar graph (boundary edges, wall edges split at link feet, links) traced
 //     with free space on the left are the regions; each link borders two of them.
 //
