@@ -1,0 +1,324 @@
+"""End to end: hgaplan.plan on the examples, every configuration and every motion re-checked
+independently (numpy forward kinematics and shapely, at fine resolution); determinism; the
+progress callback, the GIL, Ctrl-C; the CLI's document and exit codes; plots and the GIF."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+import shapely
+from reference import Reference, forward
+
+import hgaplan
+
+EXAMPLES = ["three_obstacles", "two_obstacles", "three_link_40", "u_obstacle", "narrow_passage"]
+
+
+def motion_samples(scenario, a, b, resolution):
+    """Configurations along the straight motion a -> b, so close that no point of the arm moves
+    more than `resolution` between two of them (the tip's displacement bound)."""
+    links = np.asarray(scenario.links)
+    reach_from = np.cumsum(links[::-1])[::-1]  # joint i to the tip, along the chain
+    bound = float(np.sum(reach_from * np.abs(b - a)))
+    n = int(min(4000, max(2, np.ceil(bound / resolution))))
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return a + t * (b - a)
+
+
+def invalid_rows(ref: Reference, scenario, configs) -> np.ndarray:
+    """Which configurations collide, decided by shapely on all links at once (vectorised)."""
+    configs = np.asarray(configs, dtype=float)
+    k = configs.shape[1]
+    pts = np.array([forward(ref.base, ref.links, q) for q in configs])  # (N, k+1, 2)
+    bad = np.any(configs < ref.limits[:, 0], axis=1) | np.any(configs > ref.limits[:, 1], axis=1)
+    xmin, ymin, xmax, ymax = ref.bounds
+    half = ref.width / 2
+    out = (pts[..., 0].min(1) - half < xmin) | (pts[..., 1].min(1) - half < ymin)
+    out |= (pts[..., 0].max(1) + half > xmax) | (pts[..., 1].max(1) + half > ymax)
+    bad |= out
+    segs = shapely.linestrings(np.stack([pts[:, :-1], pts[:, 1:]], axis=2).reshape(-1, 2, 2))
+    shapes = shapely.buffer(segs, half, cap_style="flat") if ref.width > 0 else segs
+    shapes = shapes.reshape(len(configs), k)
+    if ref.obstacles is not None:
+        shapely.prepare(ref.obstacles)
+        bad |= shapely.intersects(shapes, ref.obstacles).any(axis=1)
+    if ref.self_collision:
+        for i in range(k):
+            for j in range(i + 2, k):
+                bad |= shapely.intersects(shapes[:, i], shapes[:, j])
+    return bad
+
+
+def recheck(scenario, plan, resolution=None):
+    ref = Reference(scenario)
+    configs = np.asarray(plan.configurations)
+    resolution = resolution or 0.01 * float(np.min(scenario.links))
+    bad_configs = int(invalid_rows(ref, scenario, configs).sum())
+    bad_motions = 0
+    for a, b in zip(configs[:-1], configs[1:]):
+        if invalid_rows(ref, scenario, motion_samples(scenario, a, b, resolution)).any():
+            bad_motions += 1
+    return bad_configs, bad_motions
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_examples_plan_and_pass_an_independent_recheck(name):
+    s = hgaplan.load_scenario(hgaplan.example_path(name))
+    plan = hgaplan.plan(s)
+    assert plan.success, plan.reason
+    assert plan.reason == ""
+    n = len(plan.intermediate_goals)
+    assert plan.configurations.shape == (n + 1, s.dof)
+    np.testing.assert_array_equal(plan.configurations[0], s.start)
+    assert len(plan.per_goal) == n and all(g["reached"] for g in plan.per_goal)
+    tolerance = plan.options["goal_tolerance"]
+    assert tolerance == pytest.approx(0.02 * float(np.min(s.links)))
+    for q, ig in zip(plan.configurations[1:], plan.intermediate_goals):
+        assert np.linalg.norm(forward(s.base, s.links, q)[-1] - ig) <= tolerance + 1e-12
+    np.testing.assert_allclose(plan.intermediate_goals[-1], s.goal, atol=1e-9)
+    assert recheck(s, plan) == (0, 0)
+    m = plan.metrics
+    assert m["invalid_configurations"] == 0 and m["invalid_motions"] == 0
+    assert m["min_clearance"] > 0
+    assert len(m["link_variation"]) == s.dof
+    # The paper's average link variation, recomputed from the configurations.
+    headings = np.cumsum(plan.configurations, axis=1)
+    np.testing.assert_allclose(m["link_variation"], np.abs(np.diff(headings, axis=0)).mean(axis=0), rtol=1e-12)
+    assert m["max_joint_change"] == pytest.approx(np.abs(np.diff(plan.configurations, axis=0)).max())
+
+
+def test_the_recheck_catches_a_bad_motion():
+    # The reference must be able to fail: a straight motion through an obstacle.
+    s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
+    ref = Reference(s)
+    rng = np.random.default_rng(3)
+    found = 0
+    for _ in range(200):
+        a = np.clip(s.start + rng.normal(0, 1.0, s.dof), s.joint_limits[:, 0], s.joint_limits[:, 1])
+        b = np.clip(s.start + rng.normal(0, 1.0, s.dof), s.joint_limits[:, 0], s.joint_limits[:, 1])
+        if ref.collides(a) or ref.collides(b):
+            continue
+        if invalid_rows(ref, s, motion_samples(s, a, b, 0.01)).any():
+            found += 1
+    assert found > 0
+
+
+def test_threads_do_not_change_the_result_and_seeds_do():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    one = hgaplan.plan(s, threads=1)
+    two = hgaplan.plan(s, threads=2)
+    again = hgaplan.plan(s, threads=1)
+    other = hgaplan.plan(s, seed=12345)
+    np.testing.assert_array_equal(one.configurations, two.configurations)
+    np.testing.assert_array_equal(one.configurations, again.configurations)
+    assert [g["generations"] for g in one.per_goal] == [g["generations"] for g in two.per_goal]
+    assert not np.array_equal(one.configurations, other.configurations) or len(one.configurations) != len(
+        other.configurations)
+    assert other.options["seed"] == 12345
+
+
+def test_conventional_mode_and_options_by_keyword():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    plan = hgaplan.plan(s, mode="conventional", population=80, goal_tolerance=None)
+    assert plan.options["mode"] == "conventional"
+    assert plan.options["population"] == 80
+    # Success or not, the reported counts agree with the independent re-check.
+    m = plan.metrics
+    assert recheck(s, plan) == (m["invalid_configurations"], m["invalid_motions"])
+    assert plan.success == (m["goals_reached"] == len(plan.intermediate_goals) and m["invalid_motions"] == 0
+                            and m["invalid_configurations"] == 0)
+
+
+def test_bad_options_raise_scenario_error_naming_the_field():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    with pytest.raises(hgaplan.ScenarioError, match="planner.population"):
+        hgaplan.plan(s, population=1)
+    with pytest.raises(ValueError, match="planner.frobnicate|frobnicate"):
+        hgaplan.plan(s, frobnicate=3)
+
+
+def test_progress_is_called_on_the_calling_thread_and_may_stop_the_plan():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    caller = threading.get_ident()
+    events = []
+
+    def progress(event):
+        assert threading.get_ident() == caller
+        events.append(event)
+
+    plan = hgaplan.plan(s, progress=progress)
+    assert plan.success
+    kinds = [e["event"] for e in events]
+    assert kinds[0] == "global_done" and kinds[-1] == "verified"
+    assert kinds.count("goal_finished") == len(plan.intermediate_goals)
+    assert events[0]["goal_count"] == len(plan.intermediate_goals)
+
+    class Stop(Exception):
+        pass
+
+    def stop(event):
+        if event["event"] == "goal_finished" and event["goal_index"] == 2:
+            raise Stop()
+
+    with pytest.raises(Stop):
+        hgaplan.plan(s, progress=stop)
+
+
+def test_the_gil_is_released_while_planning():
+    s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
+    ticks = []
+    done = threading.Event()
+
+    def ticker():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.002)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    start = time.perf_counter()
+    plan = hgaplan.plan(s)
+    elapsed = time.perf_counter() - start
+    done.set()
+    t.join()
+    assert plan.success
+    # Without a released GIL the ticker could not run while C++ plans.
+    assert len(ticks) > 0.2 * elapsed / 0.002
+
+
+def test_plans_in_two_threads_match_plans_one_at_a_time():
+    a = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    b = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"))
+    alone = [hgaplan.plan(a), hgaplan.plan(b)]
+    results = [None, None]
+
+    def run(i, s):
+        results[i] = hgaplan.plan(s)
+
+    threads = [threading.Thread(target=run, args=(0, a)), threading.Thread(target=run, args=(1, b))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for x, y in zip(alone, results):
+        np.testing.assert_array_equal(x.configurations, y.configurations)
+    # One Planner shared by two threads: calls are serialised and give the same answers.
+    planner = hgaplan.planner(threads=2)
+    shared = [None, None]
+    threads = [threading.Thread(target=lambda i=i, s=s: shared.__setitem__(i, planner.plan(s)))
+               for i, s in enumerate((a, a))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    np.testing.assert_array_equal(shared[0].configurations, shared[1].configurations)
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to self")
+def test_ctrl_c_stops_a_long_plan_promptly():
+    s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
+    # An unreachable tolerance and many generations: this plan would run for minutes.
+    timer = threading.Timer(0.3, os.kill, args=(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400)
+    elapsed = time.perf_counter() - start
+    timer.cancel()
+    assert elapsed < 0.3 + 0.7
+
+
+def test_time_limit_ends_the_plan_with_a_partial_result():
+    s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
+    plan = hgaplan.plan(s, time_limit=0.05, goal_tolerance=1e-12)
+    assert not plan.success
+    assert "time limit" in plan.reason
+    assert len(plan.configurations) == len(plan.per_goal) + 1
+
+
+def _hga_plan():
+    exe = shutil.which("hga_plan")
+    if exe is None:
+        pytest.skip("hga_plan is not on PATH")
+    return exe
+
+
+def _without_timings(doc):
+    doc = dict(doc)
+    doc.pop("timings")
+    for g in doc["per_goal"]:
+        g.pop("seconds")
+    doc["metrics"].pop("evaluations_per_second")
+    return doc
+
+
+def test_to_json_is_the_document_the_cli_writes(tmp_path):
+    exe = _hga_plan()
+    path = hgaplan.example_path("three_link_40")
+    plan = hgaplan.plan(path, seed=4)
+    out = tmp_path / "result.json"
+    r = subprocess.run([exe, "plan", str(path), "--seed", "4", "-q", "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "plan: success" in r.stdout
+    cli = json.loads(out.read_text())
+    ours = json.loads(plan.to_json())
+    assert list(ours) == ["success", "reason", "configurations", "intermediate_goals", "route", "free_links",
+                          "per_goal", "metrics", "timings", "options"]
+    assert list(cli) == list(ours)
+    assert _without_timings(cli) == _without_timings(ours)
+
+
+def test_cli_exit_codes(tmp_path):
+    exe = _hga_plan()
+    good = hgaplan.example_path("three_link_40")
+    assert subprocess.run([exe, "plan", str(good), "-q"], capture_output=True).returncode == 0
+    walled = tmp_path / "walled.json"
+    walled.write_text(json.dumps({
+        "name": "walled-off", "workspace": {"bounds": [-5, -1, 5, 5]},
+        "obstacles": [{"name": "wall", "vertices": [[-5, 2.0], [5, 2.0], [5, 2.3], [-5, 2.3]]}],
+        "robot": {"base": [0, 0], "links": [0.6] * 6}, "start": [0] * 6, "goal": [0.0, 3.0]}))
+    out = tmp_path / "failed.json"
+    r = subprocess.run([exe, "plan", str(walled), "-q", "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 1
+    doc = json.loads(out.read_text())
+    assert doc["success"] is False and doc["reason"].startswith("no route")
+    r = subprocess.run([exe, "plan", str(good), "--population", "1"], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "planner.population" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert subprocess.run([exe, "plan", str(tmp_path / "missing.json")], capture_output=True).returncode == 2
+
+
+def test_trajectory_picture_and_gif(tmp_path):
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    from hgaplan import plotting
+
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    plan = hgaplan.plan(s)
+    png = tmp_path / "plan.png"
+    plotting.save_plan_figure(s, plan, png)
+    assert png.stat().st_size > 10_000
+    frames = plotting.interpolate_plan(plan, 3)
+    assert frames.shape == (3 * (len(plan.configurations) - 1) + 1, s.dof)
+    np.testing.assert_array_equal(frames[0], plan.configurations[0])
+    np.testing.assert_array_equal(frames[-1], plan.configurations[-1])
+    gif = tmp_path / "plan.gif"
+    small = {k: (getattr(plan, k)) for k in ("configurations", "route", "intermediate_goals")}
+    small["configurations"] = plan.configurations[:6]
+    n = plotting.save_plan_animation(s, small, gif, frames_per_motion=2, dpi=40)
+    assert n == 2 * 5 + 1
+    with Image.open(gif) as im:
+        assert im.format == "GIF"
+        assert im.n_frames == n
+    # A result document works as well as a Plan.
+    fig = plotting.plan_figure(s, json.loads(plan.to_json()))
+    assert fig.axes
