@@ -41,7 +41,8 @@ void expect_object(const json& v, const std::string& where, const std::set<std::
         if (!allowed.count(it.key())) {
             std::string known;
             for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
-            fail(prefix + it.key(), "unknown key (expected one of: " + known + ")");
+            // An empty key would make the message start with ": "; quote it.
+            fail(prefix + (it.key().empty() ? "\"\"" : it.key()), "unknown key (expected one of: " + known + ")");
         }
     }
     for (const std::string& key : required) {
