@@ -1,0 +1,146 @@
+"""The benchmark suite and its runner: structure of the outputs only, never timings."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import hgaplan
+from hgaplan import bench
+from hgaplan.runner import JobError, Runner
+
+
+def _square(x: int) -> int:
+    return x * x
+
+
+def _fail(x: int) -> int:
+    if x % 2:
+        raise ValueError(f"bad {x}")
+    return x
+
+
+def test_runner_inline_and_processes_keep_job_order():
+    jobs = [{"x": i} for i in range(7)]
+    with Runner(workers=0) as inline:
+        assert inline.kind == "inline"
+        assert inline.map(_square, jobs) == [i * i for i in range(7)]
+    seen = []
+    with Runner(workers=2) as pool:
+        assert pool.kind == "processes"
+        assert pool.map(_square, jobs, progress=lambda done, total: seen.append((done, total))) == [i * i for i in range(7)]
+    assert seen[-1] == (7, 7) and len(seen) == 7
+
+
+def test_runner_reports_the_failing_job():
+    with Runner(workers=0) as runner, pytest.raises(JobError, match="job 1 .*ValueError: bad 1"):
+        runner.map(_fail, [{"x": 0}, {"x": 1}, {"x": 2}])
+    with pytest.raises(ValueError, match="workers"):
+        Runner(workers=-1)
+
+
+def test_trajectory_metrics_match_a_direct_computation():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    Q = np.vstack([s.start, s.start + 0.05, s.start + np.array([0.1, 0, 0, 0, 0, -0.1])])
+    m = bench.trajectory_metrics(s, Q)
+    dq = np.abs(np.diff(Q, axis=0))
+    assert m["waypoints"] == 3
+    assert math.isclose(m["total_joint_change"], dq.sum(), rel_tol=1e-12)
+    assert math.isclose(m["max_joint_change"], dq.max(), rel_tol=1e-12)
+    tips = np.array([s.forward(q)[-1] for q in Q])
+    assert math.isclose(m["end_effector_path_length"], np.linalg.norm(np.diff(tips, axis=0), axis=1).sum(), rel_tol=1e-9)
+    assert m["invalid_configurations"] == 0
+    assert math.isclose(m["min_clearance"], min(s.clearance(q) for q in Q), rel_tol=1e-12)
+    empty = bench.trajectory_metrics(s, [])
+    assert empty["waypoints"] == 0 and empty["total_joint_change"] is None
+
+
+@pytest.mark.parametrize("links", [6, 15, 30])
+def test_horn_scene_is_ompls_and_valid(links):
+    doc = bench.horn_scene(links)
+    s = hgaplan.load_scenario(doc)
+    assert s.dof == links and math.isclose(s.reach, 1.0)
+    assert len(doc["obstacles"]) == 2 * (links - 1)
+    assert not s.collides(s.start)
+    goal_q = np.zeros(links)
+    goal_q[0] = math.pi - 0.001
+    assert np.allclose(s.forward(goal_q)[-1], s.goal, atol=1e-8)
+    assert not s.collides(goal_q)
+
+
+@pytest.mark.parametrize("scene", [bench.cluttered_scene(6), bench.cluttered_scene(50, 300), bench.passage_scene(25, 0.25)])
+def test_generated_scenes_load_with_the_same_arm_length(scene):
+    s = hgaplan.load_scenario(scene)
+    assert math.isclose(s.reach, 4.0)
+    assert not s.collides(s.start)
+
+
+def _check_outputs(out, expect_ompl):
+    doc = json.loads((out / "runs.json").read_text())
+    assert set(doc) >= {"machine", "settings", "runner", "ompl", "collision", "runs"}
+    assert doc["ompl"] is expect_ompl
+    assert doc["machine"]["nproc"] >= 1
+    report = (out / "benchmarks.md").read_text()
+    assert "## Machine" in report and "## Targets" in report
+    for row in doc["collision"]:
+        assert row["ours_per_second"] > 0 and row["reference_per_second"] > 0
+    planners = {r["planner"] for r in doc["runs"]}
+    for r in doc["runs"]:
+        assert {"suite", "scene", "planner", "seed", "success", "time_limit"} <= set(r)
+        if "error" not in r:
+            assert {"seconds", "metrics", "configurations", "timings"} <= set(r)
+            assert r["metrics"]["waypoints"] == len(r["configurations"])
+    return doc, report, planners
+
+
+def test_quick_suite_writes_json_tables_and_plots(tmp_path):
+    out = tmp_path / "bench"
+    assert bench.main(["--out", str(out), "--quick"]) == 0
+    have_ompl = bench.find_tool("hga_ompl") is not None
+    doc, report, planners = _check_outputs(out, have_ompl)
+    assert {r["suite"] for r in doc["runs"]} == {"examples", "scaling", "horn", "threads"}
+    assert {"hga", "conventional"} <= planners
+    assert len(doc["collision"]) == 4
+    for png in ("collision.png", "cluttered.png", "passage.png", "horn.png"):
+        assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"]({png})" in report
+    if have_ompl:
+        assert set(bench.OMPL) <= planners
+        assert "through `hga_ompl`" in report
+    else:
+        assert "OMPL planners not run" in report
+
+
+def test_suite_without_ompl_says_so(tmp_path):
+    out = tmp_path / "bench"
+    assert bench.main(["--out", str(out), "--quick", "--no-ompl", "--suites", "threads", "--workers", "0"]) == 0
+    doc, report, planners = _check_outputs(out, False)
+    assert planners == {"hga"}
+    assert "OMPL planners not run" in report
+    assert "## 5. Threads" in report
+
+
+def test_bad_suite_is_an_error(capsys):
+    with pytest.raises(SystemExit):
+        bench.main(["--suites", "nonsense"])
+    assert "unknown suite" in capsys.readouterr().err
+
+
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
+def test_dask_path_runs_jobs_on_a_local_cluster():
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (pip install 'dask[distributed]')")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
+        with Runner(scheduler=cluster.scheduler_address) as runner:
+            assert runner.kind == "dask"
+            assert "Dask cluster" in runner.describe()
+            assert runner.map(_square, [{"x": i} for i in range(5)]) == [0, 1, 4, 9, 16]
+            rows = runner.map(bench.collision_rate, [{"links": 6, "obstacles": 3, "evaluations": 200, "repeats": 1}])
+            assert rows[0]["links"] == 6 and rows[0]["ours_per_second"] > 0
+            run = runner.map(bench.run_planner, [{"scene": json.loads(hgaplan.example_path().read_text()), "planner": "hga",
+                                                  "seed": 1, "time_limit": 0.5, "options": {"population": 10,
+                                                                                             "max_generations": 5},
+                                                  "suite": "dask"}])[0]
+            assert run["suite"] == "dask" and "success" in run
+            with pytest.raises(JobError, match="ValueError"):
+                runner.map(_fail, [{"x": 3}])
