@@ -114,6 +114,23 @@ void check_invariants(const Workspace& ws, const Decomposition& d, bool disjoint
         }
         for (int k = 1; k < 64; ++k) CHECK_FALSE(deep_in_obstacle(ws, fl.a + (k / 64.0) * (fl.b - fl.a), tol));
     }
+    // Every obstacle vertex on the free-space boundary is a region vertex: no obstacle is left
+    // as a hole inside a region, however small.
+    std::set<std::pair<double, double>> region_vertices;
+    for (const auto& poly : d.regions)
+        for (const Vec2& p : poly) region_vertices.insert({p.x(), p.y()});
+    auto touches_free_space = [&](const Vec2& p) {
+        for (int k = 0; k < 32; ++k) {
+            const double a = (k + 0.5) * M_PI / 16;
+            const Vec2 q = p + 1e-7 * scale * Vec2(std::cos(a), std::sin(a));
+            if (ws.bounds.strictly_contains(q) && !ws.point_in_obstacle(q)) return true;
+        }
+        return false;
+    };
+    for (const auto& o : ws.obstacles)
+        for (const Vec2& p : o.vertices)
+            if (ws.bounds.contains(p) && !deep_in_obstacle(ws, p, 0.0) && touches_free_space(p))
+                CHECK(region_vertices.count({p.x(), p.y()}) == 1);
     // Free links never cross (proper crossings of their open segments).
     for (std::size_t i = 0; i < d.free_links.size(); ++i) {
         for (std::size_t j = i + 1; j < d.free_links.size(); ++j) {
@@ -313,6 +330,15 @@ TEST_CASE("degenerate but valid input") {
     SUBCASE("a vertex exactly on another obstacle's perpendicular to a wall") {
         const Workspace ws = make_ws(paper_bounds(), {box(0, 0, 1, 1), box(0, 3, 1, 4), box(-3, 5, 0, 6)});
         check_invariants(ws, hgaplan::decompose(ws), true);
+    }
+    SUBCASE("a tiny obstacle far from the origin still gets its links") {
+        const Workspace ws = make_ws(Bounds{0, 0, 1000, 1000}, {box(500, 500, 500 + 1e-9, 500 + 1e-9), box(1, 1, 2, 2)});
+        hgaplan::DecompositionStats stats;
+        const Decomposition d = hgaplan::decompose(ws, stats);
+        CHECK(stats.reflex_corners == 8);
+        CHECK(stats.unresolved_corners == 0);
+        CHECK(d.free_links.size() >= 4);  // a link can serve a corner at each end
+        check_invariants(ws, d, true, 7, 200);
     }
     SUBCASE("clockwise input and repeated vertices") {
         const Workspace ws = make_ws(paper_bounds(), {{{0, 0}, {0, 1}, {0, 1}, {1, 1}, {1, 0}, {0, 0}}});

@@ -164,9 +164,12 @@ std::vector<std::vector<Vec2>> free_space_rings(const Workspace& ws) {
             ring.emplace_back(CGAL::to_double(it->x()), CGAL::to_double(it->y()));
         ring = without_repeats(ring);
         if (ring.size() < 3) return;
-        // Outer boundaries counter-clockwise, holes clockwise: free space on the left.
-        const double a = twice_signed_area(ring);
-        if ((outer && a < 0) || (!outer && a > 0)) std::reverse(ring.begin(), ring.end());
+        // Outer boundaries counter-clockwise, holes clockwise: free space on the left. The sign of
+        // the exact area (a double shoelace sum is unreliable for tiny rings far from the origin;
+        // orientation() would require a simple ring, and rings may touch themselves at a vertex).
+        const CGAL::Sign area_sign = CGAL::sign(poly.area());
+        if ((outer && area_sign == CGAL::NEGATIVE) || (!outer && area_sign == CGAL::POSITIVE))
+            std::reverse(ring.begin(), ring.end());
         rings.push_back(std::move(ring));
     };
     for (const EPolygonWithHoles& piece : pieces) {
@@ -671,7 +674,18 @@ private:
             std::vector<Vec2> poly;
             poly.reserve(cycle.size());
             for (int e : cycle) poly.push_back(pts_[half[e].a]);
-            if (!all_free || twice_signed_area(poly) <= 0) {
+            // Consistent input gives only closed counter-clockwise cycles of free half-edges; a
+            // clockwise one would be an obstacle left without links. Orientation exactly, at the
+            // lowest-leftmost vertex (a convex corner of any cycle).
+            bool ccw = false;
+            if (poly.size() >= 3) {
+                const std::size_t n = poly.size();
+                std::size_t lo = 0;
+                for (std::size_t i = 1; i < n; ++i)
+                    if (poly[i].x() < poly[lo].x() || (poly[i].x() == poly[lo].x() && poly[i].y() < poly[lo].y())) lo = i;
+                ccw = orient(poly[(lo + n - 1) % n], poly[lo], poly[(lo + 1) % n]) > 0;
+            }
+            if (!all_free || h != static_cast<int>(h0) || !ccw) {
                 for (int e : cycle) face[e] = -2;  // not a region (cannot happen with consistent input)
                 continue;
             }
