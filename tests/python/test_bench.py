@@ -144,3 +144,46 @@ def test_dask_path_runs_jobs_on_a_local_cluster():
             assert run["suite"] == "dask" and "success" in run
             with pytest.raises(JobError, match="ValueError"):
                 runner.map(_fail, [{"x": 3}])
+
+
+def _hga_ompl():
+    tool = bench.find_tool("hga_ompl")
+    if tool is None:
+        pytest.skip("hga_ompl is not built (CMake did not find OMPL)")
+    return tool
+
+
+@pytest.mark.parametrize("planner", bench.OMPL)
+def test_hga_ompl_plans_the_default_example_and_rechecks(planner, tmp_path):
+    import subprocess
+
+    out = tmp_path / "r.json"
+    proc = subprocess.run([_hga_ompl(), str(hgaplan.example_path()), "--planner", planner, "--time-limit", "20", "--seed",
+                           "3", "-o", str(out), "-q"], capture_output=True, text=True, timeout=120)
+    doc = json.loads(out.read_text())
+    assert set(doc) >= {"success", "reason", "planner", "configurations", "metrics", "timings", "counts", "options"}
+    assert proc.returncode == (0 if doc["success"] else 1)
+    assert doc["planner"] == planner and doc["options"]["seed"] == 3
+    t = doc["timings"]
+    assert t["total_seconds"] >= t["solve_seconds"] and t["ik_seconds"] >= 0
+    if doc["success"]:
+        s = hgaplan.load_scenario(hgaplan.example_path())
+        Q = np.array(doc["configurations"])
+        assert np.allclose(Q[0], s.start)
+        assert np.linalg.norm(s.forward(Q[-1])[-1] - s.goal) <= doc["goal_tolerance"] * (1 + 1e-9)
+        assert not s.collides_batch(Q).any()
+        assert doc["metrics"]["invalid_motions"] == 0 and doc["metrics"]["waypoints"] == len(Q)
+        ours = bench.trajectory_metrics(s, Q)
+        assert math.isclose(ours["total_joint_change"], doc["metrics"]["total_joint_change"], rel_tol=1e-9)
+        assert math.isclose(ours["end_effector_path_length"], doc["metrics"]["end_effector_path_length"], rel_tol=1e-9)
+
+
+def test_hga_ompl_rejects_bad_arguments(tmp_path):
+    import subprocess
+
+    tool = _hga_ompl()
+    for args, message in ((["--planner", "rrt"], "--planner must be one of"), (["--time-limit", "x"], "non-negative number"),
+                          ([], "no scenario")):
+        scenario = [] if message == "no scenario" else [str(hgaplan.example_path())]
+        proc = subprocess.run([tool, *scenario, *args], capture_output=True, text=True, timeout=60)
+        assert proc.returncode == 2 and message in proc.stderr
