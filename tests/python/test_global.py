@@ -84,6 +84,19 @@ def check_decomposition(bounds, obstacles, d):
         assert free.buffer(1e-9 * scale).covers(line)
         for r in (a, b):  # the link lies on the boundary of both regions it separates
             assert regions[r].boundary.buffer(1e-9 * scale).covers(line)
+    # No obstacle is left as a hole inside a region: every vertex of the free space's boundary
+    # (however small its obstacle) is a region vertex.
+    region_vertices = {tuple(p) for r in d.regions for p in np.asarray(r)}
+    rings = [free] if free.geom_type == "Polygon" else list(free.geoms) if not free.is_empty else []
+    for poly in rings:
+        for ring in [poly.exterior, *poly.interiors]:
+            pts = np.asarray(ring.coords)[:-1]
+            for i, p in enumerate(pts):
+                a, b = pts[i - 1] - p, pts[(i + 1) % len(pts)] - p
+                turn = abs(a[0] * b[1] - a[1] * b[0]) / (np.linalg.norm(a) * np.linalg.norm(b))
+                on_wall = p[0] in (bounds[0], bounds[2]) or p[1] in (bounds[1], bounds[3])
+                if not on_wall and turn > 1e-9:  # GEOS and CGAL may differ on wall and collinear points
+                    assert min(math.dist(p, q) for q in region_vertices) <= 1e-9 * scale
     # G is connected exactly when the free space is (component for component).
     assert graph_components(d) == n_components(free)
 
@@ -115,6 +128,9 @@ def paper_scenes():
         "barrier": [rect(-7, 3, 7, 3.5), rect(-2, 0, -1, 1)],
         "pocket": [rect(-3, 0, 3, 1), rect(-3, 4, 3, 5), rect(-3, 0, -2, 5), rect(2, 0, 3, 5)],
         "checkerboard": [rect(0, 0, 1, 1), rect(1, 1, 2, 2), rect(0, 2, 1, 3), rect(2, 0, 3, 1), rect(2, 2, 3, 3)],
+        "slit": [[[-3, 0], [3, 0], [3, 6], [-3, 6], [-3, 3.001], [-2, 3.001], [-2, 5], [2, 5], [2, 1], [-2, 1],
+                  [-2, 2.999], [-3, 2.999]]],
+        "tiny_far": [rect(5, 5, 5 + 1e-9, 5 + 1e-9), rect(-6, 0, -5, 1)],
     }
 
 
@@ -123,6 +139,15 @@ def test_paper_like_scenes(name):
     obstacles = paper_scenes()[name]
     d = hgaplan.decompose(PAPER_BOUNDS, obstacles)
     check_decomposition(PAPER_BOUNDS, obstacles, d)
+
+
+def test_route_through_a_narrow_slit():
+    obstacles = paper_scenes()["slit"]
+    d = hgaplan.decompose(PAPER_BOUNDS, obstacles)
+    route = hgaplan.find_route(d, (0, 3), (-6, 6), "optimised")
+    assert route is not None
+    check_route(PAPER_BOUNDS, obstacles, d, route, (0, 3), (-6, 6))
+    assert np.any(np.abs(route.points[:, 0] + 3) < 1e-12)  # it crosses the slit's mouth at x = -3
 
 
 def test_example_scenario_and_routes():
