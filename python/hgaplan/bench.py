@@ -647,7 +647,8 @@ def verdicts(runs: list[dict], have_ompl: bool) -> list[str]:
 
 
 def write_report(out: Path, runs: list[dict], collision: list[dict], info: dict, settings: dict, runner_desc: str,
-                 have_ompl: bool, quick: bool, elapsed: float, report: Optional[Path] = None) -> Path:
+                 have_ompl: bool, quick: bool, elapsed: float, report: Optional[Path] = None,
+                 notes: Optional[str] = None) -> Path:
     """Writes the Markdown report (default OUT/benchmarks.md; the plots always go to OUT, linked
     relative to the report)."""
     report = Path(report) if report is not None else out / "benchmarks.md"
@@ -681,6 +682,8 @@ def write_report(out: Path, runs: list[dict], collision: list[dict], info: dict,
               "check_motion).", ""]
 
     lines += ["## Targets", ""] + verdicts(runs, have_ompl) + [""]
+    if notes:
+        lines += [notes.strip(), ""]
 
     if collision:
         lines += ["## 1. Collision evaluations per second", "",
@@ -773,6 +776,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("--ours-seeds", type=int, default=None, help="seeds for hga and conventional on the example scenes "
                         "(default: as --seeds)")
     parser.add_argument("--report", default=None, help="path of the Markdown report (default: OUT/benchmarks.md)")
+    parser.add_argument("--notes", default=None, help="a Markdown file inserted after the targets (the discussion)")
     parser.add_argument("--report-from", nargs="+", default=None, metavar="RUNS_JSON",
                         help="run nothing: merge these runs.json files and write the report into --out")
     args = parser.parse_args(argv)
@@ -793,6 +797,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     if args.ours_seeds is not None:
         settings["ours_example_seeds"] = args.ours_seeds
 
+    notes = Path(args.notes).read_text() if args.notes else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.report_from:
@@ -803,7 +808,7 @@ def main(argv: Optional[list[str]] = None) -> int:
             merged["settings"] = {**d["settings"], **{k: v for k, v in merged["settings"].items()}}
         (out / "runs.json").write_text(json.dumps(merged, indent=1, default=float))
         report = write_report(out, merged["runs"], merged["collision"], merged["machine"], merged["settings"],
-                              merged["runner"], merged["ompl"], merged["quick"], merged["elapsed_seconds"], args.report)
+                              merged["runner"], merged["ompl"], merged["quick"], merged["elapsed_seconds"], args.report, notes)
         print(f"hgaplan bench: report {report} from {len(docs)} files", file=sys.stderr)
         return 0
     if find_tool("hga_plan", args.bin_dir) is None:
@@ -834,7 +839,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     document = {"machine": info, "settings": settings, "runner": desc, "ompl": have_ompl, "quick": args.quick,
                 "elapsed_seconds": elapsed, "collision": collision, "runs": runs}
     (out / "runs.json").write_text(json.dumps(document, indent=1, default=float))
-    report = write_report(out, runs, collision, info, settings, desc, have_ompl, args.quick, elapsed, args.report)
+    report = write_report(out, runs, collision, info, settings, desc, have_ompl, args.quick, elapsed, args.report, notes)
     print(f"hgaplan bench: {len(runs)} planning runs, {len(collision)} collision cases in {elapsed:.0f} s; "
           f"report {report}", file=sys.stderr)
     return 0
