@@ -37,6 +37,15 @@ exit codes: 0 success, 1 no route from the start's region to the goal's (the JSO
 written), 2 bad input
 )";
 
+/// An argument fit to quote in a message: bytes outside printable ASCII become '?', so that a
+/// stray byte (invalid UTF-8) never breaks the one-line error.
+std::string printable(const std::string& text) {
+    std::string out = text.substr(0, 80);
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    return out;
+}
+
 nlohmann::json point_json(const Vec2& p) { return nlohmann::json::array({p.x(), p.y()}); }
 
 nlohmann::json points_json(const std::vector<Vec2>& pts) {
@@ -87,16 +96,18 @@ int run_decompose(const std::vector<std::string>& args) {
         Scenario scenario = load_scenario(scenario_path);
         PlannerOptions& opts = scenario.options;
         if (!route_flag.empty()) {
-            const nlohmann::json o = {{"route", route_flag}};
-            try {
-                apply_planner_options(opts, o.dump());
-            } catch (const ScenarioError& e) {
-                throw ScenarioError(std::string("--route: ") + e.what());
-            }
+            // Matched here rather than passed through JSON: a value that is not UTF-8 would make
+            // the JSON library throw.
+            if (route_flag == "midpoint")
+                opts.route = RouteKind::midpoint;
+            else if (route_flag == "optimised" || route_flag == "optimized")
+                opts.route = RouteKind::optimised;
+            else
+                throw ScenarioError("--route: expected \"midpoint\" or \"optimised\", got \"" + printable(route_flag) + "\"");
         }
         if (!spacing_flag.empty()) {
             nlohmann::json v = nlohmann::json::parse(spacing_flag, nullptr, /*allow_exceptions=*/false);
-            if (!v.is_number()) throw ScenarioError("--ig-spacing: expects a number, got '" + spacing_flag + "'");
+            if (!v.is_number()) throw ScenarioError("--ig-spacing: expects a number, got '" + printable(spacing_flag) + "'");
             try {
                 apply_planner_options(opts, nlohmann::json{{"ig_spacing", v}}.dump());
             } catch (const ScenarioError& e) {
