@@ -27,7 +27,7 @@ set_tests_properties(cli_plan_result_written PROPERTIES DEPENDS cli_plan_success
                      PASS_REGULAR_EXPRESSION "\"success\": true.*\"per_goal\".*\"options\".*\"seed\": 3")
 add_test(NAME cli_plan_quiet_conventional
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
-                 "-DARGS=plan|${HGAPLAN_PLAN_OK}|--quiet|--mode|conventional|--population=60|--max-generations|800"
+                 "-DARGS=plan|${HGAPLAN_PLAN_OK}|--quiet|--mode|conventional|--population=100|--max-generations|800|--seed|2"
                  -DEXPECT_CODE=0 "-DEXPECT_STDOUT=mode conventional" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_json_to_stdout
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|-o|-"

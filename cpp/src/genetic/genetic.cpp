@@ -40,6 +40,11 @@ std::vector<std::size_t> rank_order(const std::vector<Evaluation>& evaluations) 
     return order;
 }
 
+std::size_t biased_rank(std::size_t kept, Rng& rng) {
+    const double u = rng.uniform();
+    return std::min(kept - 1, static_cast<std::size_t>(static_cast<double>(kept) * u * u));
+}
+
 std::size_t survivor_count(std::size_t n) { return std::max<std::size_t>(1, n / 2); }
 
 std::vector<std::size_t> select_better_half(const std::vector<Evaluation>& evaluations) {
@@ -198,12 +203,8 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
             std::vector<double> a(k_), b(k_);
             for (std::size_t p = begin; p < end; ++p) {
                 Rng rng(derive_seed(seed, goal, generation, p));
-                const std::size_t pa = rng.below(static_cast<std::uint32_t>(kept));
-                std::size_t pb = pa;
-                if (kept > 1) {
-                    pb = rng.below(static_cast<std::uint32_t>(kept - 1));
-                    if (pb >= pa) ++pb;
-                }
+                const std::size_t pa = biased_rank(kept, rng);
+                const std::size_t pb = biased_rank(kept, rng);
                 std::copy_n(genes_.data() + pa * k_, k_, a.data());
                 std::copy_n(genes_.data() + pb * k_, k_, b.data());
                 crossover_genes(a.data(), b.data(), k_, options_.crossover_rate, rng);

@@ -14,7 +14,11 @@
 /// same order; the reported fitness is still the paper's F.
 ///
 /// One generation: sort, keep the better half (the paper's top-50% selection), refill the other
-/// half with offspring: pairs of kept parents exchange same-position genes (Figure 6) with
+/// half with offspring. The paper leaves open how parents are drawn from the kept half; here each
+/// parent is the kept one of rank floor(kept * u^2), u uniform, so better ranks breed more (the
+/// best about 1/sqrt(r) times as often as rank r). Against uniform draws this halved the
+/// generations on the two-obstacle example and kept an inherited basin from being swamped by the
+/// random part of an hga population. Pairs of parents exchange same-position genes (Figure 6) with
 /// probability `crossover_rate`, then each gene mutates (a normal step of `mutation_step` rad,
 /// reflected into the joint limits) with a probability rising linearly from `mutation_rate_base`
 /// at the base joint to `mutation_rate_tip` at the distal joint.
@@ -48,6 +52,9 @@ bool ranks_before(const Evaluation& a, std::size_t index_a, const Evaluation& b,
 
 /// Indices 0..n-1 sorted best first by ranks_before.
 std::vector<std::size_t> rank_order(const std::vector<Evaluation>& evaluations);
+
+/// A parent's rank among `kept` survivors: floor(kept * u^2), biased to the best (rank 0).
+std::size_t biased_rank(std::size_t kept, Rng& rng);
 
 /// How many survive selection out of a population of n: n / 2, at least 1.
 std::size_t survivor_count(std::size_t n);

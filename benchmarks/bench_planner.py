@@ -1,0 +1,131 @@
+"""Benchmark of the local motion planner (a script, not a test): prints figures, asserts nothing.
+
+    python benchmarks/bench_planner.py [--seeds 5] [--examples three_obstacles,two_obstacles] [--quick]
+
+1. hga versus conventional on the example scenes, single-threaded: plan time, generations per
+   IG (IG_1 starts from a random population in both modes, so it is also shown without it),
+   evaluations per second, success; medians over seeds, and the conventional/hga ratio.
+2. Threads 1 versus 2 at population 400: evaluations per second of the same plan (the results
+   are bit-identical, so the work is the same), median over seeds, and the ratio.
+3. The paper's first example (6 links, 3 obstacles) with about 30 IGs, single-threaded.
+
+Targets from the issue: hga >= 5x fewer generations per IG than conventional; >= 1.6x from 1
+to 2 threads at population 400; the 30-IG 6-link plan under 50 ms single-threaded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import hgaplan
+
+
+def median(values):
+    values = [v for v in values if v is not None and np.isfinite(v)]
+    return statistics.median(values) if values else float("nan")
+
+
+def run(scenario, **options):
+    t0 = time.perf_counter()
+    plan = hgaplan.plan(scenario, **options)
+    wall = time.perf_counter() - t0
+    gens = np.array([g["generations"] for g in plan.per_goal], dtype=float)
+    return {
+        "success": plan.success,
+        "seconds": wall,
+        "igs": len(plan.intermediate_goals),
+        "gens_per_ig": float(gens.mean()) if len(gens) else float("nan"),
+        "gens_per_ig_after_first": float(gens[1:].mean()) if len(gens) > 1 else float("nan"),
+        "median_gens_per_ig": float(np.median(gens)) if len(gens) else float("nan"),
+        "evals_per_second": plan.metrics["evaluations_per_second"],
+        "average_variation": plan.metrics["average_variation"],
+        "total_joint_change": plan.metrics["total_joint_change"],
+    }
+
+
+def modes(examples, seeds):
+    print("1. hga versus conventional (threads 1, medians over seeds %d..%d)" % (seeds[0], seeds[-1]))
+    header = (f"{'scene':<20} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>9} {'gen/IG':>7} {'gen/IG>1':>9} "
+              f"{'evals/s':>10} {'link var':>9}")
+    print(header)
+    ratios = []
+    for name in examples:
+        s = hgaplan.load_scenario(hgaplan.example_path(name))
+        summary = {}
+        for mode in ("hga", "conventional"):
+            rows = [run(s, mode=mode, seed=seed, threads=1) for seed in seeds]
+            m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
+            ok = sum(r["success"] for r in rows)
+            summary[mode] = m
+            print(f"{name:<20} {mode:<13} {ok:>2}/{len(rows):<2} {m['igs']:>4.0f} {m['seconds'] * 1e3:>9.1f} "
+                  f"{m['gens_per_ig']:>7.1f} {m['gens_per_ig_after_first']:>9.1f} {m['evals_per_second']:>10.3g} "
+                  f"{m['average_variation']:>9.4f}")
+        r_all = summary["conventional"]["gens_per_ig"] / summary["hga"]["gens_per_ig"]
+        r_after = summary["conventional"]["gens_per_ig_after_first"] / summary["hga"]["gens_per_ig_after_first"]
+        ratios.append((name, r_all, r_after))
+    print()
+    for name, r_all, r_after in ratios:
+        print(f"   {name:<20} conventional/hga generations per IG: {r_all:.2f}x (IGs after the first: {r_after:.2f}x)"
+              f"   target >= 5x: {'met' if r_all >= 5 else 'NOT met'}")
+    print()
+
+
+def threads(example, seeds, population):
+    print(f"2. threads 1 versus 2 at population {population} ({example}, medians over seeds; "
+          f"{os.cpu_count()} cores on this machine)")
+    s = hgaplan.load_scenario(hgaplan.example_path(example))
+    rates = {}
+    for t in (1, 2):
+        rows = [run(s, seed=seed, threads=t, population=population) for seed in seeds]
+        rates[t] = median([r["evals_per_second"] for r in rows])
+        print(f"   threads {t}: {rates[t]:.3g} evaluations/s, plan {median([r['seconds'] for r in rows]) * 1e3:.0f} ms")
+    ratio = rates[2] / rates[1]
+    print(f"   scaling 1 -> 2 threads: {ratio:.2f}x   target >= 1.6x: {'met' if ratio >= 1.6 else 'NOT met'}")
+    print()
+
+
+def thirty_igs(seeds):
+    print("3. 6 links, 3 obstacles, about 30 IGs, threads 1")
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    default = run(s, seed=seeds[0], threads=1)
+    # The spacing that gives about 30 IGs on this route.
+    route = hgaplan.plan_global_path(s, None, None).route
+    spacing = route.length / 30.0
+    rows = [run(s, seed=seed, threads=1, ig_spacing=spacing) for seed in seeds]
+    t = median([r["seconds"] for r in rows])
+    print(f"   default spacing: {default['igs']} IGs, {default['seconds'] * 1e3:.1f} ms")
+    print(f"   spacing {spacing:.3f}: {rows[0]['igs']} IGs, median {t * 1e3:.1f} ms over {len(rows)} seeds, "
+          f"{sum(r['success'] for r in rows)}/{len(rows)} succeeded   target < 50 ms: {'met' if t < 0.05 else 'NOT met'}")
+    for check in ("configuration",):
+        rows = [run(s, seed=seed, threads=1, ig_spacing=spacing, collision_check=check) for seed in seeds]
+        t = median([r["seconds"] for r in rows])
+        print(f"   (collision_check={check}, the paper's: median {t * 1e3:.1f} ms, "
+              f"{sum(r['success'] for r in rows)}/{len(rows)} succeeded with motions re-checked)")
+    print()
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--examples", default="three_obstacles,two_obstacles,three_link_40,u_obstacle")
+    parser.add_argument("--quick", action="store_true", help="3 seeds, two scenes")
+    args = parser.parse_args(argv)
+    seeds = list(range(1, (3 if args.quick else args.seeds) + 1))
+    examples = args.examples.split(",")
+    if args.quick:
+        examples = examples[:2]
+    print(f"hgaplan {hgaplan.__version__}, Python {sys.version.split()[0]}\n")
+    modes(examples, seeds)
+    threads("two_obstacles", seeds, 400)
+    thirty_igs(seeds)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
