@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace hgaplan {
@@ -108,7 +109,7 @@ GeneticSolver::GeneticSolver(const CollisionChecker& checker, const PlannerOptio
 void GeneticSolver::reset() { has_generation_ = false; }
 
 Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
-                                   std::vector<double>& xy) const {
+                                   std::vector<double>& xy, double survival_bound) const {
     const Robot& robot = checker_.robot();
     Evaluation e;
     xy.resize(2 * (k_ + 1));
@@ -118,8 +119,18 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     for (std::size_t i = 0; i < k_; ++i) change += std::fabs(q[i] - query.previous[i]);
     e.joint_change = change;
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
-    if (e.valid && options_.collision_check == CollisionCheck::motion)
-        e.valid = check_motion(checker_, query.previous, q, motion_options_, &scratch, &motion_start_).free();
+    if (e.valid && options_.collision_check == CollisionCheck::motion) {
+        // A chromosome that could not survive selection even if valid is not worth the motion
+        // certificate (the expensive part): it is recorded as unchecked and ranked invalid. It
+        // must also be outside the tolerance, so the reached test never misses it.
+        const double fitness_if_valid = e.distance + options_.smoothness_weight * change;
+        if (fitness_if_valid >= survival_bound && e.distance > tolerance_) {
+            e.valid = false;
+            e.motion_checked = false;
+        } else {
+            e.valid = check_motion(checker_, query.previous, q, motion_options_, &scratch, &motion_start_).free();
+        }
+    }
     e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + options_.smoothness_weight * change;
     return e;
 }
@@ -195,6 +206,10 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
             break;
         }
         const std::uint64_t generation = ++result.generations;
+        // With every kept parent valid, an offspring no better than the worst of them cannot be
+        // among the next `kept` (ties go to the parents' lower slots).
+        const double survival_bound =
+            evals_[kept - 1].valid ? evals_[kept - 1].fitness : std::numeric_limits<double>::infinity();
         // Steps 1-3: the kept parents stay in slots [0, kept) (sorted best first); offspring
         // pair p fills slots kept + 2p and kept + 2p + 1.
         auto breed = [&](std::size_t begin, std::size_t end) {
@@ -212,10 +227,10 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 mutate_genes(b.data(), limits, rates_, options_.mutation_step, rng, &min_steps_);
                 const std::size_t s0 = kept + 2 * p;
                 std::copy_n(a.data(), k_, genes_.data() + s0 * k_);
-                evals_[s0] = evaluate(a.data(), query, scratch, xy);
+                evals_[s0] = evaluate(a.data(), query, scratch, xy, survival_bound);
                 if (s0 + 1 < n) {
                     std::copy_n(b.data(), k_, genes_.data() + (s0 + 1) * k_);
-                    evals_[s0 + 1] = evaluate(b.data(), query, scratch, xy);
+                    evals_[s0 + 1] = evaluate(b.data(), query, scratch, xy, survival_bound);
                 }
             }
         };

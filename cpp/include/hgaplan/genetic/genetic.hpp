@@ -30,6 +30,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace hgaplan {
@@ -45,6 +46,9 @@ struct Evaluation {
     /// Inside the limits and collision-free (and, with collision_check = motion, the certified
     /// straight motion from the previous configuration is collision-free).
     bool valid = false;
+    /// False when the motion check was skipped because the chromosome could not survive
+    /// selection (see GeneticSolver::evaluate); it then counts as invalid.
+    bool motion_checked = true;
 };
 
 /// True when a ranks strictly before b (valid first, then lower fitness, then lower index).
@@ -144,9 +148,12 @@ public:
     /// MotionCheckOptions budget.
     static constexpr std::size_t motion_query_budget = 300;
 
-    /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread).
-    Evaluation evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
-                        std::vector<double>& xy) const;
+    /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread). With
+    /// collision_check = motion, a collision-free chromosome outside the tolerance whose fitness
+    /// would be >= `survival_bound` even if valid skips the motion check: it is marked invalid
+    /// with motion_checked = false, as it cannot survive selection either way.
+    Evaluation evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch, std::vector<double>& xy,
+                        double survival_bound = std::numeric_limits<double>::infinity()) const;
 
 private:
     void sort_population();
