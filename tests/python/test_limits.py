@@ -78,6 +78,26 @@ def test_time_limit_from_the_cli(tmp_path):
     assert len(doc["configurations"]) == len(doc["per_goal"]) + 1
 
 
+@pytest.mark.xfail(strict=True, reason="planner.cpp/motion.cpp: the re-check after the GA is not bounded by "
+                   "time_limit, and re-checking one long invalid motion of a 1000-link arm takes minutes "
+                   "(140 s for --time-limit 3 on a loaded machine)")
+def test_time_limit_bounds_the_recheck_too(tmp_path):
+    # A 1000-link arm, IG 1 not reached within 20 generations: the best (invalid) configuration is
+    # kept and the motion to it re-checked. The whole plan must still end near its limit.
+    doc = {"workspace": {"bounds": [-10, -10, 10, 10]}, "obstacles": [{"vertices": [[3, 3], [4, 3], [4, 4], [3, 4]]}],
+           "robot": {"base": [0, 0], "links": [0.005] * 1000}, "start": [0.0] * 1000, "goal": [2, 2]}
+    scene = tmp_path / "k1000.json"
+    scene.write_text(json.dumps(doc))
+    limit = 1.0
+    try:
+        proc = subprocess.run([hgaplan_cli(), "plan", str(scene), "-q", "-o", str(tmp_path / "p.json"),
+                               "--max-generations", "20", "--time-limit", str(limit)], capture_output=True, text=True,
+                              timeout=limit + LIMIT_SLACK + 4.0)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"a plan with time_limit {limit} s was still running after {limit + LIMIT_SLACK + 4.0} s")
+    assert proc.returncode == 1, proc.stderr
+
+
 def hgaplan_cli() -> str:
     import shutil
 
