@@ -70,7 +70,12 @@ void validate_obstacle(const Workspace& ws, std::size_t index) {
     }
     const double area = 0.5 * std::abs(twice_signed_area(ring));
     const double scale = ws.bounds.diagonal();
-    if (!(area > 1e-18 * scale * scale)) fail(label, "has zero area");
+    // Exactly zero areas are caught above (collinear vertices); this is the relative floor, and the
+    // message must not call a 1 x 1 square in a 2e9-wide workspace "zero".
+    if (!(area > 1e-18 * scale * scale)) {
+        fail(label, "has an area of " + fmt(area) + ", too small for this workspace (it must exceed 1e-18 times the "
+                    "squared workspace diagonal, " + fmt(1e-18 * scale * scale) + ")");
+    }
 }
 
 void validate_robot(const Scenario& s) {
