@@ -12,7 +12,8 @@
 /// is re-measured only when the motion reaches it, so a thin obstacle cannot slip between two
 /// samples: the certificate covers every t in [0, 1], up to floating-point rounding of the
 /// distances (below the checker's tolerance, which is why a clearance at or below it counts as
-/// contact).
+/// contact). Before the certificate, a few configurations of the motion (2 to 16, more for long
+/// sweeps) are tested for collision: a hit there is a real contact, found cheaply.
 #include "hgaplan/collision/checker.hpp"
 
 #include <cstddef>

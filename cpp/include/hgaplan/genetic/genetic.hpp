@@ -19,9 +19,18 @@
 /// best about 1/sqrt(r) times as often as rank r). Against uniform draws this halved the
 /// generations on the two-obstacle example and kept an inherited basin from being swamped by the
 /// random part of an hga population. Pairs of parents exchange same-position genes (Figure 6) with
-/// probability `crossover_rate`, then each gene mutates (a normal step of `mutation_step` rad,
-/// reflected into the joint limits) with a probability rising linearly from `mutation_rate_base`
-/// at the base joint to `mutation_rate_tip` at the distal joint.
+/// probability `crossover_rate`, then each gene mutates with a probability rising linearly from
+/// `mutation_rate_base` at the base joint to `mutation_rate_tip` at the distal joint: a normal
+/// step reflected into the joint limits, whose standard deviation is drawn log-uniformly between
+/// `mutation_step` and the angle that moves the end effector by one goal tolerance (multi-scale:
+/// one generation both explores and refines; a fixed step either cannot reach the tolerance
+/// quickly or cannot leave a basin).
+///
+/// Motion checks (collision_check = motion) dominate the cost. Three things keep them cheap
+/// without changing which chromosomes are valid: the distances at the previous configuration
+/// are measured once per IG, a few samples reject most colliding motions before the certificate,
+/// and an offspring that could not survive selection even if valid is not checked at all. A
+/// motion needing more than motion_query_budget distance queries counts as invalid.
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/genetic/random.hpp"
