@@ -4,6 +4,7 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/planner/planner.hpp"
 #include "hgaplan/scenario/scenario.hpp"
+#include "hgaplan/version.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,8 @@ motion. Options override the scenario's "planner" block.
 output:
   -o, --output FILE         write the result JSON to FILE ('-': to stdout, summary to stderr)
   -q, --quiet               no progress on stderr
+  -h, --help                this help
+  -V, --version             the version
 
 planner options (see the scenario format for ranges and defaults):
   --mode hga|conventional   seed each IG from the previous one (hga) or randomly (conventional)
@@ -80,6 +83,7 @@ struct Arguments {
     std::string output;
     bool quiet = false;
     bool help = false;
+    bool version = false;
     std::vector<std::pair<std::string, std::string>> overrides;  // flag, value
 };
 
@@ -104,6 +108,8 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
         };
         if (arg == "-h" || arg == "--help") {
             a.help = true;
+        } else if (arg == "-V" || arg == "--version") {
+            a.version = true;
         } else if (arg == "-q" || arg == "--quiet") {
             a.quiet = true;
         } else if (arg == "-o" || arg == "--output") {
@@ -175,6 +181,10 @@ int run_plan(const std::vector<std::string>& args) {
         a = parse_arguments(args);
         if (a.help) {
             std::cout << plan_usage;
+            return 0;
+        }
+        if (a.version) {
+            std::cout << "hga_plan " << version << '\n';
             return 0;
         }
         if (a.scenario.empty()) throw ScenarioError("plan needs a SCENARIO.json argument (try 'hga_plan plan --help')");

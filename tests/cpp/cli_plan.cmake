@@ -63,3 +63,5 @@ add_test(NAME cli_plan_no_scenario
                  -DEXPECT_CODE=2 "-DEXPECT_STDERR=needs a SCENARIO.json" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_help COMMAND hga_plan plan --help)
 set_tests_properties(cli_plan_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hga_plan plan SCENARIO.json.*exit codes")
+add_test(NAME cli_plan_version COMMAND hga_plan plan --version)
+set_tests_properties(cli_plan_version PROPERTIES PASS_REGULAR_EXPRESSION "hga_plan [0-9]+\\.[0-9]+\\.[0-9]+")
