@@ -36,6 +36,7 @@ def run(scenario, **options):
     plan = hgaplan.plan(scenario, **options)
     wall = time.perf_counter() - t0
     gens = np.array([g["generations"] for g in plan.per_goal], dtype=float)
+    reached = np.array([g["reached"] for g in plan.per_goal], dtype=bool)
     return {
         "success": plan.success,
         "seconds": wall,
@@ -43,6 +44,8 @@ def run(scenario, **options):
         "gens_per_ig": float(gens.mean()) if len(gens) else float("nan"),
         "gens_per_ig_after_first": float(gens[1:].mean()) if len(gens) > 1 else float("nan"),
         "median_gens_per_ig": float(np.median(gens)) if len(gens) else float("nan"),
+        # As the paper's Figure 13: IGs that were not reached left out.
+        "gens_per_reached_ig": float(gens[reached].mean()) if reached.any() else float("nan"),
         "evals_per_second": plan.metrics["evaluations_per_second"],
         "average_variation": plan.metrics["average_variation"],
         "total_joint_change": plan.metrics["total_joint_change"],
@@ -51,8 +54,8 @@ def run(scenario, **options):
 
 def modes(examples, seeds):
     print("1. hga versus conventional (threads 1, medians over seeds %d..%d)" % (seeds[0], seeds[-1]))
-    header = (f"{'scene':<20} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>9} {'gen/IG':>7} {'gen/IG>1':>9} "
-              f"{'evals/s':>10} {'link var':>9}")
+    header = (f"{'scene':<16} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>8} {'gen/IG':>7} {'gen/IG>1':>9} "
+              f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9}")
     print(header)
     ratios = []
     for name in examples:
@@ -63,22 +66,26 @@ def modes(examples, seeds):
             m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
             ok = sum(r["success"] for r in rows)
             summary[mode] = m
-            print(f"{name:<20} {mode:<13} {ok:>2}/{len(rows):<2} {m['igs']:>4.0f} {m['seconds'] * 1e3:>9.1f} "
-                  f"{m['gens_per_ig']:>7.1f} {m['gens_per_ig_after_first']:>9.1f} {m['evals_per_second']:>10.3g} "
-                  f"{m['average_variation']:>9.4f}")
+            print(f"{name:<16} {mode:<13} {ok:>2}/{len(rows):<2} {m['igs']:>4.0f} {m['seconds'] * 1e3:>8.1f} "
+                  f"{m['gens_per_ig']:>7.1f} {m['gens_per_ig_after_first']:>9.1f} {m['median_gens_per_ig']:>7.1f} "
+                  f"{m['gens_per_reached_ig']:>8.1f} {m['evals_per_second']:>9.3g} {m['average_variation']:>9.4f}")
         r_all = summary["conventional"]["gens_per_ig"] / summary["hga"]["gens_per_ig"]
         r_after = summary["conventional"]["gens_per_ig_after_first"] / summary["hga"]["gens_per_ig_after_first"]
-        ratios.append((name, r_all, r_after))
+        r_reached = summary["conventional"]["gens_per_reached_ig"] / summary["hga"]["gens_per_reached_ig"]
+        ratios.append((name, r_all, r_after, r_reached))
     print()
-    for name, r_all, r_after in ratios:
-        print(f"   {name:<20} conventional/hga generations per IG: {r_all:.2f}x (IGs after the first: {r_after:.2f}x)"
-              f"   target >= 5x: {'met' if r_all >= 5 else 'NOT met'}")
+    print("   columns: gen/IG mean over all IGs (an unreached IG counts max_generations), gen/IG>1 the same")
+    print("   without IG_1 (random in both modes), median over IGs, reached: mean over reached IGs (Figure 13)")
+    for name, r_all, r_after, r_reached in ratios:
+        print(f"   {name:<16} conventional/hga generations per IG: {r_all:.2f}x (after IG_1: {r_after:.2f}x, "
+              f"reached IGs: {r_reached:.2f}x)   target >= 5x: {'met' if r_all >= 5 else 'NOT met'}")
     print()
 
 
 def threads(example, seeds, population):
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"2. threads 1 versus 2 at population {population} ({example}, medians over seeds; "
-          f"{os.cpu_count()} cores on this machine)")
+          f"{os.cpu_count()} cores, load average {load:.1f}: a loaded machine cannot show the scaling)")
     s = hgaplan.load_scenario(hgaplan.example_path(example))
     rates = {}
     for t in (1, 2):
