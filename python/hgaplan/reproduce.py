@@ -39,9 +39,9 @@ DESCRIPTIONS = {
     "three_obstacles": "6 links, three obstacles (paper Fig. 7); population 100, 600 generations, 10% inherited",
     "two_obstacles": "6 links, a small and a much larger obstacle the random GA reaches over (Figs. 10-13)",
     "narrow_passage": "6 links, crowded, through a 1.3-wide gap in a wall (Fig. 15)",
-    "three_link_40": "3 links (3-gene chromosome), 40 IGs (Fig. 16, vs. a 120-gene chromosome in [33])",
+    "three_link_40": "3 links (3-gene chromosome), 40 IGs along the funnel-optimised route (Fig. 16, vs. a 120-gene chromosome in [33])",
     "hyper_redundant_20": "ours: 20 links of 0.3, joint limits +-0.8 rad, four obstacles",
-    "u_obstacle": "ours: 6 links reaching into a non-convex U-shaped obstacle",
+    "u_obstacle": "ours: 6 links reaching 1.6 deep into the 1.6-wide cavity of a non-convex U-shaped obstacle",
 }
 
 
