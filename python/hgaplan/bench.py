@@ -357,7 +357,8 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
             if planner not in OURS and not have_ompl:
                 continue
             n = seeds if planner not in OURS or tags.get("suite") != "examples" else settings.get("ours_example_seeds") or seeds
-            for seed in range(1, n + 1):
+            first = settings.get("first_seed", 1)
+            for seed in range(first, first + n):
                 jobs.append({"scene": scene, "planner": planner, "seed": seed, "time_limit": limit,
                              "options": hga_options if planner in OURS else None, "bin_dir": bin_dir, **tags})
 
@@ -383,12 +384,13 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
             add(horn_scene(links), scaling_planners, settings["horn_seeds"], settings["horn_limit"],
                 suite="horn", family="horn", size=links)
     if "threads" in suites:
+        # Scenes our planner solves, so that the times compare whole plans, not time limits.
         examples = _example_scenes()
-        default = [s for s in examples if s.get("name") == "three_obstacles"] or examples[:1]
-        scenes = default + ([] if settings["scaling_planners"] else [cluttered_scene(25)])
+        wanted = ["three_obstacles"] if settings["scaling_planners"] else ["three_obstacles", "two_obstacles", "u_obstacle"]
+        scenes = [s for s in examples if s.get("name") in wanted] or examples[:1]
         for scene in scenes:
             for threads in (1, 2):
-                for seed in range(1, settings["thread_seeds"] + 1):
+                for seed in range(settings.get("first_seed", 1), settings.get("first_seed", 1) + settings["thread_seeds"]):
                     jobs.append({"scene": scene, "planner": "hga", "seed": seed, "time_limit": settings["thread_limit"],
                                  "threads": threads, "options": hga_options, "bin_dir": bin_dir, "suite": "threads",
                                  "family": scene["name"], "size": threads})
@@ -613,6 +615,10 @@ def verdicts(runs: list[dict], have_ompl: bool) -> list[str]:
               and (r.get("family") != "passage" or r.get("size", 0) >= 10)
               and (r.get("family") != "horn" or r.get("size", 0) >= 10)]
     for (family, size), group in sorted(_group(narrow, "family", "size").items()):
+        solved = {p: summarise([r for r in group if r["planner"] == p]).get("success", 0) for p in ("hga", "rrtconnect")}
+        if not any(solved.values()):
+            parts.append(f"{family} {_fmt(size)}: neither solved it")
+            continue
         ratio = _ratio(med_time(group, "hga"), med_time(group, "rrtconnect"))
         ok &= ratio <= 0.1
         parts.append(f"{family} {_fmt(size)}: {_fmt(ratio)}")
@@ -775,6 +781,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("--no-ompl", action="store_true", help="run our planners only, even if hga_ompl exists")
     parser.add_argument("--ours-seeds", type=int, default=None, help="seeds for hga and conventional on the example scenes "
                         "(default: as --seeds)")
+    parser.add_argument("--first-seed", type=int, default=1, help="seeds run are first, first+1, ... (to extend a run)")
     parser.add_argument("--report", default=None, help="path of the Markdown report (default: OUT/benchmarks.md)")
     parser.add_argument("--notes", default=None, help="a Markdown file inserted after the targets (the discussion)")
     parser.add_argument("--report-from", nargs="+", default=None, metavar="RUNS_JSON",
@@ -794,6 +801,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         for key in ("example_limit", "scaling_limit", "horn_limit", "thread_limit"):
             settings[key] = args.time_limit
 
+    settings["first_seed"] = args.first_seed
     if args.ours_seeds is not None:
         settings["ours_example_seeds"] = args.ours_seeds
 
