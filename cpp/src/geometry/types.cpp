@@ -51,7 +51,22 @@ bool point_in_polygon(const std::vector<Vec2>& ring, const Vec2& p) {
 
 std::string Workspace::obstacle_label(std::size_t index) const {
     std::string label = "obstacles[" + std::to_string(index) + "]";
-    if (index < obstacles.size() && !obstacles[index].name.empty()) label += " (\"" + obstacles[index].name + "\")";
+    if (index < obstacles.size() && !obstacles[index].name.empty()) {
+        // Control characters as \u00XX: a NUL would cut the message short in Python, a newline split it.
+        static const char* hex = "0123456789abcdef";
+        label += " (\"";
+        for (const char c : obstacles[index].name) {
+            const auto b = static_cast<unsigned char>(c);
+            if (b < 0x20 || b == 0x7f) {
+                label += "\\u00";
+                label += hex[b >> 4];
+                label += hex[b & 15];
+            } else {
+                label += c;
+            }
+        }
+        label += "\")";
+    }
     return label;
 }
 

@@ -33,6 +33,25 @@ std::string type_name(const json& v) {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) { throw ScenarioError(where + ": " + what); }
 
+/// Text from the document (a key, a name, an enum value) for a message: control characters as
+/// \u00XX, since a NUL cuts the message short in Python and a newline splits it.
+std::string shown(const std::string& text) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+        const auto b = static_cast<unsigned char>(c);
+        if (b < 0x20 || b == 0x7f) {
+            out += "\\u00";
+            out += hex[b >> 4];
+            out += hex[b & 15];
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 void expect_object(const json& v, const std::string& where, const std::set<std::string>& allowed,
                    const std::set<std::string>& required = {}) {
     if (!v.is_object()) fail(where.empty() ? "document" : where, "expected an object, got " + type_name(v));
@@ -42,7 +61,7 @@ void expect_object(const json& v, const std::string& where, const std::set<std::
             std::string known;
             for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
             // An empty key would make the message start with ": "; quote it.
-            fail(prefix + (it.key().empty() ? "\"\"" : it.key()), "unknown key (expected one of: " + known + ")");
+            fail(prefix + (it.key().empty() ? "\"\"" : shown(it.key())), "unknown key (expected one of: " + known + ")");
         }
     }
     for (const std::string& key : required) {
@@ -175,19 +194,19 @@ json parse_json(const std::string& text, const std::string& what) {
 GaMode parse_mode(const std::string& s, const std::string& where) {
     if (s == "hga") return GaMode::hga;
     if (s == "conventional") return GaMode::conventional;
-    fail(where, "expected \"hga\" or \"conventional\", got \"" + s + "\"");
+    fail(where, "expected \"hga\" or \"conventional\", got \"" + shown(s) + "\"");
 }
 
 CollisionCheck parse_check(const std::string& s, const std::string& where) {
     if (s == "motion") return CollisionCheck::motion;
     if (s == "configuration") return CollisionCheck::configuration;
-    fail(where, "expected \"motion\" or \"configuration\", got \"" + s + "\"");
+    fail(where, "expected \"motion\" or \"configuration\", got \"" + shown(s) + "\"");
 }
 
 RouteKind parse_route(const std::string& s, const std::string& where) {
     if (s == "midpoint") return RouteKind::midpoint;
     if (s == "optimised" || s == "optimized") return RouteKind::optimised;
-    fail(where, "expected \"midpoint\" or \"optimised\", got \"" + s + "\"");
+    fail(where, "expected \"midpoint\" or \"optimised\", got \"" + shown(s) + "\"");
 }
 
 void read_options(PlannerOptions& o, const json& v, const std::string& where) {
@@ -274,7 +293,7 @@ Scenario read_scenario(const json& doc) {
             expect_object(o, where, {"name", "vertices"}, {"vertices"});
             Polygon polygon;
             if (o.contains("name")) polygon.name = text(o["name"], where + ".name");
-            const std::string label = polygon.name.empty() ? where : where + " (\"" + polygon.name + "\")";
+            const std::string label = polygon.name.empty() ? where : where + " (\"" + shown(polygon.name) + "\")";
             const json& vs = o["vertices"];
             if (!vs.is_array()) fail(label + ".vertices", "expected an array of points, got " + type_name(vs));
             if (vs.size() > ScenarioLimits::max_vertices_per_obstacle) {
