@@ -143,7 +143,8 @@ void apply_override(PlannerOptions& options, const std::string& flag, const std:
     nlohmann::json obj = nlohmann::json::object();
     obj[key] = v;
     try {
-        apply_planner_options(options, obj.dump(), "planner");
+        // replace: a value that is not UTF-8 becomes an invalid value, reported as such.
+        apply_planner_options(options, obj.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "planner");
     } catch (const ScenarioError& e) {
         throw ScenarioError(flag + ": " + e.what());
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace hgaplan {
 
@@ -92,27 +93,29 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     s.xy.resize(2 * (k + 1));
     s.dq.resize(k);
     s.bound.resize(m);
-    s.horizon.resize(m);
 
     for (std::size_t i = 0; i < k; ++i) s.dq[i] = q1[i] - q0[i];
     const double half_width = 0.5 * robot.width;
     // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i.
-    auto reach_bound = [&](std::size_t i, std::size_t j) {
-        double r = half_width;
-        for (std::size_t mm = i; mm <= j; ++mm) r += robot.links[mm];
-        return r;
-    };
+    // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i. For each
+    // link j the suffix sums S_j(i) = sum_{i <= l <= j} R(l, j) |dq_l| give the link's bound
+    // S_j(0) and every pair (a, j)'s bound S_j(a + 1): O(k^2) in all.
+    s.cum.assign(k + 1, 0.0);
+    for (std::size_t i = 0; i < k; ++i) s.cum[i + 1] = s.cum[i] + robot.links[i];
+    s.suffix.assign(k + 1, 0.0);
+    // offset[a]: index of pair (a, a + 2) among the pairs, listed (0,2), (0,3), ..., (1,3), ...
+    s.offset.assign(k, 0);
+    for (std::size_t a = 1; a < k; ++a) s.offset[a] = s.offset[a - 1] + (k > a + 1 ? k - a - 1 : 0);
     for (std::size_t j = 0; j < k; ++j) {
-        double b = 0.0;
-        for (std::size_t i = 0; i <= j; ++i) b += reach_bound(i, j) * std::fabs(s.dq[i]);
-        s.bound[j] = b;
-    }
-    for (std::size_t p = 0; p < s.pair_a.size(); ++p) {
-        const auto a = static_cast<std::size_t>(s.pair_a[p]);
-        const auto b = static_cast<std::size_t>(s.pair_b[p]);
-        double bb = 0.0;
-        for (std::size_t i = a + 1; i <= b; ++i) bb += reach_bound(i, b) * std::fabs(s.dq[i]);
-        s.bound[k + p] = bb;
+        double acc = 0.0;
+        for (std::size_t i = j + 1; i-- > 0;) {
+            acc += (s.cum[j + 1] - s.cum[i] + half_width) * std::fabs(s.dq[i]);
+            s.suffix[i] = acc;
+        }
+        s.bound[j] = s.suffix[0];
+        if (robot.self_collision) {
+            for (std::size_t a = 0; a + 2 <= j; ++a) s.bound[k + s.offset[a] + (j - a - 2)] = s.suffix[a + 1];
+        }
     }
 
     // Fast rejection: a collision found at a sample is a real one, and most motions that collide
@@ -173,23 +176,38 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         return result;
     };
 
-    double t = 0.0;
     std::copy(q0, q0 + k, s.q.begin());
     forward_into(robot, s.q.data(), s.xy.data());
     const bool have_start = start && start->distance.size() == m && start->q.size() == k;
+    // A min-heap of (horizon, constraint): only constraints whose horizon is before t = 1 are
+    // kept, and each step costs O(log m) however many constraints there are (a long arm has
+    // k + (k-1)(k-2)/2 of them).
+    auto later = [](const std::pair<double, std::size_t>& x, const std::pair<double, std::size_t>& y) {
+        return x.first > y.first || (x.first == y.first && x.second > y.second);
+    };
+    auto& heap = s.heap;
+    heap.clear();
     for (std::size_t c = 0; c < m; ++c) {
+        if (!have_start && result.queries >= options.max_queries) {
+            result.status = MotionStatus::budget;
+            result.t = 0.0;
+            return result;
+        }
         const double d = have_start ? start->distance[c] : measure(c, 0.0);
         if (!(d > tol)) return fail(0.0, c);
-        s.horizon[c] = s.bound[c] > 0.0 ? d / s.bound[c] : infinity;
+        const double h = s.bound[c] > 0.0 ? d / s.bound[c] : infinity;
+        if (h < 1.0) heap.emplace_back(h, c);
     }
+    std::make_heap(heap.begin(), heap.end(), later);
 
-    for (;;) {
-        t = *std::min_element(s.horizon.begin(), s.horizon.end());
-        if (t >= 1.0) break;
+    while (!heap.empty()) {
+        const double t = heap.front().first;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + t * s.dq[i];
         forward_into(robot, s.q.data(), s.xy.data());
-        for (std::size_t c = 0; c < m; ++c) {
-            if (s.horizon[c] > t) continue;
+        while (!heap.empty() && heap.front().first <= t) {
+            std::pop_heap(heap.begin(), heap.end(), later);
+            const std::size_t c = heap.back().second;
+            heap.pop_back();
             if (result.queries >= options.max_queries) {
                 result.status = MotionStatus::budget;
                 result.t = t;
@@ -197,8 +215,13 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             }
             const double d = measure(c, t);
             if (!(d > tol)) return fail(t, c);
-            // Strictly increasing: d > tol > 0 and bound > 0 (a zero bound never expires).
-            s.horizon[c] = t + d / s.bound[c];
+            // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
+            // the constraint is measured again and the budget ends it).
+            const double h = t + d / s.bound[c];
+            if (h < 1.0) {
+                heap.emplace_back(h, c);
+                std::push_heap(heap.begin(), heap.end(), later);
+            }
         }
     }
     result.status = MotionStatus::free;

@@ -28,8 +28,10 @@ std::string fmt(double v, int precision = 4) {
     return s.str();
 }
 
-// Re-checks the trajectory independently of how it was planned and fills the metrics.
-void verify(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs, Plan& plan) {
+// Re-checks the trajectory independently of how it was planned and fills the metrics. Motions
+// still unchecked at `deadline` (the time limit) count as invalid; returns how many those are.
+std::size_t verify(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs, Plan& plan,
+                   Clock::time_point deadline) {
     const Robot& robot = checker.robot();
     const std::size_t k = robot.dof();
     PlanMetrics& m = plan.metrics;
@@ -46,6 +48,7 @@ void verify(const CollisionChecker& checker, const std::vector<std::vector<doubl
     }
     if (configs.empty()) m.min_clearance = 0.0;
     MotionScratch scratch;
+    std::size_t unchecked = 0;
     m.link_variation.assign(configs.size() > 1 ? k : 0, 0.0);
     m.joint_variation.assign(configs.size() > 1 ? k : 0, 0.0);
     m.total_joint_change = 0.0;
@@ -54,7 +57,12 @@ void verify(const CollisionChecker& checker, const std::vector<std::vector<doubl
     for (std::size_t r = 1; r < configs.size(); ++r) {
         const auto& a = configs[r - 1];
         const auto& b = configs[r];
-        if (!check_motion(checker, a.data(), b.data(), MotionCheckOptions{}, &scratch).free()) ++m.invalid_motions;
+        if (Clock::now() >= deadline) {
+            ++unchecked;
+            ++m.invalid_motions;
+        } else if (!check_motion(checker, a.data(), b.data(), MotionCheckOptions{}, &scratch).free()) {
+            ++m.invalid_motions;
+        }
         double theta_a = 0.0, theta_b = 0.0;
         for (std::size_t i = 0; i < k; ++i) {
             const double dq = std::fabs(b[i] - a[i]);
@@ -77,6 +85,7 @@ void verify(const CollisionChecker& checker, const std::vector<std::vector<doubl
         }
         m.average_variation = k ? sum / static_cast<double>(k) : 0.0;
     }
+    return unchecked;
 }
 
 }  // namespace
@@ -217,7 +226,13 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     plan.timings.local_seconds = seconds_since(tl);
 
     const Clock::time_point tv = Clock::now();
-    verify(checker, configs, plan);
+    // The re-check may overrun the limit by a quarter of it plus 0.25 s, so that a plan stopped
+    // by the limit still has its partial trajectory re-checked; what is left then counts invalid.
+    const Clock::time_point deadline =
+        opts.time_limit ? t0 + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(1.25 * *opts.time_limit + 0.25))
+                        : Clock::time_point::max();
+    const std::size_t unchecked = verify(checker, configs, plan, deadline);
     plan.configurations.resize(static_cast<Eigen::Index>(configs.size()), static_cast<Eigen::Index>(k));
     for (std::size_t r = 0; r < configs.size(); ++r)
         for (std::size_t i = 0; i < k; ++i)
@@ -233,6 +248,11 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                                    : 0.0;
     plan.timings.verify_seconds = seconds_since(tv);
 
+    if (unchecked > 0) {
+        const std::string note = "time limit of " + fmt(time_limit) + " s reached while re-checking: " +
+                                 std::to_string(unchecked) + " motions not re-checked (counted invalid)";
+        reason = reason.empty() ? note : reason + "; " + note;
+    }
     if (reason.empty() && (m.invalid_configurations > 0 || m.invalid_motions > 0)) {
         reason = std::to_string(m.invalid_configurations) + " configurations and " + std::to_string(m.invalid_motions) +
                  " motions are invalid on re-check";

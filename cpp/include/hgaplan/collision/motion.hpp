@@ -17,6 +17,7 @@
 #include "hgaplan/collision/checker.hpp"
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace hgaplan {
@@ -49,8 +50,10 @@ struct MotionResult {
 
 /// Reusable buffers, so that hot loops do not allocate. One per thread.
 struct MotionScratch {
-    std::vector<double> q, xy, bound, horizon, dq;
+    std::vector<double> q, xy, bound, dq, cum, suffix;
     std::vector<int> pair_a, pair_b;
+    std::vector<std::size_t> offset;
+    std::vector<std::pair<double, std::size_t>> heap;
 };
 
 /// The distances at a motion's start configuration, shared by every motion that starts there

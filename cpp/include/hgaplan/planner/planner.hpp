@@ -63,7 +63,9 @@ public:
 
     /// Plans `scenario` with this planner's options (scenario.options is not used: see
     /// hgaplan::plan for that). Planning failures (no route, an IG not reached, the time limit)
-    /// are a Plan with success = false and a reason, not exceptions.
+    /// are a Plan with success = false and a reason, not exceptions. time_limit is checked
+    /// before every generation; the re-check of the trajectory afterwards may run until
+    /// 1.25 * time_limit + 0.25 s, and motions not re-checked by then count as invalid.
     /// @throws ScenarioError for an invalid scenario; Cancelled when control.cancel is set;
     /// whatever control.progress throws.
     Plan plan(const Scenario& scenario, const PlanControl& control = {});
