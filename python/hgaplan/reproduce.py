@@ -19,6 +19,7 @@ import json
 import math
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -512,11 +513,19 @@ def write_report(report: Report, path: Path) -> str:
         gc = [g for e in s.examples for g in reached_generations(report.comparison(e, check, "conventional"))]
         if gh and gc:
             mh, mc = quartiles(gh)[1], quartiles(gc)[1]
-            ratio = mc / mh if mh > 0 else float("inf")
-            verdict = (f"**reproduced** ({ratio:.2g}x fewer)" if ratio > 1 else
-                       f"**not reproduced**: conventional needs {1 / ratio:.2g}x fewer" if ratio < 1 else "**not reproduced**: equal")
+            ah, ac = float(np.mean(gh)), float(np.mean(gc))
+            ratio = ac / ah if ah > 0 else float("inf")
+            if ratio >= 1.5:
+                verdict = f"**reproduced** ({ratio:.2g}x fewer on average)"
+            elif ratio > 1.05:
+                verdict = (f"**reproduced only marginally** ({ratio:.2g}x fewer on average): from a random population our GA "
+                           f"already reaches most IGs in about {_fmt(mc)} generations, leaving inheritance little to save")
+            elif ratio < 0.95:
+                verdict = f"**not reproduced**: conventional needs {1 / ratio:.2g}x fewer"
+            else:
+                verdict = "**not reproduced**: about equal"
             add(f"| hga needs fewer generations per IG (Fig. 13), {check} check, all examples, reached IGs | "
-                f"median {_fmt(mh)} vs {_fmt(mc)} ({len(gh)} / {len(gc)} IGs) | {verdict} |")
+                f"median {_fmt(mh)} vs {_fmt(mc)}, mean {_fmt(ah)} vs {_fmt(ac)} ({len(gh)} / {len(gc)} IGs) | {verdict} |")
     for check in CHECKS:
         rows_h = [r for e in s.examples for r in report.comparison(e, check, "hga")]
         rows_c = [r for e in s.examples for r in report.comparison(e, check, "conventional")]
@@ -530,6 +539,10 @@ def write_report(report: Report, path: Path) -> str:
             verdict = "**reproduced**"
         elif sum(bad_h) == 0 and sum(bad_c) == 0:
             verdict = "**not reproduced**: neither produced any (the GA only accepts valid chromosomes for reached IGs)"
+        elif bad_h[0] == 0 and bad_c[0] == 0 and bad_h[1] < bad_c[1]:
+            verdict = ("**not reproduced** as stated: neither mode left an invalid configuration in these "
+                       "runs; the motions between configurations, which the paper does not "
+                       f"check, are invalid in both, hga fewer ({bad_h[1]} vs {bad_c[1]})")
         elif sum(bad_h) < sum(bad_c):
             verdict = f"**not reproduced** as stated: hga has fewer, but not none ({plans_h} of {len(rows_h)} plans)"
         else:
@@ -542,7 +555,10 @@ def write_report(report: Report, path: Path) -> str:
         tc = [x for e in s.examples for x in _values(report.comparison(e, check, "conventional"), "seconds")]
         if th and tc:
             mh, mc = quartiles(th)[1], quartiles(tc)[1]
-            verdict = f"**reproduced** ({mc / mh:.2g}x faster)" if mh < mc else "**not reproduced**"
+            ratio = mc / mh if mh > 0 else float("inf")
+            verdict = (f"**reproduced** (hga {ratio:.2g}x faster)" if ratio >= 1.5 else
+                       f"**reproduced only marginally** (hga {ratio:.2g}x faster)" if ratio > 1.05 else
+                       "**not reproduced**: about equal" if ratio >= 0.95 else f"**not reproduced**: hga {1 / ratio:.2g}x slower")
             add(f"| the conventional GA needs more time (Conclusion), {check} check, all plans | median "
                 f"{_fmt(mh)} s vs {_fmt(mc)} s | {verdict} |")
     pops = [(p, select(runs, experiment="population", population=p)) for p in s.populations]
@@ -581,7 +597,7 @@ def write_report(report: Report, path: Path) -> str:
         if h[1] and h[3]:
             good = h[0] >= 0.9 * h[1] and h[2] >= 0.9 * h[3]
             verdict = ("**reproduced**" if good else
-                       f"**not reproduced**: hga completes only {h[2]} of {h[3]} motion-checked plans "
+                       f"**not reproduced reliably**: hga completes only {h[2]} of {h[3]} motion-checked plans "
                        f"(IGs left unreached after 600 generations once the inherited population is stuck), "
                        f"though it beats conventional ({c[2]} of {c[3]})" if h[2] > c[2] else
                        f"**not reproduced**: hga completes {h[2]} of {h[3]}, conventional {c[2]} of {c[3]}")
@@ -670,6 +686,8 @@ def write_report(report: Report, path: Path) -> str:
                     vc = [r["link_variation"][i] for r in c if r["link_variation"]]
                     add(f"| link {i + 1} variation (rad) | {_med(vh)} | {_med(vc)} |")
             add(f"| generations per reached IG | {_med(reached_generations(h))} | {_med(reached_generations(c))} |")
+            add(f"| generations per plan (all IGs, unreached ones included) | {_med([sum(r['generations']) for r in h])} | "
+                f"{_med([sum(r['generations']) for r in c])} |")
             add(f"| IGs not reached (all seeds) | {sum(len(r['reached']) - sum(r['reached']) for r in h)} | "
                 f"{sum(len(r['reached']) - sum(r['reached']) for r in c)} |")
             add(f"| invalid configurations (sum; plans with any) | {sum(r['invalid_configurations'] for r in h)}; "
@@ -688,9 +706,14 @@ def write_report(report: Report, path: Path) -> str:
                 if key in report.figures:
                     add(_img(report, key, f"{example} {check}: {alt}"))
                     add("")
-            failures = sorted({r["reason"] for r in h + c if r["reason"]})
+            failures = {}
+            for r in h + c:
+                if r["reason"]:
+                    key = (r["mode"], re.sub(r"\d+(\.\d+)?(e-?\d+)?", "#", r["reason"]))
+                    failures[key] = failures.get(key, 0) + 1
             if failures:
-                add("Failure reasons seen: " + "; ".join(f"`{x}`" for x in failures[:4]) + (" ..." if len(failures) > 4 else ""))
+                add("Failure reasons (numbers as #): " + "; ".join(
+                    f"{mode} {n}x `{text}`" for (mode, text), n in sorted(failures.items(), key=lambda kv: (kv[0][0] != "hga", -kv[1]))))
                 add("")
 
     # --- convergence ---

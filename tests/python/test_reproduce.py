@@ -50,5 +50,7 @@ def test_hga_joint_variation_below_conventional(quick_run):
             conventional = [r["average_variation"] for r in rows if r["mode"] == "conventional"]
             assert len(hga) == len(conventional) == reproduce.QUICK.seeds
             assert statistics.median(hga) < statistics.median(conventional), (example, check)
+            change = {mode: [r["total_joint_change"] for r in rows if r["mode"] == mode] for mode in ("hga", "conventional")}
+            assert statistics.median(change["hga"]) < statistics.median(change["conventional"]), (example, check)
             compared += 1
     assert compared >= 3
