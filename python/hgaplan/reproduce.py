@@ -311,6 +311,11 @@ def _first_generations(rows) -> list[int]:
     return [r["generations"][0] if r["reached"][0] else (r["max_generations"] or 600) for r in rows if r["generations"]]
 
 
+def _ok(rows) -> str:
+    """``reached/n; success/n``."""
+    return f"{sum(_all_reached(r) for r in rows)}/{len(rows)}; {sum(r['success'] for r in rows)}/{len(rows)}"
+
+
 def _all_reached(r) -> bool:
     return bool(r["reached"]) and all(r["reached"]) and len(r["reached"]) == r["goal_count"]
 
@@ -728,11 +733,11 @@ def write_report(report: Report, path: Path) -> str:
         add("")
         add(f"{s.convergence_example}, hga, configuration check, seeds 1..{s.sweep_seeds}:")
         add("")
-        add("| population | success | generations IG 1 (unreached = max) | generations per reached IG | evaluations per plan | plan time (s) |")
+        add("| population | every IG reached; full success | generations IG 1 (unreached = max) | generations per reached IG | evaluations per plan | plan time (s) |")
         add("|---|---|---|---|---|---|")
         for p, rows in pops:
             first = _first_generations(rows)
-            add(f"| {p} | {sum(r['success'] for r in rows)}/{len(rows)} | {_med(first)} | {_med(reached_generations(rows))} | "
+            add(f"| {p} | {_ok(rows)} | {_med(first)} | {_med(reached_generations(rows))} | "
                 f"{_med(_values(rows, 'evaluations'))} | {_med(_values(rows, 'seconds'))} |")
         add("")
         add(_img(report, "convergence", "convergence"))
@@ -744,11 +749,11 @@ def write_report(report: Report, path: Path) -> str:
         if rows:
             add(f"## Effect of `inherit_fraction` ({example}, hga, configuration check)")
             add("")
-            add("| inherit_fraction | success | average link variation (rad) | generations per reached IG | invalid motions (sum) | plan time (s) |")
+            add("| inherit_fraction | every IG reached; full success | average link variation (rad) | generations per reached IG | invalid motions (sum) | plan time (s) |")
             add("|---|---|---|---|---|---|")
             for v in s.inherit_fractions:
                 rs = select(rows, inherit_fraction=v)
-                add(f"| {v:g} | {sum(r['success'] for r in rs)}/{len(rs)} | {_med(_values(rs, 'average_variation'))} | "
+                add(f"| {v:g} | {_ok(rs)} | {_med(_values(rs, 'average_variation'))} | "
                     f"{_med(reached_generations(rs))} | {sum(r['invalid_motions'] for r in rs)} | {_med(_values(rs, 'seconds'))} |")
             add("")
             add(_img(report, f"inherit:{example}", "inherit fraction"))
@@ -757,12 +762,12 @@ def write_report(report: Report, path: Path) -> str:
         if rows:
             add(f"## Effect of `smoothness_weight` ({example}, configuration check; our extension, 0 = the paper)")
             add("")
-            add("| smoothness_weight | mode | success | average link variation (rad) | generations per reached IG | plan time (s) |")
+            add("| smoothness_weight | mode | every IG reached; full success | average link variation (rad) | generations per reached IG | plan time (s) |")
             add("|---|---|---|---|---|---|")
             for v in s.smoothness_weights:
                 for mode in MODES:
                     rs = select(rows, smoothness_weight=v, mode=mode)
-                    add(f"| {v:g} | {mode} | {sum(r['success'] for r in rs)}/{len(rs)} | {_med(_values(rs, 'average_variation'))} | "
+                    add(f"| {v:g} | {mode} | {_ok(rs)} | {_med(_values(rs, 'average_variation'))} | "
                         f"{_med(reached_generations(rs))} | {_med(_values(rs, 'seconds'))} |")
             add("")
             add(_img(report, f"smoothness:{example}", "smoothness weight"))
