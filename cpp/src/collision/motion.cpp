@@ -97,26 +97,83 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     for (std::size_t i = 0; i < k; ++i) s.dq[i] = q1[i] - q0[i];
     const double half_width = 0.5 * robot.width;
     // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i.
-    // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i. For each
-    // link j the suffix sums S_j(i) = sum_{i <= l <= j} R(l, j) |dq_l| give the link's bound
-    // S_j(0) and every pair (a, j)'s bound S_j(a + 1): O(k^2) in all.
+    // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i.
     s.cum.assign(k + 1, 0.0);
     for (std::size_t i = 0; i < k; ++i) s.cum[i + 1] = s.cum[i] + robot.links[i];
-    s.suffix.assign(k + 1, 0.0);
-    // offset[a]: index of pair (a, a + 2) among the pairs, listed (0,2), (0,3), ..., (1,3), ...
-    s.offset.assign(k, 0);
-    for (std::size_t a = 1; a < k; ++a) s.offset[a] = s.offset[a - 1] + (k > a + 1 ? k - a - 1 : 0);
-    for (std::size_t j = 0; j < k; ++j) {
-        double acc = 0.0;
-        for (std::size_t i = j + 1; i-- > 0;) {
-            acc += (s.cum[j + 1] - s.cum[i] + half_width) * std::fabs(s.dq[i]);
-            s.suffix[i] = acc;
+    auto reach_bound = [&](std::size_t i, std::size_t j) { return s.cum[j + 1] - s.cum[i] + half_width; };
+    // Up to 64 links the bounds are summed term by term, O(k^3), and the second, quadratic safe
+    // step below is used; beyond, the bounds come from suffix sums S_j(i) =
+    // sum_{i <= l <= j} R(l, j) |dq_l|, O(k^2) (link j: S_j(0), pair (a, j): S_j(a + 1)), and
+    // the step is d / B alone.
+    const bool small = k <= 64;
+    if (small) {
+        for (std::size_t j = 0; j < k; ++j) {
+            double b = 0.0;
+            for (std::size_t i = 0; i <= j; ++i) b += reach_bound(i, j) * std::fabs(s.dq[i]);
+            s.bound[j] = b;
         }
-        s.bound[j] = s.suffix[0];
-        if (robot.self_collision) {
-            for (std::size_t a = 0; a + 2 <= j; ++a) s.bound[k + s.offset[a] + (j - a - 2)] = s.suffix[a + 1];
+        for (std::size_t p = 0; p < s.pair_a.size(); ++p) {
+            const auto a = static_cast<std::size_t>(s.pair_a[p]);
+            const auto b = static_cast<std::size_t>(s.pair_b[p]);
+            double bb = 0.0;
+            for (std::size_t i = a + 1; i <= b; ++i) bb += reach_bound(i, b) * std::fabs(s.dq[i]);
+            s.bound[k + p] = bb;
+        }
+        // tail(m, j) = sum_{m <= i <= j} |dq_i| G(i, j), G(i, j) = sum_{i < l <= j} R(l, j) |dq_l|
+        // being the rate at which the distance from joint i to link j can grow (k x k, row j).
+        s.tail.assign(k * k, 0.0);
+        for (std::size_t j = 0; j < k; ++j) {
+            double g = 0.0, t_sum = 0.0;
+            for (std::size_t i = j + 1; i-- > 0;) {
+                if (i < j) g += reach_bound(i + 1, j) * std::fabs(s.dq[i + 1]);
+                t_sum += std::fabs(s.dq[i]) * g;
+                s.tail[j * k + i] = t_sum;
+            }
+        }
+    } else {
+        s.suffix.assign(k + 1, 0.0);
+        // offset[a]: index of pair (a, a + 2) among the pairs, listed (0,2), (0,3), ..., (1,3), ...
+        s.offset.assign(k, 0);
+        for (std::size_t a = 1; a < k; ++a) s.offset[a] = s.offset[a - 1] + (k > a + 1 ? k - a - 1 : 0);
+        for (std::size_t j = 0; j < k; ++j) {
+            double acc = 0.0;
+            for (std::size_t i = j + 1; i-- > 0;) {
+                acc += reach_bound(i, j) * std::fabs(s.dq[i]);
+                s.suffix[i] = acc;
+            }
+            s.bound[j] = s.suffix[0];
+            if (robot.self_collision) {
+                for (std::size_t a = 0; a + 2 <= j; ++a) s.bound[k + s.offset[a] + (j - a - 2)] = s.suffix[a + 1];
+            }
         }
     }
+    // sum_{first <= i <= j} |dq_i| r_ij(t), r_ij the current largest distance from joint i to
+    // link j's ends, plus w/2.
+    auto current_rate = [&](std::size_t first, std::size_t j) {
+        const double* xy = s.xy.data();
+        double b = 0.0;
+        for (std::size_t i = first; i <= j; ++i) {
+            const double ad = std::fabs(s.dq[i]);
+            if (ad == 0.0) continue;
+            const double r0 = std::hypot(xy[2 * j] - xy[2 * i], xy[2 * j + 1] - xy[2 * i + 1]);
+            const double r1 = std::hypot(xy[2 * j + 2] - xy[2 * i], xy[2 * j + 3] - xy[2 * i + 1]);
+            b += ad * (std::max(r0, r1) + half_width);
+        }
+        return b;
+    };
+    // The safe step for constraint c at distance d (positions at the current t in s.xy): the
+    // larger of d / B and the root h of b h + a h^2 = d; both bound the displacement over h.
+    auto safe_step = [&](std::size_t c, double d) {
+        const double B = s.bound[c];
+        if (!(B > 0.0)) return infinity;
+        if (!small) return d / B;
+        const std::size_t first = c < k ? 0 : static_cast<std::size_t>(s.pair_a[c - k]) + 1;
+        const std::size_t j = c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]);
+        const double b = current_rate(first, j);
+        const double a = 0.5 * s.tail[j * k + first];
+        const double h2 = a > 0.0 ? 2.0 * d / (b + std::sqrt(b * b + 4.0 * a * d)) : (b > 0.0 ? d / b : infinity);
+        return std::max(d / B, h2);
+    };
 
     // Fast rejection: a collision found at a sample is a real one, and most motions that collide
     // do so at one of a few samples. The samples follow the van der Corput sequence (1/2, 1/4,
@@ -195,7 +252,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
         const double d = have_start ? start->distance[c] : measure(c, 0.0);
         if (!(d > tol)) return fail(0.0, c);
-        const double h = s.bound[c] > 0.0 ? d / s.bound[c] : infinity;
+        const double h = safe_step(c, d);
         if (h < 1.0) heap.emplace_back(h, c);
     }
     std::make_heap(heap.begin(), heap.end(), later);
@@ -217,7 +274,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             if (!(d > tol)) return fail(t, c);
             // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
             // the constraint is measured again and the budget ends it).
-            const double h = t + d / s.bound[c];
+            const double h = t + safe_step(c, d);
             if (h < 1.0) {
                 heap.emplace_back(h, c);
                 std::push_heap(heap.begin(), heap.end(), later);

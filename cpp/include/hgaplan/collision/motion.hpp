@@ -9,7 +9,11 @@
 /// the link's points, so if it is c at time t, link j cannot touch anything before t + c / B_j.
 /// Links a < b (non-adjacent) are treated alike in link a's frame, where only joints a+1..b move
 /// link b: B_ab = sum_{i=a+1..b} R_ib |dq_i|. Each of these constraints keeps its own horizon and
-/// is re-measured only when the motion reaches it, so a thin obstacle cannot slip between two
+/// is re-measured only when the motion reaches it. Up to 64 links a second, often longer, safe
+/// step uses the current distances r_ij(t) from joint i to link j, which grow at most at rate
+/// G_ij = sum_{i<m<=j} R_mj |dq_m|: over a step h no point moves more than
+/// sum_i |dq_i| (r_ij h + G_ij h^2 / 2); the larger safe step is taken. So a thin obstacle cannot
+/// slip between two
 /// samples: the certificate covers every t in [0, 1], up to floating-point rounding of the
 /// distances (below the checker's tolerance, which is why a clearance at or below it counts as
 /// contact). Before the certificate, a few configurations of the motion (2 to 16, more for long
@@ -50,7 +54,7 @@ struct MotionResult {
 
 /// Reusable buffers, so that hot loops do not allocate. One per thread.
 struct MotionScratch {
-    std::vector<double> q, xy, bound, dq, cum, suffix;
+    std::vector<double> q, xy, bound, dq, cum, suffix, tail;
     std::vector<int> pair_a, pair_b;
     std::vector<std::size_t> offset;
     std::vector<std::pair<double, std::size_t>> heap;
