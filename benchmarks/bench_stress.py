@@ -26,6 +26,17 @@ SCENE = Path(__file__).resolve().parents[1] / "tests" / "data" / "stress_200x500
 CHILD = r"""
 import json, resource, sys, time
 import hgaplan
+def peak_rss_mb():
+    # This process's own high-water mark: ru_maxrss would include the parent's at fork time
+    # (Linux keeps it across exec), e.g. a pytest process that held a 65 MiB document.
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 doc = json.load(open(sys.argv[1]))
 options = json.loads(sys.argv[2])
 t = time.perf_counter()
@@ -33,7 +44,7 @@ plan = hgaplan.plan(doc, **options)
 wall = time.perf_counter() - t
 print(json.dumps({"wall": wall, "success": plan.success, "reason": plan.reason,
                   "goals": len(plan.intermediate_goals), "reached": sum(g["reached"] for g in plan.per_goal),
-                  "timings": plan.timings, "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "timings": plan.timings, "peak_rss_mb": peak_rss_mb()}))
 """
 
 
@@ -57,8 +68,13 @@ def generate(links: int, obstacles: int, seed: int = 1) -> dict:
 def run(scene: Path, options: dict, timeout: float) -> dict:
     """Plans `scene` in a subprocess; the child's report plus the parent-side wall time."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", CHILD, str(scene), json.dumps(options)], capture_output=True,
-                          text=True, timeout=timeout)
+    proc = subprocess.run(
+        [sys.executable, "-c", CHILD, str(scene), json.dumps(options)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
     if proc.returncode != 0:
         raise RuntimeError(f"the plan's process failed with exit {proc.returncode}:\n{proc.stderr}")
     report = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -67,7 +83,9 @@ def run(scene: Path, options: dict, timeout: float) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--time-limit", type=float, default=10.0)
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--links", type=int, default=200)
@@ -85,9 +103,11 @@ def main() -> None:
     r = run(scene, {"time_limit": args.time_limit, "threads": args.threads}, timeout=args.time_limit + 120)
     t = r["timings"]
     print(f"{scene.name}: {'success' if r['success'] else 'FAILED: ' + r['reason']}")
-    print(f"  IGs {r['reached']} of {r['goals']} reached; plan {r['wall']:.2f} s (limit {args.time_limit} s; "
-          f"global {t['global_seconds']:.2f}, GA {t['local_seconds']:.2f}, re-check {t['verify_seconds']:.2f}); "
-          f"process {r['process_wall']:.2f} s; peak RSS {r['peak_rss_mb']:.0f} MiB")
+    print(
+        f"  IGs {r['reached']} of {r['goals']} reached; plan {r['wall']:.2f} s (limit {args.time_limit} s; "
+        f"global {t['global_seconds']:.2f}, GA {t['local_seconds']:.2f}, re-check {t['verify_seconds']:.2f}); "
+        f"process {r['process_wall']:.2f} s; peak RSS {r['peak_rss_mb']:.0f} MiB"
+    )
 
 
 if __name__ == "__main__":

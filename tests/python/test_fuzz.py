@@ -24,20 +24,24 @@ import sys
 import tempfile
 from pathlib import Path
 
+import hgaplan
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scenes import EXAMPLES, example
-
-import hgaplan
 
 FUZZ_DATA = Path(__file__).resolve().parents[1] / "data" / "fuzz"
 EXAMPLE_FILES = sorted(EXAMPLES.glob("*.json"))
 EXAMPLE_BYTES = {p.name: p.read_bytes() for p in EXAMPLE_FILES}
 
 # Fixed, derandomized runs: the same examples every time, nothing stored between runs.
-_FUZZ = settings(derandomize=True, database=None, deadline=None, print_blob=True,
-                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+_FUZZ = settings(
+    derandomize=True,
+    database=None,
+    deadline=None,
+    print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
 
 def fuzz(examples: int) -> settings:
@@ -58,7 +62,7 @@ _FLAG = re.compile(r"^(--[a-z-]+\b|unknown option |planner\.[a-z_]+ )")
 def names_a_field(message: str, path: str | None = None) -> bool:
     """True when the message starts with the place it is about (after the file name, if any)."""
     if path is not None and message.startswith(path + ": "):
-        message = message[len(path) + 2:]
+        message = message[len(path) + 2 :]
     where, sep, what = message.partition(": ")
     return (bool(sep) and bool(where.strip()) and bool(what.strip())) or bool(_FLAG.match(message))
 
@@ -90,7 +94,13 @@ def _limit_memory():
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
     try:
-        return subprocess.run([hga_plan(), *args], capture_output=True, timeout=CLI_TIMEOUT, preexec_fn=_limit_memory)
+        return subprocess.run(
+            [hga_plan(), *args],
+            capture_output=True,
+            timeout=CLI_TIMEOUT,
+            preexec_fn=_limit_memory,
+            check=False,
+        )
     except subprocess.TimeoutExpired:
         pytest.fail(f"hga_plan {' '.join(args)} did not finish within {CLI_TIMEOUT} s (a hang)")
 
@@ -106,7 +116,9 @@ def check_cli_outcome(proc: subprocess.CompletedProcess, command: str, path: str
         lines = err.strip("\n").split("\n")
         assert len(lines) == 1, f"the error should be one line: {context}"
         assert lines[0].startswith("hga_plan: error: "), context
-        assert names_a_field(lines[0][len("hga_plan: error: "):], path), f"the error names no field: {context}"
+        assert names_a_field(lines[0][len("hga_plan: error: ") :], path), (
+            f"the error names no field: {context}"
+        )
 
 
 def cli_all_commands(data: bytes) -> None:
@@ -120,7 +132,9 @@ def cli_all_commands(data: bytes) -> None:
         if proc.returncode != 0:
             return
         check_cli_outcome(run_cli("decompose", path, "-o", os.path.join(tmp, "d.json")), "decompose", path)
-        check_cli_outcome(run_cli("plan", path, "-o", os.path.join(tmp, "p.json"), *PLAN_BUDGET), "plan", path)
+        check_cli_outcome(
+            run_cli("plan", path, "-o", os.path.join(tmp, "p.json"), *PLAN_BUDGET), "plan", path
+        )
 
 
 def load_cleanly(source, path: str | None = None):
@@ -153,15 +167,53 @@ def decompose_if_valid(scenario) -> None:
 # ---------------------------------------------------------------------------------------------
 # Strategies
 
-INTERESTING_NUMBERS = [0, -0.0, 1, -1, 0.5, 1e9, 1e9 + 1, -1e9, 1e10, 1e308, -1e308, 5e-324, 1e-300, 1e-12,
-                       2**31, 2**32, 2**53 + 1, 2**63 - 1, 2**63, 2**64 - 1, 2**64, -(2**63), 10**30,
-                       math.pi, 4 * math.pi, math.nan, math.inf, -math.inf]
+INTERESTING_NUMBERS = [
+    0,
+    -0.0,
+    1,
+    -1,
+    0.5,
+    1e9,
+    1e9 + 1,
+    -1e9,
+    1e10,
+    1e308,
+    -1e308,
+    5e-324,
+    1e-300,
+    1e-12,
+    2**31,
+    2**32,
+    2**53 + 1,
+    2**63 - 1,
+    2**63,
+    2**64 - 1,
+    2**64,
+    -(2**63),
+    10**30,
+    math.pi,
+    4 * math.pi,
+    math.nan,
+    math.inf,
+    -math.inf,
+]
 
-json_leaves = (st.none() | st.booleans() | st.integers(min_value=-(2**70), max_value=2**70) |
-               st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from(INTERESTING_NUMBERS) |
-               st.text(max_size=8) | st.sampled_from(["hga", "conventional", "motion", "midpoint", "\u0000", "\n"]))
-json_values = st.recursive(json_leaves, lambda children: st.lists(children, max_size=5) |
-                           st.dictionaries(st.text(max_size=6), children, max_size=4), max_leaves=12)
+json_leaves = (
+    st.none()
+    | st.booleans()
+    | st.integers(min_value=-(2**70), max_value=2**70)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.sampled_from(INTERESTING_NUMBERS)
+    | st.text(max_size=8)
+    | st.sampled_from(["hga", "conventional", "motion", "midpoint", "\u0000", "\n"])
+)
+json_values = st.recursive(
+    json_leaves,
+    lambda children: (
+        st.lists(children, max_size=5) | st.dictionaries(st.text(max_size=6), children, max_size=4)
+    ),
+    max_leaves=12,
+)
 
 
 def _paths(value, prefix=()):
@@ -176,8 +228,27 @@ def _paths(value, prefix=()):
 
 EXAMPLE_DOC = example()
 EXAMPLE_PATHS = [p for p in _paths(EXAMPLE_DOC) if p]
-KEYS = ["name", "workspace", "bounds", "obstacles", "vertices", "robot", "base", "links", "width", "joint_limits",
-        "self_collision", "start", "goal", "planner", "format", "seed", "population", "ig_spacing", "time_limit"]
+KEYS = [
+    "name",
+    "workspace",
+    "bounds",
+    "obstacles",
+    "vertices",
+    "robot",
+    "base",
+    "links",
+    "width",
+    "joint_limits",
+    "self_collision",
+    "start",
+    "goal",
+    "planner",
+    "format",
+    "seed",
+    "population",
+    "ig_spacing",
+    "time_limit",
+]
 
 
 @st.composite
@@ -254,19 +325,57 @@ def test_truncated_example_files(data):
     assert load_bytes(raw[:cut]) is None  # every proper prefix of a JSON object is malformed
 
 
-@pytest.mark.parametrize("literal", ["NaN", "-NaN", "nan", "Infinity", "-Infinity", "inf", "1e999", "-1e999",
-                                     "0x10", "01", "+1", ".5", "1.", "1e", "--1", "1_000", "true1", "null"])
+@pytest.mark.parametrize(
+    "literal",
+    [
+        "NaN",
+        "-NaN",
+        "nan",
+        "Infinity",
+        "-Infinity",
+        "inf",
+        "1e999",
+        "-1e999",
+        "0x10",
+        "01",
+        "+1",
+        ".5",
+        "1.",
+        "1e",
+        "--1",
+        "1_000",
+        "true1",
+        "null",
+    ],
+)
 def test_non_json_number_literals(literal):
     text = EXAMPLE_BYTES["three_obstacles.json"].decode().replace("-7.0", literal, 1)
     assert load_cleanly(text) is None
     assert load_bytes(text.encode()) is None
 
 
-@pytest.mark.parametrize("value", [1e308, -1e308, 1e9 + 1, 1e-300, 5e-324, -0.0, 0.0, 2**64, 2**70, -(2**63) - 1])
-@pytest.mark.parametrize("field", ["workspace.bounds.2", "robot.links.0", "robot.width", "robot.base.0", "start.1",
-                                   "goal.0", "obstacles.0.vertices.1.0", "robot.joint_limits.0.1",
-                                   "planner.population", "planner.seed", "planner.time_limit",
-                                   "planner.ig_spacing", "planner.goal_tolerance", "planner.threads"])
+@pytest.mark.parametrize(
+    "value", [1e308, -1e308, 1e9 + 1, 1e-300, 5e-324, -0.0, 0.0, 2**64, 2**70, -(2**63) - 1]
+)
+@pytest.mark.parametrize(
+    "field",
+    [
+        "workspace.bounds.2",
+        "robot.links.0",
+        "robot.width",
+        "robot.base.0",
+        "start.1",
+        "goal.0",
+        "obstacles.0.vertices.1.0",
+        "robot.joint_limits.0.1",
+        "planner.population",
+        "planner.seed",
+        "planner.time_limit",
+        "planner.ig_spacing",
+        "planner.goal_tolerance",
+        "planner.threads",
+    ],
+)
 def test_huge_and_tiny_numbers(field, value):
     doc = copy.deepcopy(EXAMPLE_DOC)
     doc["robot"].setdefault("joint_limits", [[-math.pi, math.pi]])
@@ -299,10 +408,22 @@ def test_deep_nesting(where, depth):
         (lambda d: d["robot"].update(links=[0.001] * 100_000), r"robot.links: has 100000 entries"),
         (lambda d: d.update(start=[0.0] * 100_000), r"start: has 100000 entries"),
         (lambda d: d["workspace"].update(bounds=[0.0] * 100_000), r"workspace.bounds: has 100000 entries"),
-        (lambda d: d["robot"].update(joint_limits=[[-1, 1]] * 200_000), r"robot.joint_limits: has 200000 entries"),
-        (lambda d: d.update(obstacles=[{"vertices": [[0, 5], [1, 5], [1, 6]]}] * 20_000), r"obstacles: has 20000"),
-        (lambda d: d["obstacles"][0].update(vertices=[[3.3, 5.1]] * 100_000), r"vertices: has 100000 vertices"),
-        (lambda d: d.update(obstacles=[{"vertices": [[3.3, 5.1]] * 4000}] * 30), r"obstacles: more than 100000"),
+        (
+            lambda d: d["robot"].update(joint_limits=[[-1, 1]] * 200_000),
+            r"robot.joint_limits: has 200000 entries",
+        ),
+        (
+            lambda d: d.update(obstacles=[{"vertices": [[0, 5], [1, 5], [1, 6]]}] * 20_000),
+            r"obstacles: has 20000",
+        ),
+        (
+            lambda d: d["obstacles"][0].update(vertices=[[3.3, 5.1]] * 100_000),
+            r"vertices: has 100000 vertices",
+        ),
+        (
+            lambda d: d.update(obstacles=[{"vertices": [[3.3, 5.1]] * 4000}] * 30),
+            r"obstacles: more than 100000",
+        ),
         (lambda d: d.update(name="x" * 70_000_000), r"larger than the 64 MiB limit"),
     ],
     ids=["links", "start", "bounds", "joint-limits", "obstacles", "vertices", "total-vertices", "64MiB"],
@@ -314,8 +435,18 @@ def test_enormous_arrays_are_refused(change, message):
         hgaplan.load_scenario(json.dumps(doc))
 
 
-BROKEN_UTF8 = [b"\xff", b"\xfe\xff", b"\xc3\x28", b"\xc0\xaf", b"\xe0\x80\xaf", b"\xed\xa0\x80", b"\xf4\x90\x80\x80",
-               b"\xf8\x88\x80\x80\x80", b"\x80", b"\xe2\x82"]
+BROKEN_UTF8 = [
+    b"\xff",
+    b"\xfe\xff",
+    b"\xc3\x28",
+    b"\xc0\xaf",
+    b"\xe0\x80\xaf",
+    b"\xed\xa0\x80",
+    b"\xf4\x90\x80\x80",
+    b"\xf8\x88\x80\x80\x80",
+    b"\x80",
+    b"\xe2\x82",
+]
 
 
 @pytest.mark.parametrize("bad", BROKEN_UTF8, ids=[b.hex() for b in BROKEN_UTF8])
@@ -344,29 +475,54 @@ def test_odd_sources():
 def test_seed_two_to_the_64_is_refused_not_wrapped_to_zero():
     # Found by test_huge_and_tiny_numbers: 2^64 passed the `x <= double(UINT64_MAX)` check and the
     # undefined cast to uint64 made it seed 0.
-    for text in ((FUZZ_DATA / "seed_2pow64.json").read_text(),
-                 (FUZZ_DATA / "seed_2pow64.json").read_text().replace("18446744073709551616", "1.8446744073709552e19")):
-        with pytest.raises(hgaplan.ScenarioError, match=r"planner.seed: must be at most 18446744073709551615"):
+    for text in (
+        (FUZZ_DATA / "seed_2pow64.json").read_text(),
+        (FUZZ_DATA / "seed_2pow64.json").read_text().replace("18446744073709551616", "1.8446744073709552e19"),
+    ):
+        with pytest.raises(
+            hgaplan.ScenarioError, match=r"planner.seed: must be at most 18446744073709551615"
+        ):
             hgaplan.load_scenario(text)
     doc = json.loads((FUZZ_DATA / "seed_2pow64.json").read_text())
     doc["planner"]["seed"] = 2**64 - 1
     assert json.loads(hgaplan.load_scenario(doc).options_json)["seed"] == 2**64 - 1
 
 
-# Python-side bugs in hgaplan.load_scenario (python/hgaplan/scenario.py): it lets non-ScenarioError
-# exceptions out. Kept as strict xfails until fixed there.
+def test_control_characters_in_keys_names_and_values_are_escaped_in_messages():
+    # Found by test_random_documents: a NUL in a key cut the Python message short (it was empty),
+    # and a newline split it over two lines.
+    cases = [
+        (lambda d: d.update({"\u0000": None}), r"^\\u0000: unknown key"),
+        (lambda d: d["robot"].update({"a\nb": 1}), r"^robot\.a\\u000ab: unknown key"),
+        (
+            lambda d: d["planner"].update(mode="x\u0000y"),
+            r'^planner\.mode: expected "hga" or "conventional", got "x\\u0000y"$',
+        ),
+        (
+            lambda d: d["obstacles"][0].update(
+                name="A\u0000\nB", vertices=[[100, 100], [4.4, 5.0], [4.4, 6.2]]
+            ),
+            r'^obstacles\[0\] \("A\\u0000\\u000aB"\)\.vertices\[0\]: vertex',
+        ),
+    ]
+    for change, message in cases:
+        doc = copy.deepcopy(EXAMPLE_DOC)
+        change(doc)
+        with pytest.raises(hgaplan.ScenarioError, match=message) as e:
+            hgaplan.load_scenario(doc)
+        assert "\n" not in str(e.value)
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError,
-                   reason="a str with lone surrogates (e.g. from surrogateescape) reaches pybind11 and raises TypeError")
+# Found by fuzzing: hgaplan.load_scenario (python/hgaplan/scenario.py) let TypeError, RecursionError
+# and ValueError out for these (fixed in 540a873).
+
+
 def test_text_with_lone_surrogates():
     text = EXAMPLE_BYTES["three_obstacles.json"].decode().replace("three_obstacles", "three\udcff", 1)
     with pytest.raises(hgaplan.ScenarioError):
         hgaplan.load_scenario(text)
 
 
-@pytest.mark.xfail(strict=True, raises=RecursionError,
-                   reason="_to_plain/_reject_non_finite recurse without a depth limit on a dict source")
 def test_deeply_nested_dict():
     nested: list = []
     for _ in range(100_000):
@@ -377,7 +533,6 @@ def test_deeply_nested_dict():
         hgaplan.load_scenario(doc)
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="json.dumps TypeError escapes for a non-JSON value in a dict")
 def test_dict_with_a_non_json_value():
     doc = copy.deepcopy(EXAMPLE_DOC)
     doc["robot"]["links"] = {1.0, 2.0}
@@ -385,8 +540,6 @@ def test_dict_with_a_non_json_value():
         hgaplan.load_scenario(doc)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="a path with a NUL byte and keyword options: "
-                   "Path.read_text's ValueError('embedded null byte') escapes")
 def test_path_with_nul_byte_and_options():
     try:
         hgaplan.load_scenario("scene\x00.json", population=10)
@@ -427,7 +580,9 @@ def test_cli_hostile_documents(kind):
     raw = EXAMPLE_BYTES["three_obstacles.json"]
     data = {
         "deep": raw.replace(b'"three_obstacles"', b"[" * 200_000 + b"]" * 200_000, 1),
-        "links": raw.replace(b'"three_obstacles"', b'"x"', 1).replace(b'"links": [', b'"links": [' + b"1," * 300_000, 1),
+        "links": raw.replace(b'"three_obstacles"', b'"x"', 1).replace(
+            b'"links": [', b'"links": [' + b"1," * 300_000, 1
+        ),
         "64MiB": raw.replace(b'"three_obstacles"', b'"' + b"x" * (65 << 20) + b'"', 1),
         "utf8": raw.replace(b'"three_obstacles"', b'"\xc3\x28"', 1),
         "nan": raw.replace(b"-7.0", b"NaN", 1),
@@ -442,10 +597,23 @@ def test_cli_hostile_documents(kind):
 
 
 @needs_cli
-@pytest.mark.parametrize("args", [["--max-generations", "18446744073709551616"], ["--seed", "18446744073709551616"],
-                                  ["--population", "1e400"], ["--time-limit", "NaN"], ["--time-limit", "-0"],
-                                  ["--threads", "-1"], ["--seed", ""], ["--mode", "\u00ff"], ["--seed", "[1]"],
-                                  ["--ig-spacing", "1e-300"], ["--seed", "1", "--seed"], ["--no-such-flag"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--max-generations", "18446744073709551616"],
+        ["--seed", "18446744073709551616"],
+        ["--population", "1e400"],
+        ["--time-limit", "NaN"],
+        ["--time-limit", "-0"],
+        ["--threads", "-1"],
+        ["--seed", ""],
+        ["--mode", "\u00ff"],
+        ["--seed", "[1]"],
+        ["--ig-spacing", "1e-300"],
+        ["--seed", "1", "--seed"],
+        ["--no-such-flag"],
+    ],
+)
 def test_cli_hostile_options(args):
     path = str(EXAMPLES / "three_obstacles.json")
     proc = run_cli("plan", path, "-q", "--max-generations", "3", "--population", "4", *args)
@@ -454,12 +622,15 @@ def test_cli_hostile_options(args):
 
 
 @needs_cli
-@pytest.mark.xfail(strict=True, reason="cmd_plan.cpp/cmd_decompose.cpp put a text flag's value into a JSON string and "
-                   "dump() it: invalid UTF-8 throws json type_error 316 -> 'internal error', exit 3")
 @pytest.mark.parametrize("command", [["plan", "--mode"], ["decompose", "--route"]], ids=["plan", "decompose"])
 def test_cli_text_option_with_invalid_utf8(command):
     path = str(EXAMPLES / "three_obstacles.json")
-    proc = subprocess.run([hga_plan(), command[0], path, command[1], b"\xff"], capture_output=True, timeout=CLI_TIMEOUT)
+    proc = subprocess.run(
+        [hga_plan(), command[0], path, command[1], b"\xff"],
+        capture_output=True,
+        timeout=CLI_TIMEOUT,
+        check=False,
+    )
     check_cli_outcome(proc, command[0], path)
     assert proc.returncode == 2
 
