@@ -335,13 +335,15 @@ def _settings(quick: bool) -> dict:
     }
 
 
-def _example_scenes() -> list[dict]:
+def _example_scenes(directory: Optional[str] = None) -> list[dict]:
+    """The example scenes: `directory`, else the repository's examples/ in a source checkout,
+    else the ones installed with the package."""
     from .scenario import _EXAMPLES
 
-    directory = _EXAMPLES
-    repo = Path(__file__).resolve().parents[2] / "examples"
-    if repo.is_dir():  # a source checkout: the repository's examples are the current ones
-        directory = repo
+    if directory is None:
+        repo = Path(__file__).resolve().parents[2] / "examples"
+        directory = repo if repo.is_dir() else _EXAMPLES
+    directory = Path(directory)
     return [json.loads(p.read_text()) for p in sorted(directory.glob("*.json"))]
 
 
@@ -363,7 +365,7 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
                              "options": hga_options if planner in OURS else None, "bin_dir": bin_dir, **tags})
 
     if "examples" in suites:
-        for scene in _example_scenes():
+        for scene in _example_scenes(settings.get("examples_dir")):
             add(scene, settings["example_planners"] or all_planners, settings["example_seeds"],
                 settings["example_limit"], suite="examples", family=scene.get("name", "example"), size=0)
     scaling_planners = settings["scaling_planners"] or all_planners
@@ -385,7 +387,7 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
                 suite="horn", family="horn", size=links)
     if "threads" in suites:
         # Scenes our planner solves, so that the times compare whole plans, not time limits.
-        examples = _example_scenes()
+        examples = _example_scenes(settings.get("examples_dir"))
         wanted = ["three_obstacles"] if settings["scaling_planners"] else ["three_obstacles", "two_obstacles", "u_obstacle"]
         scenes = [s for s in examples if s.get("name") in wanted] or examples[:1]
         for scene in scenes:
@@ -584,19 +586,25 @@ def verdicts(runs: list[dict], have_ompl: bool) -> list[str]:
         return ["- OMPL planners not run: the targets against OMPL could not be measured."]
     scene_runs = [r for r in runs if r.get("suite") in ("examples", "scaling", "horn")]
     # 1. success at least that of OMPL's best planner, scene by scene.
-    missed = []
+    missed: list[str] = []
+    unsolved: list[str] = []
     scenes = _group(scene_runs, "suite", "family", "size")
     for key, group in sorted(scenes.items(), key=lambda kv: str(kv[0])):
         per = {p[0]: summarise(g) for p, g in _group(group, "planner").items()}
         if "hga" not in per:
             continue
         best = max((per[p]["success"], p) for p in per if p in OMPL) if any(p in OMPL for p in per) else None
+        if best and best[0] == 0 and per["hga"]["success"] == 0:
+            unsolved.append(_label(key))
+            continue
         if best and per["hga"]["success"] < best[0]:
             missed.append(f"{_label(key)}: hga {100 * per['hga']['success']:.0f}% vs "
                           f"{LABELS[best[1]]} {100 * best[0]:.0f}%")
-    n = len([1 for g in scenes.values() if any(r["planner"] == "hga" for r in g)])
+    n = len([1 for g in scenes.values() if any(r["planner"] == "hga" for r in g)]) - len(unsolved)
     lines.append(f"- **Success at least OMPL's best on every scene**: {'met' if not missed else 'missed'} "
-                 f"({n - len(missed)} of {n} scenes)" + ("; missed on " + "; ".join(missed) if missed else "") + ".")
+                 f"(on {n - len(missed)} of the {n} scenes that some planner solved)"
+                 + ("; missed on " + "; ".join(missed) if missed else "")
+                 + (f". No planner solved {', '.join(unsolved)}" if unsolved else "") + ".")
 
     def med_time(group, planner):
         sel = [r for r in group if r["planner"] == planner]
@@ -617,7 +625,7 @@ def verdicts(runs: list[dict], have_ompl: bool) -> list[str]:
     for (family, size), group in sorted(_group(narrow, "family", "size").items()):
         solved = {p: summarise([r for r in group if r["planner"] == p]).get("success", 0) for p in ("hga", "rrtconnect")}
         if not any(solved.values()):
-            parts.append(f"{family} {_fmt(size)}: neither solved it")
+            parts.append(f"{family} {_fmt(size)}: neither hga nor RRTConnect solved it")
             continue
         ratio = _ratio(med_time(group, "hga"), med_time(group, "rrtconnect"))
         ok &= ratio <= 0.1
@@ -754,8 +762,9 @@ def write_report(out: Path, runs: list[dict], collision: list[dict], info: dict,
                 lines.append(f"| {family} | {t} | {s['runs']} | {100 * s['success']:.0f}% | {_time_cell(s)} | "
                              f"{_fmt(_ratio(one['time_q'][1], s['time_q'][1]))} | "
                              f"{sum(same)} of {len(same)} |")
-        lines += ["", "Two threads share two cores with the other engineers' builds: the speed-up is an upper-bound "
-                  "estimate of contention, not of the pool's scaling.", ""]
+        lines += ["", "The speed-up is the ratio of the medians; on a shared 2-core machine the second thread "
+                  "competes with every other process. The last column checks that the thread count does not change "
+                  "the result (bit-identical configurations).", ""]
 
     report.write_text("\n".join(lines) + "\n")
     return report
@@ -781,6 +790,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("--no-ompl", action="store_true", help="run our planners only, even if hga_ompl exists")
     parser.add_argument("--ours-seeds", type=int, default=None, help="seeds for hga and conventional on the example scenes "
                         "(default: as --seeds)")
+    parser.add_argument("--examples", default=None, metavar="DIR", help="directory of the example scenes "
+                        "(default: the repository's examples/, or the installed ones)")
     parser.add_argument("--first-seed", type=int, default=1, help="seeds run are first, first+1, ... (to extend a run)")
     parser.add_argument("--report", default=None, help="path of the Markdown report (default: OUT/benchmarks.md)")
     parser.add_argument("--notes", default=None, help="a Markdown file inserted after the targets (the discussion)")
@@ -802,6 +813,7 @@ def main(argv: Optional[list[str]] = None) -> int:
             settings[key] = args.time_limit
 
     settings["first_seed"] = args.first_seed
+    settings["examples_dir"] = args.examples
     if args.ours_seeds is not None:
         settings["ours_example_seeds"] = args.ours_seeds
 
@@ -811,7 +823,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     if args.report_from:
         docs = [json.loads(Path(p).read_text()) for p in args.report_from]
         merged = {**docs[0], "collision": [c for d in docs for c in d["collision"]], "runs": [r for d in docs for r in d["runs"]],
-                  "elapsed_seconds": sum(d["elapsed_seconds"] for d in docs), "ompl": any(d["ompl"] for d in docs)}
+                  "elapsed_seconds": sum(d["elapsed_seconds"] for d in docs), "ompl": any(d["ompl"] for d in docs),
+                  "runner": " and ".join(sorted({d["runner"] for d in docs})) + f" ({len(docs)} invocations merged)"}
         for d in docs[1:]:
             merged["settings"] = {**d["settings"], **{k: v for k, v in merged["settings"].items()}}
         (out / "runs.json").write_text(json.dumps(merged, indent=1, default=float))

@@ -80,7 +80,7 @@ class Runner:
             n = len(client.scheduler_info().get("workers", {}))
             return f"Dask cluster at {client.scheduler.address} ({n} workers)"
         if self.kind == "processes":
-            return f"local process pool ({self.workers} workers)"
+            return f"local process pool ({self.workers} worker{'s' if self.workers != 1 else ''})"
         return "inline (this process)"
 
     def _dask_client(self):
