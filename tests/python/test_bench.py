@@ -187,3 +187,16 @@ def test_hga_ompl_rejects_bad_arguments(tmp_path):
         scenario = [] if message == "no scenario" else [str(hgaplan.example_path())]
         proc = subprocess.run([tool, *scenario, *args], capture_output=True, text=True, timeout=60)
         assert proc.returncode == 2 and message in proc.stderr
+
+
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
+def test_bench_command_with_scheduler(tmp_path):
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (pip install 'dask[distributed]')")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        out = tmp_path / "bench"
+        assert bench.main(["--out", str(out), "--quick", "--suites", "collision,threads", "--no-ompl",
+                           "--scheduler", cluster.scheduler_address]) == 0
+    doc = json.loads((out / "runs.json").read_text())
+    assert doc["runner"].startswith("Dask cluster at ")
+    assert len(doc["collision"]) == 4 and {r["suite"] for r in doc["runs"]} == {"threads"}
+    assert "Dask cluster" in (out / "benchmarks.md").read_text()
