@@ -8,6 +8,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$ROOT/.venv"
 BUILD_DIR="$ROOT/build/dev"
+SANITIZE_DIR="$ROOT/build/sanitize"
 MODE="${1:-demo}"
 shift || true
 
@@ -52,6 +53,23 @@ build_package() {
         --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.HGAPLAN_BUILD_TESTS=ON --config-settings=cmake.build-type=Release "$ROOT"
 }
 
+sanitizer_tests() {
+    # The core, hga_plan and the C++ tests again with AddressSanitizer + UndefinedBehaviorSanitizer
+    # (cmake option HGAPLAN_SANITIZE, no Python module); any report aborts its test with exit code 86,
+    # distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
+    if [ "${HGAPLAN_SKIP_SANITIZE:-0}" = 1 ]; then
+        log "sanitizer build skipped (HGAPLAN_SKIP_SANITIZE=1)"
+        return
+    fi
+    log "sanitizer build and ctest (build tree: $SANITIZE_DIR)"
+    cmake -S "$ROOT" -B "$SANITIZE_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHGAPLAN_SANITIZE=ON \
+        -DHGAPLAN_BUILD_PYTHON=OFF -DHGAPLAN_BUILD_TESTS=ON >/dev/null
+    cmake --build "$SANITIZE_DIR" -j2
+    ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=86:detect_stack_use_after_return=1:check_initialization_order=1:strict_string_checks=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86 \
+        ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j2
+}
+
 case "$MODE" in
     demo)
         install_system_packages
@@ -66,6 +84,7 @@ case "$MODE" in
         build_package
         log "ctest"
         ctest --test-dir "$BUILD_DIR" --output-on-failure -j2
+        sanitizer_tests
         log "pytest"
         cd "$ROOT"
         PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest "$@"
