@@ -196,7 +196,7 @@ def test_degenerate_scene_loads_decomposes_and_plans_or_fails_cleanly(name):
     s = hgaplan.load_scenario(copy.deepcopy(VALID[name]))
     check_decomposition(s, hgaplan.decompose(s))
     path = hgaplan.plan_global_path(s)
-    assert path.found or name == "no-route"
+    assert path.found
     # Every outcome must be clean; every scene but the zero-clearance ones (see
     # test_zero_clearance_start_plans_or_says_why) must plan with one of three seeds (the GA may
     # miss an IG with one seed: the sliver scene does at seed 1).
