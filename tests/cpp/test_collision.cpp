@@ -138,3 +138,24 @@ TEST_CASE("answers do not depend on the scene's scale") {
         CHECK(collisions < 1900);
     }
 }
+
+TEST_CASE("a base on a wall: clearance is 0, but the motion distance of link 1 leaves the fixed base out") {
+    Workspace w;
+    w.bounds = {-4, 0, 4, 4};
+    Robot r = line_arm(2, 1.0);  // base (0, 0) on the wall y = 0
+    const CollisionChecker checker(w, r);
+    const double q[2] = {M_PI / 2, 0.0};  // straight up
+    CHECK_FALSE(checker.collides(q));
+    CHECK(checker.clearance(q) == 0.0);
+    double xy[6];
+    forward_into(r, q, xy);
+    // Link 1's far end is 1 above the wall and 4 from the side walls.
+    CHECK(checker.link_clearance(xy, 0) == doctest::Approx(1.0));
+    CHECK(checker.link_clearance(xy, 1) == doctest::Approx(1.0));
+    Robot bar = r;
+    bar.width = 0.1;  // a bar's corners at the base do move: no exception for it
+    const CollisionChecker bar_checker(w, bar);
+    const double tilted[2] = {M_PI / 2, 0.0};
+    forward_into(bar, tilted, xy);
+    CHECK(bar_checker.link_clearance(xy, 0) == 0.0);
+}

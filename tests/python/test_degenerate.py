@@ -251,9 +251,11 @@ def test_mirror_images_and_orientations_decompose_alike():
 # check advances by the arm's clearance, which is then 0: no motion away from it is ever certified.
 # A base on a wall makes that true of every configuration. The plan "fails cleanly", but after a few
 # milliseconds, with a misleading reason, and such a scene can never plan in either check mode.
+# A segment arm whose base lies on a wall plans: the fixed base is left out of the motion
+# certificate's wall distance (CollisionChecker::link_clearance).
+BASE_ON_A_WALL = ("base-on-a-wall", "base-in-a-corner")
+
 ZERO_CLEARANCE = {
-    "base-on-a-wall": VALID["base-on-a-wall"],
-    "base-in-a-corner": VALID["base-in-a-corner"],
     "base-on-a-wall-bar-arm": VALID["base-on-a-wall-bar-arm"],
     "start-tip-on-the-top-wall": scene([rect(1, 1, 2, 2)], links=(1.0, 1.0, 1.0), goal=(6.0, 4.5)),
 }
@@ -261,9 +263,9 @@ ZERO_CLEARANCE = {
 
 @pytest.mark.xfail(
     strict=True,
-    reason="planner/motion (motion.cpp, planner.cpp): a valid start with zero clearance "
-    "(base on a wall, or a link touching a wall) can never move: every motion fails the certified "
-    "check, and the plan reports 'no valid configuration found' instead of the cause",
+    reason="planner/motion (motion.cpp, planner.cpp): a valid start with zero clearance (a bar "
+    "arm's base on a wall, or a link touching a wall) can never move: every motion fails the "
+    "certified check, and the plan reports 'no valid configuration found' instead of the cause",
 )
 @pytest.mark.parametrize("name", sorted(ZERO_CLEARANCE))
 def test_zero_clearance_start_plans_or_says_why(name):
@@ -271,6 +273,15 @@ def test_zero_clearance_start_plans_or_says_why(name):
     plan = hgaplan.plan(s, **PLAN_OPTIONS)
     check_plan(s, plan)
     assert plan.success or re.search(r"clearance|touch|wall", plan.reason), plan.reason
+
+
+@pytest.mark.parametrize("name", BASE_ON_A_WALL)
+def test_segment_arm_with_its_base_on_a_wall_plans(name):
+    s = hgaplan.load_scenario(copy.deepcopy(VALID[name]))
+    assert s.clearance(s.start) == 0.0  # the base touches the wall
+    plan = hgaplan.plan(s, **PLAN_OPTIONS)
+    check_plan(s, plan)
+    assert plan.success, plan.reason
 
 
 def test_zero_clearance_start_with_a_little_room_plans():

@@ -286,10 +286,20 @@ struct CollisionChecker::Impl {
         return {};
     }
 
-    double link_clearance(const double* xy, std::size_t link) const {
+    /// `moving_points_only`: for link 0 of a segment arm, measure the wall distance from its far
+    /// end alone. The base never moves and lies in the closed bounds, and a segment from a point
+    /// inside a convex region stays inside while its other end does, so the far end's distance to
+    /// the walls bounds how far the link can move before it leaves them; with the base itself
+    /// counted, a base on a wall would have distance 0 and block every certified motion.
+    double link_clearance(const double* xy, std::size_t link, bool moving_points_only) const {
         const LinkShape s = link_shape(xy, link, half_width);
         if (outside_bounds(s)) return 0.0;
         double best = wall_distance(s);
+        if (moving_points_only && link == 0 && half_width == 0.0) {
+            const Bounds& b = workspace.bounds;
+            const Vec2& tip = s.points[1];
+            best = std::max(0.0, std::min({tip.x() - b.xmin, tip.y() - b.ymin, b.xmax - tip.x(), b.ymax - tip.y()}));
+        }
         if (best <= 0.0) return 0.0;
         // Only pieces within the current best distance can improve it.
         for_candidates(s.box.inflated(best), [&](std::size_t i) {
@@ -388,12 +398,12 @@ double CollisionChecker::clearance(const double* q) const {
     Scratch<double, 66> xy(2 * (robot.dof() + 1));
     forward_into(robot, q, xy.data());
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < robot.dof() && best > 0.0; ++i) best = std::min(best, impl_->link_clearance(xy.data(), i));
+    for (std::size_t i = 0; i < robot.dof() && best > 0.0; ++i) best = std::min(best, impl_->link_clearance(xy.data(), i, false));
     return best;
 }
 
 double CollisionChecker::link_clearance(const double* xy, std::size_t link) const {
-    return impl_->link_clearance(xy, link);
+    return impl_->link_clearance(xy, link, true);
 }
 
 double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std::size_t b) const {

@@ -57,7 +57,10 @@ public:
     /// For bars (width > 0) it is measured from the bar's outline.
     double clearance(const double* q) const;
     /// Distance from link `link` (positions xy as from forward_into) to the nearest obstacle or
-    /// wall; 0 in contact.
+    /// wall; 0 in contact. Meant for motion certificates: for link 0 of a segment arm the fixed
+    /// base is left out of the wall distance (it never moves; the segment stays inside the bounds
+    /// while its far end does), so a base on a wall does not stop every motion. clearance() counts
+    /// the base.
     double link_clearance(const double* xy, std::size_t link) const;
     /// Distance between links a and b (positions xy); 0 when they touch.
     double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
