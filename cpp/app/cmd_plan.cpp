@@ -45,6 +45,7 @@ planner options (see the scenario format for ranges and defaults):
   --punishment X            V_max, the fitness factor of an invalid chromosome
   --goal-tolerance X        distance at which an IG counts as reached
   --smoothness-weight X     weight of the joint change added to the fitness (0 = the paper's)
+  --seed-from-start true|false  hga: seed IG 1 from the start configuration (needed for 25+ links)
   --collision-check motion|configuration
   --ig-spacing X            spacing of the IGs along the route
   --route midpoint|optimised
@@ -70,6 +71,7 @@ const std::map<std::string, std::pair<std::string, bool>>& option_flags() {
         {"--punishment", {"punishment", false}},
         {"--goal-tolerance", {"goal_tolerance", false}},
         {"--smoothness-weight", {"smoothness_weight", false}},
+        {"--seed-from-start", {"seed_from_start", false}},
         {"--collision-check", {"collision_check", true}},
         {"--ig-spacing", {"ig_spacing", false}},
         {"--route", {"route", true}},

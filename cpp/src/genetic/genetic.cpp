@@ -14,6 +14,7 @@ namespace {
 
 // Stream purposes: the third position coordinate of derive_seed.
 constexpr std::uint64_t initial_stream = 0;  // generation 0: the initial population
+constexpr std::uint64_t start_stream = 1;    // with initial_stream: perturbed copies of the start
 
 double reflect_into(double x, double lo, double hi) {
     if (!(hi > lo)) return lo;
@@ -178,12 +179,28 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     std::size_t inherited = 0;
     if (options_.mode == GaMode::hga && has_generation_)
         inherited = std::min(n, static_cast<std::size_t>(std::llround(options_.inherit_fraction * static_cast<double>(n))));
+    // seed_from_start (hga, IG_1 only): the start configuration stands in for the "previous
+    // generation": slot 0 is the start itself, the next slots up to inherit_fraction of the
+    // population are the start with every joint moved by a normal step of a random scale up to
+    // mutation_step. A long random chain is almost never valid, so without this a 25+-link arm
+    // finds no valid chromosome for IG_1 at all.
+    std::size_t from_start = 0;
+    if (options_.mode == GaMode::hga && !has_generation_ && options_.seed_from_start)
+        from_start = std::min(n, std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(
+                                                               options_.inherit_fraction * static_cast<double>(n)))));
     auto initial = [&](std::size_t begin, std::size_t end) {
         MotionScratch scratch;
         std::vector<double> xy;
         for (std::size_t i = begin; i < end; ++i) {
             double* g = genes_.data() + i * k_;
-            if (i >= inherited) {
+            if (i < from_start) {
+                std::copy(query.previous, query.previous + k_, g);
+                if (i > 0) {
+                    Rng rng(derive_seed(seed, goal, initial_stream, i, start_stream));
+                    const double sigma = options_.mutation_step * rng.uniform();
+                    for (std::size_t j = 0; j < k_; ++j) g[j] = reflect_into(g[j] + sigma * rng.normal(), limits[j].lo, limits[j].hi);
+                }
+            } else if (i >= inherited) {
                 Rng rng(derive_seed(seed, goal, initial_stream, i));
                 random_genes(g, limits, rng);
             }

@@ -56,6 +56,11 @@ struct PlannerOptions {
     /// (smoothness_weight) Weight of the joint change from the previous configuration added to F
     /// (our extension; 0 = the paper's fitness), >= 0, per radian.
     double smoothness_weight = 0.0;
+    /// (seed_from_start) hga only: IG_1's population is seeded from the start configuration
+    /// (the start and perturbed copies of it, inherit_fraction of the population) instead of
+    /// being all random as in the paper. Needed for long arms (25+ links), whose random
+    /// configurations are almost never valid.
+    bool seed_from_start = false;
     /// (collision_check) See CollisionCheck.
     CollisionCheck collision_check = CollisionCheck::motion;
     /// (ig_spacing) Spacing of the intermediate goals along the route, workspace units, > 0;
