@@ -38,7 +38,7 @@ from typing import Any, Optional, Sequence
 
 import numpy as np
 
-from .runner import Runner, text_progress
+from .runner import Runner, cpu_model, text_progress
 
 OURS = ["hga", "conventional"]
 OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est"]
@@ -462,14 +462,7 @@ def _group(runs, *keys) -> dict:
 
 
 def machine_info() -> dict:
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_model("unknown")
     os_name = platform.platform()
     try:
         for line in Path("/etc/os-release").read_text().splitlines():

@@ -175,3 +175,15 @@ def text_progress(label: str, stream=sys.stderr) -> ProgressFn:
         stream.flush()
 
     return show
+
+
+def cpu_model(default: str) -> str:
+    """The CPU's model name from /proc/cpuinfo, for the reports' machine line; `default` elsewhere."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return default
