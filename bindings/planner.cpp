@@ -83,6 +83,7 @@ py::dict metrics_dict(const PlanMetrics& m) {
     d["goals_reached"] = m.goals_reached;
     d["total_generations"] = m.total_generations;
     d["total_evaluations"] = m.total_evaluations;
+    d["backtracks"] = m.backtracks;
     d["evaluations_per_second"] = m.evaluations_per_second;
     return d;
 }
@@ -162,7 +163,7 @@ was reached and every configuration and motion is valid on re-check; otherwise r
 paper's average variation of each link's absolute angle between contiguous configurations, an
 array), average_variation, joint_variation, total_joint_change, max_joint_change,
 end_effector_path_length, min_clearance, invalid_configurations, invalid_motions, goals_reached,
-total_generations, total_evaluations, evaluations_per_second.)pbdoc")
+total_generations, total_evaluations, backtracks, evaluations_per_second.)pbdoc")
         .def_property_readonly("timings", [](const Plan& p) { return timings_dict(p.timings); },
                                "A dict: global_seconds, local_seconds, verify_seconds, total_seconds.")
         .def_property_readonly("options_json", [](const Plan& p) { return planner_options_to_json(p.options); })

@@ -46,6 +46,8 @@ planner options (see the scenario format for ranges and defaults):
   --goal-tolerance X        distance at which an IG counts as reached
   --smoothness-weight X     weight of the joint change added to the fitness (0 = the paper's)
   --seed-from-start true|false  hga: seed IG 1 from the start configuration (needed for 25+ links)
+  --shift-inherited true|false  hga: add inherited chromosomes moved toward the new IG (Jacobian)
+  --backtracks N            re-solves of a previous IG allowed when an IG is not reached (0 = none)
   --collision-check motion|configuration
   --ig-spacing X            spacing of the IGs along the route
   --route midpoint|optimised
@@ -55,27 +57,31 @@ exit codes: 0 success, 1 planning failed (the result is still written, with the 
 2 bad input
 )";
 
-// Flag -> option key; true when the value is text rather than a number.
-const std::map<std::string, std::pair<std::string, bool>>& option_flags() {
-    static const std::map<std::string, std::pair<std::string, bool>> flags = {
-        {"--mode", {"mode", true}},
-        {"--seed", {"seed", false}},
-        {"--threads", {"threads", false}},
-        {"--population", {"population", false}},
-        {"--max-generations", {"max_generations", false}},
-        {"--inherit-fraction", {"inherit_fraction", false}},
-        {"--mutation-rate-base", {"mutation_rate_base", false}},
-        {"--mutation-rate-tip", {"mutation_rate_tip", false}},
-        {"--mutation-step", {"mutation_step", false}},
-        {"--crossover-rate", {"crossover_rate", false}},
-        {"--punishment", {"punishment", false}},
-        {"--goal-tolerance", {"goal_tolerance", false}},
-        {"--smoothness-weight", {"smoothness_weight", false}},
-        {"--seed-from-start", {"seed_from_start", false}},
-        {"--collision-check", {"collision_check", true}},
-        {"--ig-spacing", {"ig_spacing", false}},
-        {"--route", {"route", true}},
-        {"--time-limit", {"time_limit", false}},
+enum class ValueKind { number, text, boolean };
+
+// Flag -> option key and the kind of value it takes.
+const std::map<std::string, std::pair<std::string, ValueKind>>& option_flags() {
+    static const std::map<std::string, std::pair<std::string, ValueKind>> flags = {
+        {"--mode", {"mode", ValueKind::text}},
+        {"--seed", {"seed", ValueKind::number}},
+        {"--threads", {"threads", ValueKind::number}},
+        {"--population", {"population", ValueKind::number}},
+        {"--max-generations", {"max_generations", ValueKind::number}},
+        {"--inherit-fraction", {"inherit_fraction", ValueKind::number}},
+        {"--mutation-rate-base", {"mutation_rate_base", ValueKind::number}},
+        {"--mutation-rate-tip", {"mutation_rate_tip", ValueKind::number}},
+        {"--mutation-step", {"mutation_step", ValueKind::number}},
+        {"--crossover-rate", {"crossover_rate", ValueKind::number}},
+        {"--punishment", {"punishment", ValueKind::number}},
+        {"--goal-tolerance", {"goal_tolerance", ValueKind::number}},
+        {"--smoothness-weight", {"smoothness_weight", ValueKind::number}},
+        {"--seed-from-start", {"seed_from_start", ValueKind::boolean}},
+        {"--shift-inherited", {"shift_inherited", ValueKind::boolean}},
+        {"--backtracks", {"backtracks", ValueKind::number}},
+        {"--collision-check", {"collision_check", ValueKind::text}},
+        {"--ig-spacing", {"ig_spacing", ValueKind::number}},
+        {"--route", {"route", ValueKind::text}},
+        {"--time-limit", {"time_limit", ValueKind::number}},
     };
     return flags;
 }
@@ -131,10 +137,14 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
 }
 
 void apply_override(PlannerOptions& options, const std::string& flag, const std::string& value) {
-    const auto& [key, text] = option_flags().at(flag);
+    const auto& [key, kind] = option_flags().at(flag);
     nlohmann::json v;
-    if (text) {
+    if (kind == ValueKind::text) {
         v = value;
+    } else if (kind == ValueKind::boolean) {
+        if (value != "true" && value != "false")
+            throw ScenarioError(flag + ": expects true or false, got '" + value + "'");
+        v = value == "true";
     } else {
         try {
             v = nlohmann::json::parse(value);

@@ -65,3 +65,12 @@ add_test(NAME cli_plan_help COMMAND hga_plan plan --help)
 set_tests_properties(cli_plan_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hga_plan plan SCENARIO.json.*exit codes")
 add_test(NAME cli_plan_version COMMAND hga_plan plan --version)
 set_tests_properties(cli_plan_version PROPERTIES PASS_REGULAR_EXPRESSION "hga_plan [0-9]+\\.[0-9]+\\.[0-9]+")
+# The paper's single greedy pass and Step 0, by flags: the options block says what was used.
+add_test(NAME cli_plan_paper_seeding_flags
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
+                 "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|-o|-|--backtracks|0|--seed-from-start|false|--shift-inherited=false"
+                 -DEXPECT_CODE=0
+                 "-DEXPECT_STDOUT=\"backtracks\": 0.*\"seed_from_start\": false.*\"shift_inherited\": false" -P ${HGAPLAN_RUN})
+add_test(NAME cli_plan_boolean_flag_needs_true_or_false
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--shift-inherited|1"
+                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=--shift-inherited: expects true or false, got '1'" -P ${HGAPLAN_RUN})

@@ -3,11 +3,13 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/genetic/genetic.hpp"
 #include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/kinematics/inverse.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 using namespace hgaplan;
@@ -126,12 +128,16 @@ TEST_CASE("different seeds give different results") {
     CHECK_FALSE(identical(a, b));
 }
 
-TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation; conventional does not") {
+TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation, as they were and moved; conventional does not") {
     const CollisionChecker checker(three_obstacles(), six_links());
     ThreadPool pool(2);
-    for (GaMode mode : {GaMode::hga, GaMode::conventional}) {
+    for (const auto& variant : {std::pair{GaMode::hga, true}, std::pair{GaMode::hga, false},
+                                std::pair{GaMode::conventional, true}}) {
+        const GaMode mode = variant.first;
+        const bool shift = variant.second;
         PlannerOptions o;
         o.mode = mode;
+        o.shift_inherited = shift;
         o.goal_tolerance = 0.02;
         GeneticSolver solver(checker, o, pool);
         const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
@@ -144,27 +150,47 @@ TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation; conventio
         q.target = Vec2(4.3, 2.5);
         q.previous = first.best.data();
         q.index = 1;
-        std::size_t found = 0;
+        std::size_t found = 0, shifted = 0;
         bool looked = false;
-        solver.solve(q, [&](std::size_t generation, const Evaluation&) {
-            if (generation == 1 && !looked) {
-                looked = true;
-                // The initial population of IG_2, as evaluated and sorted: which of the best
-                // 10% of IG_1's last generation are in it, bit for bit?
-                const std::vector<double>& now = solver.genes();
-                for (std::size_t r = 0; r < 10; ++r) {
-                    for (std::size_t s = 0; s < o.population; ++s) {
-                        if (std::memcmp(&last[r * 6], &now[s * 6], 6 * sizeof(double)) == 0) {
-                            ++found;
-                            break;
-                        }
+        // The initial population of IG_2, as evaluated and sorted (seen before generation 1, or
+        // after the run when the initial population already reached the IG): which of the best
+        // 10% of IG_1's last generation are in it, bit for bit, as they were and moved?
+        auto inspect = [&]() {
+            looked = true;
+            const std::vector<double>& now = solver.genes();
+            for (std::size_t r = 0; r < 10; ++r) {
+                for (std::size_t s = 0; s < o.population; ++s) {
+                    if (std::memcmp(&last[r * 6], &now[s * 6], 6 * sizeof(double)) == 0) {
+                        ++found;
+                        break;
                     }
                 }
             }
+            // shift_inherited: the same ten, each moved toward IG_2 by approach_target.
+            std::vector<double> xy(14);
+            ApproachOptions approach;
+            approach.tolerance = 0.25 * 0.02;
+            for (std::size_t r = 0; r < 10; ++r) {
+                std::vector<double> moved(last.begin() + r * 6, last.begin() + (r + 1) * 6);
+                approach_target(checker.robot(), moved.data(), q.target, approach, xy.data());
+                for (std::size_t s = 0; s < o.population; ++s) {
+                    if (std::memcmp(moved.data(), &now[s * 6], 6 * sizeof(double)) == 0) {
+                        ++shifted;
+                        break;
+                    }
+                }
+            }
+        };
+        const GoalResult second = solver.solve(q, [&](std::size_t generation, const Evaluation&) {
+            if (generation == 1 && !looked) inspect();
             return true;
         });
+        if (second.generations == 0) inspect();
         CAPTURE(to_string(mode));
-        if (looked) CHECK(found == (mode == GaMode::hga ? 10u : 0u));
+        CAPTURE(shift);
+        CHECK(looked);
+        CHECK(found == (mode == GaMode::hga ? 10u : 0u));
+        CHECK(shifted == (mode == GaMode::hga && shift ? 10u : 0u));
     }
 }
 
@@ -195,7 +221,8 @@ TEST_CASE("the hook sees every generation and can stop a run") {
     const CollisionChecker checker(three_obstacles(), six_links());
     ThreadPool pool(1);
     PlannerOptions o;
-    o.goal_tolerance = 1e-9;  // practically unreachable
+    o.goal_tolerance = 1e-9;  // practically unreachable from a random population
+    o.seed_from_start = false;  // a start copy moved by damped least squares would reach it
     o.max_generations = 50;
     GeneticSolver solver(checker, o, pool);
     const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
@@ -216,6 +243,7 @@ TEST_CASE("the hook sees every generation and can stop a run") {
     CHECK_FALSE(r.stopped);
     CHECK_FALSE(r.reached);
     CHECK(r.generations == 50);
+    solver.reset();  // the last generation, moved by approach_target, would reach even 1e-9
     CHECK_THROWS_AS(solver.solve(q, [](std::size_t, const Evaluation&) -> bool { throw Cancelled(); }), Cancelled);
 }
 

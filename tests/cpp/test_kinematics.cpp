@@ -1,6 +1,9 @@
 // Forward kinematics: equation (3) of the paper with relative joint angles.
 #include "hgaplan/errors.hpp"
 #include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/kinematics/inverse.hpp"
+
+#include <Eigen/SVD>
 
 #include <doctest/doctest.h>
 
@@ -61,4 +64,110 @@ TEST_CASE("a configuration of the wrong size is an error, not a crash") {
     const Robot r = arm({1.0, 1.0});
     CHECK_THROWS_AS(forward(r, Eigen::Vector3d::Zero()), ScenarioError);
     CHECK_THROWS_AS(forward_batch(r, ConfigurationBatch::Zero(2, 3)), ScenarioError);
+}
+
+// approach_target: the damped-least-squares prediction that carries an inherited chromosome to
+// the next intermediate goal.
+namespace {
+// The numerical 2 x k Jacobian of the end effector, by central differences.
+Eigen::MatrixXd numeric_jacobian(const Robot& r, Eigen::VectorXd q) {
+    Eigen::MatrixXd J(2, q.size());
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+        const double h = 1e-6;
+        q[j] += h;
+        const Vec2 plus = end_effector(r, q.data());
+        q[j] -= 2 * h;
+        const Vec2 minus = end_effector(r, q.data());
+        q[j] += h;
+        J.col(j) = (plus - minus) / (2 * h);
+    }
+    return J;
+}
+}  // namespace
+
+TEST_CASE("approach_target puts the end effector on a nearby reachable target") {
+    const Robot r = arm({0.3, 1.1, 0.7, 0.9, 0.2});
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> angle(-2.5, 2.5), offset(-0.4, 0.4);
+    std::vector<double> xy(2 * (r.dof() + 1));
+    ApproachOptions o;
+    o.tolerance = 1e-4;
+    for (int trial = 0; trial < 200; ++trial) {
+        Eigen::VectorXd q(5);
+        for (Eigen::Index j = 0; j < 5; ++j) q[j] = angle(rng);
+        const Vec2 from = end_effector(r, q.data());
+        const Vec2 target = from + Vec2(offset(rng), offset(rng));
+        // Only targets comfortably inside the reach, away from the base, are certain to be
+        // reachable by small steps.
+        if ((target - r.base).norm() > 2.8 || (target - r.base).norm() < 0.8) continue;
+        const double before = (target - from).norm();
+        const double d = approach_target(r, q.data(), target, o, xy.data());
+        CAPTURE(trial);
+        CHECK(d == doctest::Approx((end_effector(r, q.data()) - target).norm()));
+        CHECK(d <= before);
+        // From 0.4 away the damped steps converge within six iterations on all but near-singular
+        // starts; the damping (5% of the reach) only slows the last steps.
+        CHECK(d < 0.05 * before + 1e-4);
+    }
+}
+
+TEST_CASE("approach_target's first step is the damped minimum-norm joint change") {
+    const Robot r = arm({1.0, 0.8, 0.6, 0.4});
+    Eigen::VectorXd q(4);
+    q << 0.4, -0.3, 0.5, 0.2;
+    const Vec2 from = end_effector(r, q.data());
+    const Vec2 target = from + Vec2(0.01, -0.02);
+    ApproachOptions o;
+    o.iterations = 1;
+    Eigen::VectorXd moved = q;
+    std::vector<double> xy(2 * (r.dof() + 1));
+    approach_target(r, moved.data(), target, o, xy.data());
+    const Eigen::MatrixXd J = numeric_jacobian(r, q);
+    const double lambda = o.damping * r.reach();
+    const Eigen::Matrix2d A = J * J.transpose() + lambda * lambda * Eigen::Matrix2d::Identity();
+    const Eigen::VectorXd expected = J.transpose() * A.ldlt().solve(target - from);
+    for (Eigen::Index j = 0; j < 4; ++j) CHECK(moved[j] - q[j] == doctest::Approx(expected[j]).epsilon(1e-6));
+    // Undamped, it is the pseudo-inverse step: no other joint change removes the residual to
+    // first order with a smaller norm.
+    o.damping = 0.0;
+    moved = q;
+    approach_target(r, moved.data(), target, o, xy.data());
+    const Eigen::VectorXd pinv = J.completeOrthogonalDecomposition().pseudoInverse() * (target - from);
+    for (Eigen::Index j = 0; j < 4; ++j) CHECK(moved[j] - q[j] == doctest::Approx(pinv[j]).epsilon(1e-5));
+}
+
+TEST_CASE("approach_target keeps the joint limits, caps its steps and never moves away") {
+    Robot r = arm({1.0, 1.0, 1.0});
+    r.limits.assign(3, JointLimit{-0.5, 0.5});
+    std::vector<double> q{0.4, 0.4, 0.4};
+    std::vector<double> xy(8);
+    ApproachOptions o;
+    o.iterations = 20;
+    o.max_joint_step = 0.1;
+    // Straight up: out of reach within these limits.
+    const Vec2 target(0.5, 2.75);
+    const double before = (end_effector(r, q.data()) - target).norm();
+    std::vector<double> previous = q;
+    o.iterations = 1;
+    for (int it = 0; it < 20; ++it) {
+        const double d = approach_target(r, q.data(), target, o, xy.data());
+        CHECK(d <= before);
+        for (std::size_t j = 0; j < 3; ++j) {
+            CHECK(q[j] >= -0.5);
+            CHECK(q[j] <= 0.5);
+            CHECK(std::fabs(q[j] - previous[j]) <= 0.1 + 1e-12);
+        }
+        previous = q;
+    }
+    // Beyond the reach: the distance shrinks toward the reach boundary (slowly: the stretched
+    // arm is singular, which is what the damping is for) and never past it.
+    const Robot free_arm = arm({1.0, 1.0, 1.0});
+    std::vector<double> p{0.3, 0.2, 0.1};
+    o.iterations = 50;
+    o.max_joint_step = 0.5;
+    const Vec2 far(10.0, -0.25);
+    const double initial = (end_effector(free_arm, p.data()) - far).norm();
+    const double d = approach_target(free_arm, p.data(), far, o, xy.data());
+    CHECK(d < initial - 0.1);
+    CHECK(d >= far.x() - 0.5 - 3.0 - 1e-12);
 }

@@ -164,12 +164,12 @@ TEST_CASE("time limit, cancellation and progress") {
     control.progress = [&](const Progress& p) {
         if (std::this_thread::get_id() != planning_thread) other_thread = true;
         if (events.empty() || events.back() != p.event) events.push_back(p.event);
-        if (p.event == Progress::Event::generation && ++generations == 30) cancel = true;
+        if (p.event == Progress::Event::generation && ++generations == 5) cancel = true;
     };
     s.options.threads = 2;
     Planner planner(s.options);
     CHECK_THROWS_AS(planner.plan(s, control), Cancelled);
-    CHECK(generations == 30);
+    CHECK(generations == 5);
     CHECK_FALSE(other_thread);
 
     cancel = false;

@@ -339,3 +339,30 @@ def test_trajectory_picture_and_gif(tmp_path):
     # A result document works as well as a Plan.
     fig = plotting.plan_figure(s, json.loads(plan.to_json()))
     assert fig.axes
+
+
+def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
+    # narrow_passage at seed 1: the single greedy pass (the paper's) leaves IG 15 unreached, its
+    # best chain posture has no valid motion on; re-solving the previous IG from a fresh
+    # population finds one that has (three backtracking steps, measured).
+    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
+    single = hgaplan.plan(s, seed=1, backtracks=0)
+    assert not single.success and single.metrics["backtracks"] == 0
+    plan = hgaplan.plan(s, seed=1)
+    assert plan.success, plan.reason
+    assert 1 <= plan.metrics["backtracks"] <= plan.options["backtracks"]
+    # Undone attempts still count: the work is all in per_goal and the totals.
+    assert plan.metrics["total_generations"] == sum(g["generations"] for g in plan.per_goal)
+    assert plan.metrics["total_generations"] > single.metrics["total_generations"]
+    assert len(plan.configurations) == len(plan.intermediate_goals) + 1
+    assert recheck(s, plan) == (0, 0)
+    # Deterministic for any thread count, backtracking included.
+    np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=1, threads=2).configurations)
+
+
+def test_the_backtracking_budget_is_kept():
+    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
+    plan = hgaplan.plan(s, seed=1, backtracks=1)
+    assert plan.metrics["backtracks"] == 1
+    with pytest.raises(hgaplan.ScenarioError, match="planner.backtracks"):
+        hgaplan.plan(s, backtracks=-1)

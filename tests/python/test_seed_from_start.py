@@ -1,8 +1,10 @@
-"""seed_from_start: IG_1 of a long arm seeded from the start configuration (our extension)."""
+"""seed_from_start and shift_inherited: the hga's seeding beyond the paper's Step 0 (our extensions,
+both on by default; both false is the paper's random IG_1 and plain inherited copies)."""
 
 import json
 
 import numpy as np
+import pytest
 from reference import Reference
 from scenes import random_scene
 
@@ -14,11 +16,14 @@ def long_arm():
     return random_scene(21, 30, 6)
 
 
-def test_option_round_trips_and_defaults_to_the_paper():
+@pytest.mark.parametrize("option", ["seed_from_start", "shift_inherited"])
+def test_option_round_trips_and_defaults_on(option):
     s = hgaplan.load_scenario(long_arm())
-    assert json.loads(s.options_json)["seed_from_start"] is False
-    s = hgaplan.load_scenario(long_arm(), seed_from_start=True)
-    assert json.loads(s.options_json)["seed_from_start"] is True
+    assert json.loads(s.options_json)[option] is True
+    s = hgaplan.load_scenario(long_arm(), **{option: False})
+    assert json.loads(s.options_json)[option] is False
+    with pytest.raises(hgaplan.ScenarioError, match=f"planner.{option}"):
+        hgaplan.load_scenario(long_arm(), **{option: 1})
 
 
 def test_a_long_arm_passes_its_first_goal_only_when_seeded_from_the_start():
@@ -28,8 +33,8 @@ def test_a_long_arm_passes_its_first_goal_only_when_seeded_from_the_start():
     # A goal a short way from the start's tip, still in free space.
     doc["goal"] = (tip + np.array([-0.4, 0.3])).tolist()
     options = dict(max_generations=150, time_limit=20, seed=1)
-    random_start = hgaplan.plan(doc, **options)
-    seeded = hgaplan.plan(doc, seed_from_start=True, **options)
+    random_start = hgaplan.plan(doc, seed_from_start=False, **options)
+    seeded = hgaplan.plan(doc, **options)
     assert not random_start.per_goal[0]["reached"]
     assert seeded.per_goal[0]["reached"]
     assert seeded.success, seeded.reason
@@ -44,3 +49,20 @@ def test_seeding_is_deterministic_across_threads():
     a = hgaplan.plan(doc, seed_from_start=True, max_generations=100, threads=1)
     b = hgaplan.plan(doc, seed_from_start=True, max_generations=100, threads=2)
     np.testing.assert_array_equal(a.configurations, b.configurations)
+
+
+def test_shifted_copies_cut_the_generations_per_goal():
+    # The 40-IG three-link example: the paper's plain inherited copies sit one IG spacing from
+    # the next goal and need about 9 generations per IG (measured); copies moved by damped least
+    # squares start on it and need well under one.
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    def generations(**options):
+        plans = [hgaplan.plan(s, seed=seed, **options) for seed in (1, 2, 3)]
+        assert all(p.success for p in plans), [p.reason for p in plans]
+        return np.mean([[g["generations"] for g in p.per_goal] for p in plans])
+    plain = generations(shift_inherited=False)
+    shifted = generations()
+    assert shifted < 0.25 * plain, (shifted, plain)
+    # The moved copies are scored like any chromosome: every motion was re-checked valid.
+    plan = hgaplan.plan(s, seed=1)
+    assert plan.metrics["invalid_motions"] == 0 and plan.metrics["invalid_configurations"] == 0

@@ -2,6 +2,7 @@
 
 #include "hgaplan/errors.hpp"
 #include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/kinematics/inverse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -169,7 +170,8 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     const std::size_t n = options_.population;
     const std::vector<JointLimit>& limits = checker_.robot().limits;
     const std::uint64_t seed = options_.seed;
-    const std::uint64_t goal = query.index;
+    const std::uint64_t goal = static_cast<std::uint64_t>(query.index) + (static_cast<std::uint64_t>(query.attempt) << 32);
+    if (query.fresh) has_generation_ = false;
     const std::size_t threads = pool_.size();
     GoalResult result;
     if (options_.collision_check == CollisionCheck::motion) motion_start_ = prepare_motion_start(checker_, query.previous);
@@ -185,22 +187,44 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     // mutation_step. A long random chain is almost never valid, so without this a 25+-link arm
     // finds no valid chromosome for IG_1 at all.
     std::size_t from_start = 0;
-    if (options_.mode == GaMode::hga && !has_generation_ && options_.seed_from_start)
+    if (options_.mode == GaMode::hga && !has_generation_ && options_.seed_from_start && !query.fresh)
         from_start = std::min(n, std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(
                                                                options_.inherit_fraction * static_cast<double>(n)))));
+    // shift_inherited: the next `shifted` slots hold copies of the seeded ones moved toward this
+    // IG by damped least squares (the first-order change that carries the previous answer to the
+    // new goal), so the inherited basin starts on the goal instead of one IG spacing away. The
+    // seeded ones stay as they were: when a moved copy collides, the GA still has them.
+    const std::size_t seeded = std::max(inherited, from_start);
+    const std::size_t shifted =
+        (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
+    ApproachOptions approach;
+    approach.tolerance = 0.25 * tolerance_;
+    // Slot i < seeded as Step 0 makes it: kept from the last generation (already in genes_), or
+    // the start and perturbed copies of it. A pure function of the slot, so a shifted copy can
+    // rebuild its source without reading a slot another thread is writing.
+    auto seed_slot = [&](std::size_t i, double* g) {
+        if (i < inherited) {
+            if (g != genes_.data() + i * k_) std::copy_n(genes_.data() + i * k_, k_, g);
+            return;
+        }
+        std::copy(query.previous, query.previous + k_, g);
+        if (i > 0) {
+            Rng rng(derive_seed(seed, goal, initial_stream, i, start_stream));
+            const double sigma = options_.mutation_step * rng.uniform();
+            for (std::size_t j = 0; j < k_; ++j) g[j] = reflect_into(g[j] + sigma * rng.normal(), limits[j].lo, limits[j].hi);
+        }
+    };
     auto initial = [&](std::size_t begin, std::size_t end) {
         MotionScratch scratch;
-        std::vector<double> xy;
+        std::vector<double> xy(2 * (k_ + 1));
         for (std::size_t i = begin; i < end; ++i) {
             double* g = genes_.data() + i * k_;
-            if (i < from_start) {
-                std::copy(query.previous, query.previous + k_, g);
-                if (i > 0) {
-                    Rng rng(derive_seed(seed, goal, initial_stream, i, start_stream));
-                    const double sigma = options_.mutation_step * rng.uniform();
-                    for (std::size_t j = 0; j < k_; ++j) g[j] = reflect_into(g[j] + sigma * rng.normal(), limits[j].lo, limits[j].hi);
-                }
-            } else if (i >= inherited) {
+            if (i < seeded) {
+                seed_slot(i, g);
+            } else if (i < seeded + shifted) {
+                seed_slot(i - seeded, g);
+                approach_target(checker_.robot(), g, query.target, approach, xy.data());
+            } else {
                 Rng rng(derive_seed(seed, goal, initial_stream, i));
                 random_genes(g, limits, rng);
             }

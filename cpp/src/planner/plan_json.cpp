@@ -72,6 +72,7 @@ std::string Plan::to_json(int indent) const {
                       {"goals_reached", m.goals_reached},
                       {"total_generations", m.total_generations},
                       {"total_evaluations", m.total_evaluations},
+                      {"backtracks", m.backtracks},
                       {"evaluations_per_second", number(m.evaluations_per_second)}};
     doc["timings"] = {{"global_seconds", number(timings.global_seconds)},
                       {"local_seconds", number(timings.local_seconds)},

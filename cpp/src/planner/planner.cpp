@@ -150,7 +150,13 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     } else {
         GeneticSolver solver(checker, opts, *pool_);
         bool timed_out = false;
-        for (std::size_t i = 0; i < n && reason.empty(); ++i) {
+        // Backtracking (opts.backtracks): attempts[i] numbers the runs of IG i, spent[i] holds the
+        // generations and evaluations of its runs that were undone, so per_goal counts all work.
+        std::vector<std::size_t> attempts(n, 0);
+        std::vector<std::pair<std::size_t, std::size_t>> spent(n, {0, 0});
+        std::size_t backtracks_left = opts.backtracks;
+        bool fresh = false;
+        for (std::size_t i = 0; i < n && reason.empty();) {
             if (cancelled()) throw Cancelled();
             if (seconds_since(t0) >= time_limit) {
                 timed_out = true;
@@ -164,6 +170,9 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                 query.target = plan.intermediate_goals[i];
                 query.previous = configs.back().data();
                 query.index = i;
+                query.attempt = attempts[i];
+                query.fresh = fresh;
+                fresh = false;
                 auto hook = [&](std::size_t generation, const Evaluation& best) {
                     if (cancelled()) throw Cancelled();
                     if (seconds_since(t0) >= time_limit) return false;
@@ -177,9 +186,34 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                 if (r.stopped) {
                     timed_out = true;
                 } else {
+                    progress.generation = r.generations;
+                    progress.best_distance = r.best_evaluation.distance;
+                    progress.best_valid = r.best_evaluation.valid;
+                    progress.reached = r.reached;
+                    if (!r.reached && backtracks_left > 0) {
+                        // Undo the previous IG's answer and solve that IG again from a fresh
+                        // population; at IG 1 retry IG 1 itself from one.
+                        --backtracks_left;
+                        ++plan.metrics.backtracks;
+                        ++attempts[i];
+                        spent[i].first += r.generations;
+                        spent[i].second += r.evaluations;
+                        report(Progress::Event::goal_finished);
+                        if (i > 0) {
+                            --i;
+                            spent[i].first += plan.per_goal.back().generations;
+                            spent[i].second += plan.per_goal.back().evaluations;
+                            plan.per_goal.pop_back();
+                            configs.pop_back();
+                            ++attempts[i];
+                        }
+                        fresh = true;
+                        continue;
+                    }
                     GoalStats stats;
-                    stats.generations = r.generations;
-                    stats.evaluations = r.evaluations;
+                    stats.generations = r.generations + spent[i].first;
+                    stats.evaluations = r.evaluations + spent[i].second;
+                    spent[i] = {0, 0};
                     stats.best_fitness = r.best_evaluation.fitness;
                     stats.distance = r.best_evaluation.distance;
                     stats.valid = r.best_evaluation.valid;
@@ -187,10 +221,6 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                     stats.seconds = seconds_since(ti);
                     plan.per_goal.push_back(stats);
                     configs.push_back(r.best);
-                    progress.generation = r.generations;
-                    progress.best_distance = r.best_evaluation.distance;
-                    progress.best_valid = r.best_evaluation.valid;
-                    progress.reached = r.reached;
                     report(Progress::Event::goal_finished);
                     if (!r.reached) {
                         all_reached = false;
@@ -202,6 +232,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                                      " not reached: no valid configuration found in " +
                                      std::to_string(r.generations) + " generations";
                     }
+                    ++i;
                 }
             }
             if (timed_out) {

@@ -101,6 +101,13 @@ struct GoalQuery {
     const double* previous = nullptr;
     /// The IG's 0-based index: part of every random stream's position.
     std::size_t index = 0;
+    /// How many times this IG was solved before in the same plan (backtracking): also part of
+    /// every stream's position, so a retry draws new numbers. 0 keeps the streams of a plan
+    /// without backtracking.
+    std::size_t attempt = 0;
+    /// Start from a random population, whatever the mode and the last generation (a retry
+    /// after backtracking looks for another posture).
+    bool fresh = false;
 };
 
 /// The answer for one IG.

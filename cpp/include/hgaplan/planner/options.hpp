@@ -57,10 +57,23 @@ struct PlannerOptions {
     /// (our extension; 0 = the paper's fitness), >= 0, per radian.
     double smoothness_weight = 0.0;
     /// (seed_from_start) hga only: IG_1's population is seeded from the start configuration
-    /// (the start and perturbed copies of it, inherit_fraction of the population) instead of
-    /// being all random as in the paper. Needed for long arms (25+ links), whose random
-    /// configurations are almost never valid.
-    bool seed_from_start = false;
+    /// (the start and perturbed copies of it, inherit_fraction of the population; the start is
+    /// "IG_0") instead of being all random as in the paper (false). Long arms (25+ links) need
+    /// it: their random configurations are almost never valid.
+    bool seed_from_start = true;
+    /// (shift_inherited) hga only: besides the seeded chromosomes as they are, the population
+    /// starts with copies of them moved toward the new IG by damped-least-squares steps of the
+    /// arm's Jacobian (our extension; false = the paper's Step 0). The previous answer sits one
+    /// IG spacing from the new goal; the moved copy is on it to first order, so the GA mostly
+    /// has to check it rather than search.
+    bool shift_inherited = true;
+    /// (backtracks) Budget of backtracking steps per plan, 0 .. 100000; 0 = the paper's single
+    /// pass. When an IG is not reached, the planner drops the previous IG's answer and solves
+    /// that IG again from a fresh random population (another posture, say the other elbow
+    /// branch), then retries; at the first IG it retries that IG from a fresh population. A
+    /// greedy chain of answers can walk into a posture from which the next IG has no valid
+    /// motion; this lets it out. Our extension.
+    std::size_t backtracks = 8;
     /// (collision_check) See CollisionCheck.
     CollisionCheck collision_check = CollisionCheck::motion;
     /// (ig_spacing) Spacing of the intermediate goals along the route, workspace units, > 0;

@@ -54,8 +54,11 @@ struct PlanMetrics {
     std::size_t invalid_motions = 0;
     /// IGs whose run reached them.
     std::size_t goals_reached = 0;
+    /// Generations and evaluations over all IGs, those of attempts undone by backtracking included.
     std::size_t total_generations = 0;
     std::size_t total_evaluations = 0;
+    /// Backtracking steps taken (PlannerOptions::backtracks).
+    std::size_t backtracks = 0;
     /// total_evaluations / timings.local_seconds.
     double evaluations_per_second = 0.0;
 };
