@@ -2,9 +2,10 @@
 
     python benchmarks/bench_planner.py [--seeds 5] [--examples three_obstacles,two_obstacles] [--quick]
 
-1. hga versus conventional on the example scenes, single-threaded: plan time, generations per
-   IG (IG_1 starts from a random population in both modes, so it is also shown without it),
-   evaluations per second, success; medians over seeds, and the conventional/hga ratio.
+1. hga (the defaults, and the paper's Step 0) versus conventional on the example scenes,
+   single-threaded, backtracking off: plan time, generations per IG (also without IG_1),
+   evaluations per second, success (also with the default backtracking); medians over seeds,
+   and the conventional/hga ratios.
 2. Threads 1 versus 2 at population 400: evaluations per second of the same plan (the results
    are bit-identical, so the work is the same), median over seeds, and the ratio.
 3. The paper's first example (6 links, 3 obstacles) with about 30 IGs, single-threaded.
@@ -52,33 +53,51 @@ def run(scenario, **options):
     }
 
 
+# The configurations compared. Generations per IG are compared with backtracking off, so that
+# they count one GA run per IG; success is shown with the defaults (backtracking on) as well.
+VARIANTS = {
+    "hga": dict(mode="hga"),
+    "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False),  # the paper's Step 0
+    "conventional": dict(mode="conventional"),
+}
+
+
 def modes(examples, seeds):
     print("1. hga versus conventional (threads 1, medians over seeds %d..%d)" % (seeds[0], seeds[-1]))
+    print("   hga = the defaults (IG_1 seeded from the start, inherited copies moved to the new IG);")
+    print("   hga-paper = the paper's Step 0 (IG_1 random, inherited copies as they are). backtracks=0 here.")
     header = (f"{'scene':<16} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>8} {'gen/IG':>7} {'gen/IG>1':>9} "
-              f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9}")
+              f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9} {'ok+bt':>6}")
     print(header)
     ratios = []
     for name in examples:
         s = hgaplan.load_scenario(hgaplan.example_path(name))
         summary = {}
-        for mode in ("hga", "conventional"):
-            rows = [run(s, mode=mode, seed=seed, threads=1) for seed in seeds]
+        for mode, variant in VARIANTS.items():
+            rows = [run(s, seed=seed, threads=1, backtracks=0, **variant) for seed in seeds]
             m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
             ok = sum(r["success"] for r in rows)
+            # The same with the default backtracking budget: success only.
+            ok_bt = sum(hgaplan.plan(s, seed=seed, threads=1, **variant).success for seed in seeds)
             summary[mode] = m
             print(f"{name:<16} {mode:<13} {ok:>2}/{len(rows):<2} {m['igs']:>4.0f} {m['seconds'] * 1e3:>8.1f} "
-                  f"{m['gens_per_ig']:>7.1f} {m['gens_per_ig_after_first']:>9.1f} {m['median_gens_per_ig']:>7.1f} "
-                  f"{m['gens_per_reached_ig']:>8.1f} {m['evals_per_second']:>9.3g} {m['average_variation']:>9.4f}")
-        r_all = summary["conventional"]["gens_per_ig"] / summary["hga"]["gens_per_ig"]
-        r_after = summary["conventional"]["gens_per_ig_after_first"] / summary["hga"]["gens_per_ig_after_first"]
-        r_reached = summary["conventional"]["gens_per_reached_ig"] / summary["hga"]["gens_per_reached_ig"]
-        ratios.append((name, r_all, r_after, r_reached))
+                  f"{m['gens_per_ig']:>7.2f} {m['gens_per_ig_after_first']:>9.2f} {m['median_gens_per_ig']:>7.1f} "
+                  f"{m['gens_per_reached_ig']:>8.2f} {m['evals_per_second']:>9.3g} {m['average_variation']:>9.4f} "
+                  f"{ok_bt:>3}/{len(rows)}")
+        ratios.append((name, summary))
     print()
     print("   columns: gen/IG mean over all IGs (an unreached IG counts max_generations), gen/IG>1 the same")
-    print("   without IG_1 (random in both modes), median over IGs, reached: mean over reached IGs (Figure 13)")
-    for name, r_all, r_after, r_reached in ratios:
-        print(f"   {name:<16} conventional/hga generations per IG: {r_all:.2f}x (after IG_1: {r_after:.2f}x, "
-              f"reached IGs: {r_reached:.2f}x)   target >= 5x: {'met' if r_all >= 5 else 'NOT met'}")
+    print("   without IG_1, median over IGs, reached: mean over reached IGs (Figure 13); ok+bt: success with")
+    print("   the default backtracks (8)")
+    for name, summary in ratios:
+        conventional = summary["conventional"]
+        for mode in ("hga", "hga-paper"):
+            m = summary[mode]
+            r_all = conventional["gens_per_ig"] / max(m["gens_per_ig"], 1e-9)
+            r_after = conventional["gens_per_ig_after_first"] / max(m["gens_per_ig_after_first"], 1e-9)
+            shown = lambda r: "inf" if r > 1e6 else f"{r:.2f}x"  # noqa: E731 (0 generations: no ratio)
+            print(f"   {name:<16} conventional/{mode:<9} generations per IG: {shown(r_all)} "
+                  f"(after IG_1: {shown(r_after)})   target >= 5x: {'met' if r_all >= 5 else 'NOT met'}")
     print()
 
 

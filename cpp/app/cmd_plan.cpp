@@ -47,6 +47,7 @@ planner options (see the scenario format for ranges and defaults):
   --smoothness-weight X     weight of the joint change added to the fitness (0 = the paper's)
   --seed-from-start true|false  hga: seed IG 1 from the start configuration (needed for 25+ links)
   --shift-inherited true|false  hga: add inherited chromosomes moved toward the new IG (Jacobian)
+  --approach-rate X         probability that an offspring is moved toward the IG (Jacobian)
   --backtracks N            re-solves of a previous IG allowed when an IG is not reached (0 = none)
   --collision-check motion|configuration
   --ig-spacing X            spacing of the IGs along the route
@@ -77,6 +78,7 @@ const std::map<std::string, std::pair<std::string, ValueKind>>& option_flags() {
         {"--smoothness-weight", {"smoothness_weight", ValueKind::number}},
         {"--seed-from-start", {"seed_from_start", ValueKind::boolean}},
         {"--shift-inherited", {"shift_inherited", ValueKind::boolean}},
+        {"--approach-rate", {"approach_rate", ValueKind::number}},
         {"--backtracks", {"backtracks", ValueKind::number}},
         {"--collision-check", {"collision_check", ValueKind::text}},
         {"--ig-spacing", {"ig_spacing", ValueKind::number}},

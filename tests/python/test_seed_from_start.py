@@ -59,10 +59,26 @@ def test_shifted_copies_cut_the_generations_per_goal():
     def generations(**options):
         plans = [hgaplan.plan(s, seed=seed, **options) for seed in (1, 2, 3)]
         assert all(p.success for p in plans), [p.reason for p in plans]
-        return np.mean([[g["generations"] for g in p.per_goal] for p in plans])
+        return np.mean([g["generations"] for p in plans for g in p.per_goal])
     plain = generations(shift_inherited=False)
     shifted = generations()
     assert shifted < 0.25 * plain, (shifted, plain)
     # The moved copies are scored like any chromosome: every motion was re-checked valid.
     plan = hgaplan.plan(s, seed=1)
     assert plan.metrics["invalid_motions"] == 0 and plan.metrics["invalid_configurations"] == 0
+
+
+def test_approach_rate_moves_offspring_onto_the_goal_in_both_modes():
+    # Conventional three_obstacles: a random population per IG needs about 40 generations per IG
+    # with the paper's operators (measured, 7 seeds); offspring moved onto the IG need a few.
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    def generations(**options):
+        plans = [hgaplan.plan(s, mode="conventional", backtracks=0, seed=seed, **options) for seed in (1, 2)]
+        return np.mean([g["generations"] for p in plans for g in p.per_goal])
+    assert generations(approach_rate=0.3) < 0.25 * generations()
+    one = hgaplan.plan(s, approach_rate=0.2, mode="conventional", threads=1)
+    two = hgaplan.plan(s, approach_rate=0.2, mode="conventional", threads=2)
+    np.testing.assert_array_equal(one.configurations, two.configurations)
+    assert one.options["approach_rate"] == 0.2
+    with pytest.raises(hgaplan.ScenarioError, match="planner.approach_rate"):
+        hgaplan.plan(s, approach_rate=1.5)

@@ -255,7 +255,7 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         // pair p fills slots kept + 2p and kept + 2p + 1.
         auto breed = [&](std::size_t begin, std::size_t end) {
             MotionScratch scratch;
-            std::vector<double> xy;
+            std::vector<double> xy(2 * (k_ + 1));
             std::vector<double> a(k_), b(k_);
             for (std::size_t p = begin; p < end; ++p) {
                 Rng rng(derive_seed(seed, goal, generation, p));
@@ -266,6 +266,11 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 crossover_genes(a.data(), b.data(), k_, options_.crossover_rate, rng);
                 mutate_genes(a.data(), limits, rates_, options_.mutation_step, rng, &min_steps_);
                 mutate_genes(b.data(), limits, rates_, options_.mutation_step, rng, &min_steps_);
+                // Both draws are made whatever their outcome, so one never shifts the stream.
+                const bool approach_a = rng.bernoulli(options_.approach_rate);
+                const bool approach_b = rng.bernoulli(options_.approach_rate);
+                if (approach_a) approach_target(checker_.robot(), a.data(), query.target, approach, xy.data());
+                if (approach_b) approach_target(checker_.robot(), b.data(), query.target, approach, xy.data());
                 const std::size_t s0 = kept + 2 * p;
                 std::copy_n(a.data(), k_, genes_.data() + s0 * k_);
                 evals_[s0] = evaluate(a.data(), query, scratch, xy, survival_bound);

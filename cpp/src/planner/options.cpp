@@ -42,6 +42,7 @@ void PlannerOptions::validate() const {
     check_unit("mutation_rate_tip", mutation_rate_tip);
     check_positive("mutation_step", mutation_step);
     check_unit("crossover_rate", crossover_rate);
+    check_unit("approach_rate", approach_rate);
     if (!(std::isfinite(punishment) && punishment >= 1.0))
         bad("punishment", "must be a finite number >= 1, got " + show(punishment));
     if (goal_tolerance) check_positive("goal_tolerance", *goal_tolerance);

@@ -67,6 +67,13 @@ struct PlannerOptions {
     /// IG spacing from the new goal; the moved copy is on it to first order, so the GA mostly
     /// has to check it rather than search.
     bool shift_inherited = true;
+    /// (approach_rate) Probability that an offspring, after mutation, is moved toward the IG
+    /// by damped-least-squares steps (approach_target), 0..1; 0 (default) = the paper's
+    /// operators. Mutation then explores postures while the step puts the end effector back on
+    /// the goal: a Lamarckian operator (our extension), in both modes. Measured: it cuts the
+    /// generations of both modes (the conventional GA's most) but makes the hga's trajectories
+    /// less smooth, as any posture on the goal is as fit as the one nearest the last.
+    double approach_rate = 0.0;
     /// (backtracks) Budget of backtracking steps per plan, 0 .. 100000; 0 = the paper's single
     /// pass. When an IG is not reached, the planner drops the previous IG's answer and solves
     /// that IG again from a fresh random population (another posture, say the other elbow
