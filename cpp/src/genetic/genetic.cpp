@@ -187,7 +187,8 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     // mutation_step. A long random chain is almost never valid, so without this a 25+-link arm
     // finds no valid chromosome for IG_1 at all.
     std::size_t from_start = 0;
-    if (options_.mode == GaMode::hga && !has_generation_ && options_.seed_from_start && !query.fresh)
+    if (options_.mode == GaMode::hga && !has_generation_ && options_.seed_from_start &&
+        (!query.fresh || query.index == 0))
         from_start = std::min(n, std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(
                                                                options_.inherit_fraction * static_cast<double>(n)))));
     // shift_inherited: the next `shifted` slots hold copies of the seeded ones moved toward this

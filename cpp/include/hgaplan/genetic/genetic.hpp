@@ -105,8 +105,9 @@ struct GoalQuery {
     /// every stream's position, so a retry draws new numbers. 0 keeps the streams of a plan
     /// without backtracking.
     std::size_t attempt = 0;
-    /// Start from a random population, whatever the mode and the last generation (a retry
-    /// after backtracking looks for another posture).
+    /// Forget the last generation: start from a random population, with seed_from_start the
+    /// start-seeded one (a retry after backtracking looks for another posture; at IG 1 the
+    /// start stays in, the only configuration a long arm is sure to find valid).
     bool fresh = false;
 };
 

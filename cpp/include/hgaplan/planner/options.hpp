@@ -77,7 +77,8 @@ struct PlannerOptions {
     /// (backtracks) Budget of backtracking steps per plan, 0 .. 100000; 0 = the paper's single
     /// pass. When an IG is not reached, the planner drops the previous IG's answer and solves
     /// that IG again from a fresh random population (another posture, say the other elbow
-    /// branch), then retries; at the first IG it retries that IG from a fresh population. A
+    /// branch), then retries; at the first IG it retries that IG from a fresh population
+    /// (start-seeded with seed_from_start). A
     /// greedy chain of answers can walk into a posture from which the next IG has no valid
     /// motion; this lets it out. Our extension.
     std::size_t backtracks = 8;
