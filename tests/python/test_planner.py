@@ -360,9 +360,22 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
     np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=1, threads=2).configurations)
 
 
-def test_the_backtracking_budget_is_kept():
+def test_a_backtracking_cascade_that_runs_out_puts_the_chain_back():
+    # narrow_passage at seed 1 needs three steps (above); with a budget of one or two the cascade
+    # runs out, and the plan is the single pass's, configuration for configuration, with the
+    # cascade's work counted on top.
     s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
-    plan = hgaplan.plan(s, seed=1, backtracks=1)
-    assert plan.metrics["backtracks"] == 1
+    single = hgaplan.plan(s, seed=1, backtracks=0)
+    for budget in (1, 2):
+        plan = hgaplan.plan(s, seed=1, backtracks=budget)
+        assert plan.metrics["backtracks"] == budget
+        assert not plan.success and plan.reason == single.reason
+        np.testing.assert_array_equal(plan.configurations, single.configurations)
+        assert plan.metrics["total_generations"] == sum(g["generations"] for g in plan.per_goal)
+        assert plan.metrics["total_generations"] > single.metrics["total_generations"]
+
+
+def test_the_backtracking_budget_is_validated():
+    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
     with pytest.raises(hgaplan.ScenarioError, match="planner.backtracks"):
         hgaplan.plan(s, backtracks=-1)

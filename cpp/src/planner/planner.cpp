@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace hgaplan {
@@ -155,6 +156,77 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
         std::vector<std::size_t> attempts(n, 0);
         std::vector<std::pair<std::size_t, std::size_t>> spent(n, {0, 0});
         std::size_t backtracks_left = opts.backtracks;
+        // Backtracking is tentative: the chain before the first step of a cascade is kept as a
+        // checkpoint. The cascade steps back one IG per unreached re-solve while budget is left;
+        // it ends when the chain gets past the IG that failed, or, when the budget runs out
+        // first, by putting the checkpoint back (with the failed IG's best answer as it was, all
+        // work of the cascade counted on it). So backtracking never leaves a plan worse than the
+        // single pass; it can only cost time.
+        struct Checkpoint {
+            std::size_t failed = 0;
+            GoalStats failed_stats;
+            std::vector<double> failed_best;
+            std::vector<GoalStats> per_goal;
+            std::vector<std::vector<double>> configs;
+            GeneticSolver::Snapshot population;  // after the failed IG's run
+        };
+        std::optional<Checkpoint> checkpoint;
+        auto work = [](const std::vector<GoalStats>& goals) {
+            std::pair<std::size_t, std::size_t> w{0, 0};
+            for (const GoalStats& g : goals) {
+                w.first += g.generations;
+                w.second += g.evaluations;
+            }
+            return w;
+        };
+        auto stats_of = [&](const GoalResult& r, std::size_t i, Clock::time_point ti) {
+            GoalStats stats;
+            stats.generations = r.generations + spent[i].first;
+            stats.evaluations = r.evaluations + spent[i].second;
+            spent[i] = {0, 0};
+            stats.best_fitness = r.best_evaluation.fitness;
+            stats.distance = r.best_evaluation.distance;
+            stats.valid = r.best_evaluation.valid;
+            stats.reached = r.reached;
+            stats.seconds = seconds_since(ti);
+            return stats;
+        };
+        // Appends IG i's answer; false when the chain of motions is broken there.
+        auto commit = [&](std::size_t i, const GoalStats& stats, const std::vector<double>& best) {
+            plan.per_goal.push_back(stats);
+            configs.push_back(best);
+            if (stats.reached) return true;
+            all_reached = false;
+            // Without a valid configuration the chain of motions is broken: stop. With one
+            // (valid but not within tolerance) go on, as the paper's conventional GA did, and
+            // report the failure at the end.
+            if (stats.valid) return true;
+            reason = "IG " + std::to_string(i + 1) + " of " + std::to_string(n) +
+                     " not reached: no valid configuration found in " + std::to_string(stats.generations) +
+                     " generations";
+            return false;
+        };
+        // Puts the checkpoint back; `extra` is work of the cascade not yet in per_goal or spent.
+        // Returns the IG to go on with.
+        auto put_back = [&](std::pair<std::size_t, std::size_t> extra) {
+            Checkpoint& c = *checkpoint;
+            std::pair<std::size_t, std::size_t> total = work(plan.per_goal);
+            for (auto& w : spent) {
+                total.first += w.first;
+                total.second += w.second;
+                w = {0, 0};
+            }
+            const auto kept = work(c.per_goal);
+            c.failed_stats.generations = total.first + extra.first - kept.first;
+            c.failed_stats.evaluations = total.second + extra.second - kept.second;
+            plan.per_goal = std::move(c.per_goal);
+            configs = std::move(c.configs);
+            solver.restore(c.population);
+            const std::size_t failed = c.failed;
+            const bool go_on = commit(failed, c.failed_stats, c.failed_best);
+            checkpoint.reset();
+            return go_on ? failed + 1 : failed;
+        };
         bool fresh = false;
         for (std::size_t i = 0; i < n && reason.empty();) {
             if (cancelled()) throw Cancelled();
@@ -190,15 +262,27 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                     progress.best_distance = r.best_evaluation.distance;
                     progress.best_valid = r.best_evaluation.valid;
                     progress.reached = r.reached;
-                    if (!r.reached && backtracks_left > 0) {
-                        // Undo the previous IG's answer and solve that IG again from a fresh
+                    report(Progress::Event::goal_finished);
+                    if (r.reached) {
+                        commit(i, stats_of(r, i, ti), r.best);
+                        ++i;
+                        if (checkpoint && i > checkpoint->failed) checkpoint.reset();  // past it
+                        continue;
+                    }
+                    if (backtracks_left > 0) {
+                        // Drop the previous IG's answer and solve that IG again from a fresh
                         // population; at IG 1 retry IG 1 itself from one.
                         --backtracks_left;
                         ++plan.metrics.backtracks;
+                        if (!checkpoint) {
+                            checkpoint = Checkpoint{i, stats_of(r, i, ti), r.best, plan.per_goal, configs,
+                                                    solver.snapshot()};
+                            spent[i] = {checkpoint->failed_stats.generations, checkpoint->failed_stats.evaluations};
+                        } else {
+                            spent[i].first += r.generations;
+                            spent[i].second += r.evaluations;
+                        }
                         ++attempts[i];
-                        spent[i].first += r.generations;
-                        spent[i].second += r.evaluations;
-                        report(Progress::Event::goal_finished);
                         if (i > 0) {
                             --i;
                             spent[i].first += plan.per_goal.back().generations;
@@ -210,33 +294,21 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                         fresh = true;
                         continue;
                     }
-                    GoalStats stats;
-                    stats.generations = r.generations + spent[i].first;
-                    stats.evaluations = r.evaluations + spent[i].second;
-                    spent[i] = {0, 0};
-                    stats.best_fitness = r.best_evaluation.fitness;
-                    stats.distance = r.best_evaluation.distance;
-                    stats.valid = r.best_evaluation.valid;
-                    stats.reached = r.reached;
-                    stats.seconds = seconds_since(ti);
-                    plan.per_goal.push_back(stats);
-                    configs.push_back(r.best);
-                    report(Progress::Event::goal_finished);
-                    if (!r.reached) {
-                        all_reached = false;
-                        // Without a valid configuration the chain of motions is broken: stop.
-                        // With one (valid but not within tolerance) go on, as the paper's
-                        // conventional GA did, and report the failure at the end.
-                        if (!r.best_evaluation.valid)
-                            reason = "IG " + std::to_string(i + 1) + " of " + std::to_string(n) +
-                                     " not reached: no valid configuration found in " +
-                                     std::to_string(r.generations) + " generations";
+                    if (checkpoint) {
+                        i = put_back({r.generations, r.evaluations});
+                        continue;
                     }
-                    ++i;
+                    if (commit(i, stats_of(r, i, ti), r.best)) ++i;
                 }
             }
             if (timed_out) {
                 all_reached = false;
+                if (checkpoint) {
+                    // Out of time in a backtracking cascade: keep the chain as it was before it.
+                    const std::size_t failed = checkpoint->failed;
+                    put_back({0, 0});
+                    i = failed;
+                }
                 reason = "time limit of " + fmt(time_limit) + " s reached at IG " + std::to_string(i + 1) + " of " +
                          std::to_string(n);
             }

@@ -153,6 +153,19 @@ public:
     /// Forgets the last generation: the next solve starts from a random population.
     void reset();
 
+    /// The last generation, to put back with restore() (backtracking that found nothing better).
+    struct Snapshot {
+        std::vector<double> genes;
+        std::vector<Evaluation> evaluations;
+        bool has_generation = false;
+    };
+    Snapshot snapshot() const { return {genes_, evals_, has_generation_}; }
+    void restore(const Snapshot& s) {
+        genes_ = s.genes;
+        evals_ = s.evaluations;
+        has_generation_ = s.has_generation;
+    }
+
     /// The last generation, best first: population() x k genes, row-major, and their scores.
     const std::vector<double>& genes() const { return genes_; }
     const std::vector<Evaluation>& evaluations() const { return evals_; }
