@@ -8,11 +8,12 @@ import math
 import os
 import shutil
 import subprocess
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.ops import unary_union
@@ -61,7 +62,10 @@ def check_decomposition(bounds, obstacles, d):
     for r, poly in zip(d.regions, regions):
         r = np.asarray(r)
         assert r.shape[1] == 2 and len(r) >= 3
-        signed = 0.5 * np.sum(r[:, 0] * np.roll(r[:, 1], -1) - np.roll(r[:, 0], -1) * r[:, 1])
+        # Exactly, in rationals: a region can be a sliver 1e-15 wide (two free links passing a
+        # nearly vertical obstacle edge's ends), whose area rounds to 0 in doubles.
+        xs, ys = [Fraction(float(v)) for v in r[:, 0]], [Fraction(float(v)) for v in r[:, 1]]
+        signed = sum(xs[i] * ys[i - len(xs) + 1] - xs[i - len(xs) + 1] * ys[i] for i in range(len(xs)))
         assert signed > 0, "regions are counter-clockwise"
         assert poly.is_valid
         assert poly.convex_hull.area - poly.area <= 1e-12 * total, "regions are convex"
@@ -292,6 +296,12 @@ def test_random_grid_scenes(obstacles):
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(float_scene(), st.tuples(st.floats(0, 12), st.floats(0, 9)), st.tuples(st.floats(0, 12), st.floats(0, 9)))
+# Found by hypothesis: the heptagon's left edge is vertical to 2e-15, and the free links from its
+# two ends to the top wall bound a convex region of area about 1e-15.
+@example(obstacles=[[[9.45506105544409, 7.0], [9.283725927292462, 7.35578105959132],
+                     [8.898739388935434, 7.4436517246993645], [8.590004156050059, 7.197443592262864],
+                     [8.590004156050057, 6.802556407737136], [8.898739388935434, 6.5563482753006355],
+                     [9.283725927292462, 6.64421894040868]]], start=(0.0, 0.0), goal=(0.0, 0.0))
 def test_random_float_scenes_and_routes(obstacles, start, goal):
     d = hgaplan.decompose(GRID_BOUNDS, obstacles)
     check_decomposition(GRID_BOUNDS, obstacles, d)
