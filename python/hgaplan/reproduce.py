@@ -221,8 +221,14 @@ def _duration(seconds: float) -> str:
 # --- the experiments ----------------------------------------------------------------------------
 
 
+#: The paper's method exactly: IG_1 random, inherited chromosomes as they were, one greedy pass.
+#: Our extensions (seed_from_start, shift_inherited, backtracks; all on by default) are measured
+#: in benchmarks/bench_planner.py and docs/benchmarks.md, not here.
+PAPER_SEEDING = {"seed_from_start": False, "shift_inherited": False, "backtracks": 0}
+
+
 def _base_options(s: Settings) -> dict:
-    opts = {"time_limit": s.time_limit}
+    opts = {"time_limit": s.time_limit, **PAPER_SEEDING}
     if s.population is not None:
         opts["population"] = s.population
     return opts
@@ -250,7 +256,7 @@ def sweep_jobs(s: Settings) -> list[dict]:
     """Population (hga, the convergence example), inherit_fraction (hga) and smoothness_weight
     (both modes), with the paper's configuration check, seeds 1..sweep_seeds."""
     jobs = []
-    base = {"time_limit": s.time_limit, "collision_check": "configuration"}
+    base = {"time_limit": s.time_limit, "collision_check": "configuration", **PAPER_SEEDING}
     for pop in s.populations:
         for seed in range(1, s.sweep_seeds + 1):
             jobs.append({"example": s.convergence_example, "experiment": "population",
@@ -485,7 +491,9 @@ def write_report(report: Report, path: Path) -> str:
         f"{', '.join(s.heavy)} use {s.heavy_seeds}); sweeps use seeds 1..{s.sweep_seeds}. Every plan has a "
         f"time limit of {s.time_limit:g} s (a plan that hits it counts as failed). Values are `median [25th, 75th percentile]` over seeds. "
         "*hga*: each IG's initial population inherits `inherit_fraction` of the previous IG's last "
-        "generation (the paper's method); *conventional*: a random population for every IG. "
+        "generation, IG_1's is random, one greedy pass (the paper's method: `seed_from_start`, "
+        "`shift_inherited` false and `backtracks` 0; our defaults go past it and are measured in "
+        "docs/benchmarks.md); *conventional*: a random population for every IG. "
         "*configuration* check: a chromosome is valid when the configuration is collision-free (the paper); "
         "*motion* check: the joint-space motion from the previous configuration must be collision-free too "
         "(certified; our default). Invalid configurations and motions are counted by an independent re-check "
