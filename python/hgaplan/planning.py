@@ -7,7 +7,7 @@ from typing import Any, Callable, Optional
 
 from . import _core
 from ._core import Plan, Planner
-from .scenario import ScenarioSource, load_scenario
+from .scenario import ScenarioSource, _plain, load_scenario
 
 ProgressCallback = Callable[[dict], Any]
 """Called on the planning thread with a dict: event ("global_done", "goal_started",
@@ -15,11 +15,12 @@ ProgressCallback = Callable[[dict], Any]
 goal_count, generation, best_distance, best_valid, reached, elapsed (seconds)."""
 
 
-def _plain(value: Any) -> Any:
-    # numpy scalars (np.int64(3), np.float64(0.1)) become Python numbers for the JSON text.
-    if hasattr(value, "item") and not isinstance(value, (list, tuple, dict)):
-        return value.item()
-    return value
+def _options_json(options: dict) -> Optional[str]:
+    """The keyword options as the JSON text the core reads, checked like a dict source: NaN,
+    infinity or a value JSON cannot hold is a ScenarioError naming ``planner.<option>``."""
+    if not options:
+        return None
+    return json.dumps(_plain(options, "planner"))
 
 
 def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, **options: Any) -> Plan:
@@ -38,15 +39,13 @@ def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, 
     A planning failure is a Plan with success False; bad input raises ScenarioError.
     """
     handle = load_scenario(scenario)
-    options_json = json.dumps({k: _plain(v) for k, v in options.items()}) if options else None
-    return _core._plan(handle, options_json, progress)
+    return _core._plan(handle, _options_json(options), progress)
 
 
 def planner(**options: Any) -> Planner:
     """A reusable Planner with these options over the defaults (its thread pool lives as long as
     it does); ``planner(...).plan(scenario, progress=None)`` ignores the scenario's own options."""
-    options_json = json.dumps({k: _plain(v) for k, v in options.items()}) if options else None
-    return Planner(options_json)
+    return Planner(_options_json(options))
 
 
 __all__ = ["Plan", "Planner", "ProgressCallback", "plan", "planner"]

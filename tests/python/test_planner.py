@@ -160,6 +160,12 @@ def test_bad_options_raise_scenario_error_naming_the_field():
         hgaplan.plan(s, population=1)
     with pytest.raises(ValueError, match="planner.frobnicate|frobnicate"):
         hgaplan.plan(s, frobnicate=3)
+    # Values JSON cannot hold are named too (NaN used to read as "malformed JSON").
+    for key, value in [("time_limit", float("nan")), ("mutation_step", float("inf")), ("population", {1, 2})]:
+        with pytest.raises(hgaplan.ScenarioError, match=f"planner.{key}"):
+            hgaplan.plan(s, **{key: value})
+        with pytest.raises(hgaplan.ScenarioError, match=f"planner.{key}"):
+            hgaplan.planner(**{key: value})
 
 
 def test_progress_is_called_on_the_calling_thread_and_may_stop_the_plan():
