@@ -241,3 +241,16 @@ TEST_CASE("the JSON document has exactly the documented top-level keys") {
     CHECK(doc["metrics"]["link_variation"].size() == 3);
     CHECK(nlohmann::json::parse(plan.to_json(-1)) == doc);
 }
+
+TEST_CASE("a start at zero clearance fails at once, naming the contact") {
+    // The tip of a straight arm lies on the top wall: valid, but no certified motion leaves it.
+    Scenario s = parse_scenario(R"({"workspace": {"bounds": [-1, -1, 4, 3]}, "obstacles": [],
+        "robot": {"base": [0, 0], "links": [1, 1, 1]}, "start": [1.5707963267948966, 0, 0], "goal": [2, 1]})");
+    const Plan plan = hgaplan::plan(s);
+    CHECK_FALSE(plan.success);
+    CHECK(plan.reason.rfind("start: link 3 touches a wall (zero clearance)", 0) == 0);
+    CHECK(plan.per_goal.empty());
+    // The paper's configuration check does not stop there.
+    s.options.collision_check = CollisionCheck::configuration;
+    CHECK(hgaplan::plan(s).reason.find("zero clearance") == std::string::npos);
+}

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+import time
 
 import hgaplan
 import numpy as np
@@ -249,30 +250,35 @@ def test_mirror_images_and_orientations_decompose_alike():
 
 # A configuration that touches a wall is valid (the walls are closed), but the certified motion
 # check advances by the arm's clearance, which is then 0: no motion away from it is ever certified.
-# A base on a wall makes that true of every configuration. The plan "fails cleanly", but after a few
-# milliseconds, with a misleading reason, and such a scene can never plan in either check mode.
+# A base on a wall makes that true of every configuration. The planner says so at once, naming the
+# link and what it touches, instead of running the GA into "no valid configuration found".
 # A segment arm whose base lies on a wall plans: the fixed base is left out of the motion
 # certificate's wall distance (CollisionChecker::link_clearance).
 BASE_ON_A_WALL = ("base-on-a-wall", "base-in-a-corner")
 
 ZERO_CLEARANCE = {
-    "base-on-a-wall-bar-arm": VALID["base-on-a-wall-bar-arm"],
-    "start-tip-on-the-top-wall": scene([rect(1, 1, 2, 2)], links=(1.0, 1.0, 1.0), goal=(6.0, 4.5)),
+    "base-on-a-wall-bar-arm": (VALID["base-on-a-wall-bar-arm"], "link 1 touches a wall"),
+    "start-tip-on-the-top-wall": (scene([rect(1, 1, 2, 2)], links=(1.0, 1.0, 1.0), goal=(6.0, 4.5)),
+                                  "link 3 touches a wall"),
 }
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="planner/motion (motion.cpp, planner.cpp): a valid start with zero clearance (a bar "
-    "arm's base on a wall, or a link touching a wall) can never move: every motion fails the "
-    "certified check, and the plan reports 'no valid configuration found' instead of the cause",
-)
 @pytest.mark.parametrize("name", sorted(ZERO_CLEARANCE))
-def test_zero_clearance_start_plans_or_says_why(name):
-    s = hgaplan.load_scenario(copy.deepcopy(ZERO_CLEARANCE[name]))
+def test_zero_clearance_start_fails_at_once_naming_the_contact(name):
+    doc, contact = ZERO_CLEARANCE[name]
+    s = hgaplan.load_scenario(copy.deepcopy(doc))
+    start = time.perf_counter()
     plan = hgaplan.plan(s, **PLAN_OPTIONS)
+    elapsed = time.perf_counter() - start
     check_plan(s, plan)
-    assert plan.success or re.search(r"clearance|touch|wall", plan.reason), plan.reason
+    assert not plan.success
+    assert plan.reason.startswith("start: " + contact + " (zero clearance)"), plan.reason
+    assert "collision_check" in plan.reason
+    assert plan.per_goal == [] and len(plan.configurations) == 1
+    assert elapsed < 5.0  # no GA run at all (a hang guard, not a speed claim)
+    # The paper's configuration check plans from it; the motions it leaves are re-checked.
+    loose = hgaplan.plan(s, **{**PLAN_OPTIONS, "collision_check": "configuration"})
+    assert "zero clearance" not in loose.reason
 
 
 @pytest.mark.parametrize("name", BASE_ON_A_WALL)
@@ -286,7 +292,7 @@ def test_segment_arm_with_its_base_on_a_wall_plans(name):
 
 def test_zero_clearance_start_with_a_little_room_plans():
     # The same arm 0.1 below the wall plans: the failure above is the zero clearance alone.
-    doc = copy.deepcopy(ZERO_CLEARANCE["start-tip-on-the-top-wall"])
+    doc = copy.deepcopy(ZERO_CLEARANCE["start-tip-on-the-top-wall"][0])
     doc["robot"]["links"] = [1.0, 1.0, 0.9]
     s = hgaplan.load_scenario(doc)
     plan = hgaplan.plan(s, **PLAN_OPTIONS)

@@ -91,6 +91,42 @@ std::size_t verify(const CollisionChecker& checker, const std::vector<std::vecto
 
 }  // namespace
 
+// Why no certified motion can leave the start, or empty: conservative advancement steps by the
+// current distances, so a start at zero distance (within the checker's tolerance) from an
+// obstacle, a wall or another link never moves (a segment arm's fixed base on a wall is left out
+// of link 1's distance, see CollisionChecker::link_clearance).
+std::string stuck_start(const CollisionChecker& checker, const std::vector<double>& start) {
+    const Robot& robot = checker.robot();
+    const std::size_t k = robot.dof();
+    const MotionStart ms = prepare_motion_start(checker, start.data());
+    const double tol = checker.tolerance();
+    std::vector<double> xy(2 * (k + 1));
+    forward_into(robot, start.data(), xy.data());
+    const Bounds& b = checker.workspace().bounds;
+    const std::string advice =
+        " (zero clearance): a certified motion cannot leave a contact; start the arm clear of it, or plan with "
+        "collision_check = \"configuration\"";
+    for (std::size_t j = 0; j < k && j < ms.distance.size(); ++j) {
+        if (ms.distance[j] > tol) continue;
+        // A link lies inside the bounds, so its nearest wall point is at one of its ends.
+        double wall = std::numeric_limits<double>::infinity();
+        for (std::size_t e = (j == 0 && robot.width == 0.0) ? 1 : 0; e < 2; ++e) {
+            const double x = xy[2 * (j + e)], y = xy[2 * (j + e) + 1];
+            wall = std::min({wall, x - b.xmin, b.xmax - x, y - b.ymin, b.ymax - y});
+        }
+        const bool on_wall = wall - 0.5 * robot.width <= tol;
+        return "start: link " + std::to_string(j + 1) + " touches " + (on_wall ? "a wall" : "an obstacle") + advice;
+    }
+    std::size_t index = k;
+    for (std::size_t a = 0; a < k; ++a) {
+        for (std::size_t c = a + 2; c < k; ++c, ++index) {
+            if (index < ms.distance.size() && ms.distance[index] <= tol)
+                return "start: links " + std::to_string(a + 1) + " and " + std::to_string(c + 1) + " touch" + advice;
+        }
+    }
+    return {};
+}
+
 PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot) {
     PlannerOptions o = options;
     if (!o.goal_tolerance) o.goal_tolerance = 0.02 * robot.shortest_link();
@@ -147,6 +183,8 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     if (!global.found()) {
         reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
                  ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
+        all_reached = false;
+    } else if (opts.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
         all_reached = false;
     } else {
         GeneticSolver solver(checker, opts, *pool_);
