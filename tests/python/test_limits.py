@@ -83,6 +83,11 @@ def test_time_limit_from_the_cli(tmp_path):
             "0.2",
             "--goal-tolerance",
             "1e-12",
+            # The paper's random seeding: a chromosome moved by approach_target can reach 1e-12.
+            "--seed-from-start",
+            "false",
+            "--shift-inherited",
+            "false",
         ],
         capture_output=True,
         text=True,
@@ -192,8 +197,9 @@ def progress(p):
         started = True
         print("planning", flush=True)
 try:
+    # An unreachable tolerance under the paper's random seeding (moved copies could reach it).
     hgaplan.plan(s, progress=progress, goal_tolerance=1e-12, max_generations=10**7, population=400,
-                 threads=int(sys.argv[1]))
+                 threads=int(sys.argv[1]), seed_from_start=False, shift_inherited=False)
     print(json.dumps({"interrupted": False}))
 except KeyboardInterrupt:
     print(json.dumps({"interrupted": True, "caught_at": time.time()}), flush=True)

@@ -248,12 +248,14 @@ def test_plans_in_two_threads_match_plans_one_at_a_time():
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to self")
 def test_ctrl_c_stops_a_long_plan_promptly():
     s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
-    # An unreachable tolerance and many generations: this plan would run for minutes.
+    # An unreachable tolerance (under the paper's random seeding: moved copies could reach it) and
+    # many generations: this plan would run for minutes.
     timer = threading.Timer(0.3, os.kill, args=(os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400)
+        hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400, seed_from_start=False,
+                     shift_inherited=False)
     elapsed = time.perf_counter() - start
     timer.cancel()
     assert elapsed < 0.3 + 0.7
@@ -261,7 +263,7 @@ def test_ctrl_c_stops_a_long_plan_promptly():
 
 def test_time_limit_ends_the_plan_with_a_partial_result():
     s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
-    plan = hgaplan.plan(s, time_limit=0.05, goal_tolerance=1e-12)
+    plan = hgaplan.plan(s, time_limit=0.05, goal_tolerance=1e-12, seed_from_start=False, shift_inherited=False)
     assert not plan.success
     assert "time limit" in plan.reason
     assert len(plan.configurations) == len(plan.per_goal) + 1
