@@ -187,8 +187,11 @@ def test_stress_scene_plans_or_fails_cleanly_within_its_limit():
 
 
 SIGINT_CHILD = r"""
-import json, sys, time
+import json, signal, sys, time
 import hgaplan
+# A process started with SIGINT ignored (a background job of a non-interactive shell) gets no
+# KeyboardInterrupt from Python unless the default handler is put back.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
 started = False
 def progress(p):
@@ -225,6 +228,7 @@ def test_sigint_to_a_planning_process_raises_keyboard_interrupt_promptly(threads
         ended = time.time()
     finally:
         proc.kill()
+        proc.communicate()  # closes the pipes, also after a timeout
     assert proc.returncode == 0, err
     report = json.loads(out.strip().splitlines()[-1])
     assert report["interrupted"], "the plan ended without KeyboardInterrupt"

@@ -251,13 +251,18 @@ def test_ctrl_c_stops_a_long_plan_promptly():
     # An unreachable tolerance (under the paper's random seeding: moved copies could reach it) and
     # many generations: this plan would run for minutes.
     timer = threading.Timer(0.3, os.kill, args=(os.getpid(), signal.SIGINT))
+    # pytest started with SIGINT ignored (a background job) would never raise KeyboardInterrupt.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     start = time.perf_counter()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400, seed_from_start=False,
-                     shift_inherited=False)
-    elapsed = time.perf_counter() - start
-    timer.cancel()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400, seed_from_start=False,
+                         shift_inherited=False)
+    finally:
+        elapsed = time.perf_counter() - start
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert elapsed < 0.3 + 0.7
 
 
