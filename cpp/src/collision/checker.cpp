@@ -291,15 +291,19 @@ struct CollisionChecker::Impl {
     /// inside a convex region stays inside while its other end does, so the far end's distance to
     /// the walls bounds how far the link can move before it leaves them; with the base itself
     /// counted, a base on a wall would have distance 0 and block every certified motion.
-    double link_clearance(const double* xy, std::size_t link, bool moving_points_only) const {
-        const LinkShape s = link_shape(xy, link, half_width);
+    double link_wall_distance(const LinkShape& s, std::size_t link, bool moving_points_only) const {
         if (outside_bounds(s)) return 0.0;
-        double best = wall_distance(s);
         if (moving_points_only && link == 0 && half_width == 0.0) {
             const Bounds& b = workspace.bounds;
             const Vec2& tip = s.points[1];
-            best = std::max(0.0, std::min({tip.x() - b.xmin, tip.y() - b.ymin, b.xmax - tip.x(), b.ymax - tip.y()}));
+            return std::max(0.0, std::min({tip.x() - b.xmin, tip.y() - b.ymin, b.xmax - tip.x(), b.ymax - tip.y()}));
         }
+        return wall_distance(s);
+    }
+
+    double link_clearance(const double* xy, std::size_t link, bool moving_points_only) const {
+        const LinkShape s = link_shape(xy, link, half_width);
+        double best = link_wall_distance(s, link, moving_points_only);
         if (best <= 0.0) return 0.0;
         // Only pieces within the current best distance can improve it.
         for_candidates(s.box.inflated(best), [&](std::size_t i) {
@@ -404,6 +408,10 @@ double CollisionChecker::clearance(const double* q) const {
 
 double CollisionChecker::link_clearance(const double* xy, std::size_t link) const {
     return impl_->link_clearance(xy, link, true);
+}
+
+double CollisionChecker::link_wall_distance(const double* xy, std::size_t link) const {
+    return impl_->link_wall_distance(link_shape(xy, link, impl_->half_width), link, true);
 }
 
 double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std::size_t b) const {

@@ -102,19 +102,12 @@ std::string stuck_start(const CollisionChecker& checker, const std::vector<doubl
     const double tol = checker.tolerance();
     std::vector<double> xy(2 * (k + 1));
     forward_into(robot, start.data(), xy.data());
-    const Bounds& b = checker.workspace().bounds;
     const std::string advice =
         " (zero clearance): a certified motion cannot leave a contact; start the arm clear of it, or plan with "
         "collision_check = \"configuration\"";
     for (std::size_t j = 0; j < k && j < ms.distance.size(); ++j) {
         if (ms.distance[j] > tol) continue;
-        // A link lies inside the bounds, so its nearest wall point is at one of its ends.
-        double wall = std::numeric_limits<double>::infinity();
-        for (std::size_t e = (j == 0 && robot.width == 0.0) ? 1 : 0; e < 2; ++e) {
-            const double x = xy[2 * (j + e)], y = xy[2 * (j + e) + 1];
-            wall = std::min({wall, x - b.xmin, b.xmax - x, y - b.ymin, b.ymax - y});
-        }
-        const bool on_wall = wall - 0.5 * robot.width <= tol;
+        const bool on_wall = checker.link_wall_distance(xy.data(), j) <= tol;
         return "start: link " + std::to_string(j + 1) + " touches " + (on_wall ? "a wall" : "an obstacle") + advice;
     }
     std::size_t index = k;

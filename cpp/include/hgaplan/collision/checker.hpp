@@ -62,6 +62,9 @@ public:
     /// while its far end does), so a base on a wall does not stop every motion. clearance() counts
     /// the base.
     double link_clearance(const double* xy, std::size_t link) const;
+    /// The walls' part of link_clearance: the distance from link `link` to the workspace bounds
+    /// alone, with the same fixed-base exception; 0 on or beyond a wall.
+    double link_wall_distance(const double* xy, std::size_t link) const;
     /// Distance between links a and b (positions xy); 0 when they touch.
     double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
 
