@@ -3,6 +3,7 @@
 #include "common.hpp"
 
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -48,6 +49,28 @@ Workspace make_workspace(const std::vector<double>& bounds, const std::vector<Po
         ws.obstacles.push_back(std::move(p));
     }
     return ws;
+}
+
+std::vector<Vec2> to_points(const Eigen::Ref<const PointArray>& points) {
+    std::vector<Vec2> out;
+    for (Eigen::Index i = 0; i < points.rows(); ++i) out.emplace_back(points(i, 0), points(i, 1));
+    return out;
+}
+
+Channel make_channel(const Decomposition& d, int first_region, const std::vector<int>& links) {
+    if (first_region < 0 || first_region >= static_cast<int>(d.regions.size()))
+        throw ScenarioError("first_region: " + std::to_string(first_region) + " is not a region of the decomposition");
+    Channel c;
+    c.first_region = first_region;
+    for (std::size_t i = 0; i < links.size(); ++i) {
+        const int l = links[i];
+        if (l < 0 || l >= static_cast<int>(d.edges.size()) ||
+            (d.edges[l].region_a != c.region() && d.edges[l].region_b != c.region()))
+            throw ScenarioError("links[" + std::to_string(i) + "]: link " + std::to_string(l) + " does not bound region " +
+                                std::to_string(c.region()));
+        c.cross(d, l);
+    }
+    return c;
 }
 
 Vec2 scenario_start_point(const ScenarioHandle& h) {
@@ -203,6 +226,67 @@ default to the scenario's planner.route and planner.ig_spacing (else half the me
         return plan_global_path(ws, start, goal, k, spacing);
     }, py::arg("bounds"), py::arg("obstacles"), py::arg("start"), py::arg("goal"), py::arg("spacing"),
           py::arg("kind") = "midpoint", "The global planner on raw geometry (see decompose()).");
+
+    // Body-aware global planning (our extension, see hgaplan/global/backbone.hpp).
+    m.def("channel_of_polyline", [](const Decomposition& d, const Eigen::Ref<const PointArray>& points) -> py::object {
+        const auto c = channel_of_polyline(d, to_points(points));
+        if (!c) return py::none();
+        return py::make_tuple(c->first_region, c->links, c->regions);
+    }, py::arg("decomposition"), py::arg("points"), R"pbdoc(The homotopy class of a polyline in free space:
+(first_region, links, regions), the free links it crosses in order with back-and-forth crossings
+cancelled and the region entered after each. None when a point is not in free space.)pbdoc");
+    m.def("taut_path", [](const Decomposition& d, int first_region, const std::vector<int>& links,
+                          const Eigen::Vector2d& from, const Eigen::Vector2d& to, double margin) {
+        if (!(margin >= 0.0 && margin < 0.5)) throw ScenarioError("margin must be in [0, 0.5)");
+        const Channel c = make_channel(d, first_region, links);
+        return points_array(taut_path(d, c, from, to, margin));
+    }, py::arg("decomposition"), py::arg("first_region"), py::arg("links"), py::arg("start"), py::arg("goal"),
+          py::arg("margin") = 0.0, R"pbdoc(The shortest path from start (in first_region) to goal in the class
+that crosses `links` in order, each crossed margin * its length from its ends; (n, 2) array.)pbdoc");
+    m.def("find_body_route", [](const Decomposition& d, const Eigen::Vector2d& base, int first_region,
+                                const std::vector<int>& links, const Eigen::Vector2d& tip, const Eigen::Vector2d& goal,
+                                double reach, std::size_t max_states) {
+        const Channel c = make_channel(d, first_region, links);
+        py::gil_scoped_release release;
+        return find_body_route(d, base, c, tip, goal, reach, max_states);
+    }, py::arg("decomposition"), py::arg("base"), py::arg("first_region"), py::arg("links"), py::arg("tip"),
+          py::arg("goal"), py::arg("reach"), py::arg("max_states") = 20000, R"pbdoc(A tip route from `tip` to
+`goal` that a body of length `reach` fixed at `base`, starting in the class (first_region, links),
+can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc");
+    m.def("body_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
+        const Scenario& sc = h.scenario;
+        const RouteKind k = kind ? route_kind(*kind) : sc.options.route;
+        const double s = spacing ? *spacing : sc.options.ig_spacing.value_or(0.5 * sc.robot.mean_link());
+        GlobalPath global;
+        BodyGuide guide;
+        {
+            py::gil_scoped_release release;
+            global = plan_global_path(sc.workspace, scenario_start_point(h), sc.goal, k, s);
+            std::vector<double> xy(2 * (sc.robot.dof() + 1));
+            forward_into(sc.robot, sc.start.data(), xy.data());
+            std::vector<Vec2> joints;
+            for (std::size_t j = 0; j <= sc.robot.dof(); ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
+            guide = guide_body(global, sc.robot, joints, k, s);
+        }
+        py::list backbones;
+        for (const auto& b : guide.backbones) backbones.append(points_array(b));
+        py::dict info;
+        info["backbones"] = backbones;
+        info["needed_reach"] = guide.needed_reach;
+        info["body_route"] = guide.body_route;
+        info["unreachable"] = guide.unreachable;
+        return py::make_tuple(global, info);
+    }, py::arg("scenario"), py::arg("kind") = py::none(), py::arg("spacing") = py::none(), R"pbdoc(The
+body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one (m, 2)
+array per IG, "needed_reach": per IG the geodesic length its body's class needs, "body_route":
+whether the route is the body-aware one, "unreachable": empty, or why an IG cannot be reached}).)pbdoc");
+    m.def("fit_backbone", [](const ScenarioHandle& h, const Eigen::Ref<const PointArray>& backbone) {
+        std::vector<double> q(h.scenario.robot.dof());
+        fit_backbone(h.scenario.robot, to_points(backbone), q.data());
+        return q;
+    }, py::arg("scenario"), py::arg("backbone"), R"pbdoc(A posture of the scenario's arm along a backbone
+polyline (base first): the joints at proportional arc lengths, zig-zagging where the backbone is
+shorter than the arm; relative joint angles.)pbdoc");
 }
 
 }  // namespace hgaplan::python

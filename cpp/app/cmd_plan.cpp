@@ -77,6 +77,7 @@ const std::map<std::string, std::pair<std::string, ValueKind>>& option_flags() {
         {"--goal-tolerance", {"goal_tolerance", ValueKind::number}},
         {"--smoothness-weight", {"smoothness_weight", ValueKind::number}},
         {"--seed-from-start", {"seed_from_start", ValueKind::boolean}},
+        {"--body-guidance", {"body_guidance", ValueKind::boolean}},
         {"--shift-inherited", {"shift_inherited", ValueKind::boolean}},
         {"--approach-rate", {"approach_rate", ValueKind::number}},
         {"--backtracks", {"backtracks", ValueKind::number}},

@@ -1,6 +1,7 @@
 #include "hgaplan/genetic/genetic.hpp"
 
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/backbone.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/kinematics/inverse.hpp"
 
@@ -120,12 +121,19 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     double change = 0.0;
     for (std::size_t i = 0; i < k_; ++i) change += std::fabs(q[i] - query.previous[i]);
     e.joint_change = change;
+    if (query.backbone) {
+        double body = 0.0;
+        for (std::size_t j = 1; j < k_; ++j)
+            body += distance_to_polyline(Vec2(xy[2 * j], xy[2 * j + 1]), *query.backbone);
+        e.body = k_ > 1 ? body / static_cast<double>(k_ - 1) : 0.0;
+    }
+    const double extra = options_.smoothness_weight * change + body_weight * e.body;
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
     if (e.valid && options_.collision_check == CollisionCheck::motion) {
         // A chromosome that could not survive selection even if valid is not worth the motion
         // certificate (the expensive part): it is recorded as unchecked and ranked invalid. It
         // must also be outside the tolerance, so the reached test never misses it.
-        const double fitness_if_valid = e.distance + options_.smoothness_weight * change;
+        const double fitness_if_valid = e.distance + extra;
         if (fitness_if_valid >= survival_bound && e.distance > tolerance_) {
             e.valid = false;
             e.motion_checked = false;
@@ -133,7 +141,7 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
             e.valid = check_motion(checker_, query.previous, q, motion_options_, &scratch, &motion_start_).free();
         }
     }
-    e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + options_.smoothness_weight * change;
+    e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + extra;
     return e;
 }
 
@@ -198,6 +206,17 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     const std::size_t seeded = std::max(inherited, from_start);
     const std::size_t shifted =
         (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
+    // Body guidance: the next slots hold postures fitted along the backbone, blended from the
+    // previous configuration by these shares and moved onto the IG (deterministic, no draws).
+    static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
+    const std::size_t guided = (options_.mode == GaMode::hga && query.backbone)
+                                   ? std::min<std::size_t>(std::size(guided_shares), n - seeded - shifted)
+                                   : 0;
+    std::vector<double> fitted;
+    if (guided > 0) {
+        fitted.resize(k_);
+        fit_backbone(checker_.robot(), *query.backbone, fitted.data());
+    }
     ApproachOptions approach;
     approach.tolerance = 0.25 * tolerance_;
     // Slot i < seeded as Step 0 makes it: kept from the last generation (already in genes_), or
@@ -224,6 +243,13 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 seed_slot(i, g);
             } else if (i < seeded + shifted) {
                 seed_slot(i - seeded, g);
+                approach_target(checker_.robot(), g, query.target, approach, xy.data());
+            } else if (i < seeded + shifted + guided) {
+                const double share = guided_shares[i - seeded - shifted];
+                for (std::size_t j = 0; j < k_; ++j) {
+                    const double step = std::remainder(fitted[j] - query.previous[j], 2.0 * 3.14159265358979323846);
+                    g[j] = std::clamp(query.previous[j] + share * step, limits[j].lo, limits[j].hi);
+                }
                 approach_target(checker_.robot(), g, query.target, approach, xy.data());
             } else {
                 Rng rng(derive_seed(seed, goal, initial_stream, i));

@@ -2,6 +2,7 @@
 // free-link midpoints, and the optimised crossings of the same link sequence.
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/global_planner.hpp"
+#include "funnel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -93,6 +94,10 @@ std::optional<std::vector<int>> shortest_link_sequence(const Decomposition& d, i
     std::reverse(states.begin(), states.end());
     return states;
 }
+
+}  // namespace
+
+namespace detail {
 
 /// One crossing point per portal minimising the polyline start -> portals -> goal, portals given
 /// as (left, right) endpoints seen in the direction of travel. The funnel (string-pulling)
@@ -207,7 +212,25 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
     return out;
 }
 
-}  // namespace
+std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, double margin) {
+    const FreeLink& fl = d.free_links[link];
+    const RegionEdge& e = d.edges[link];
+    auto centre = [&](int region) {
+        Vec2 c = Vec2::Zero();
+        for (const Vec2& p : d.regions[region]) c += p;
+        return Vec2(c / static_cast<double>(d.regions[region].size()));
+    };
+    // The side of the region left: measured against both regions' centres, so that a sliver
+    // region (its centre nearly on the link) cannot flip the portal.
+    const int to_region = e.region_a == from_region ? e.region_b : e.region_a;
+    double side = cross(fl.a, fl.b, centre(from_region));
+    if (to_region >= 0 && to_region != from_region) side -= cross(fl.a, fl.b, centre(to_region));
+    Vec2 left = fl.b, right = fl.a;
+    if (side < 0.0) std::swap(left, right);
+    return {left + margin * (right - left), right + margin * (left - right)};
+}
+
+}  // namespace detail
 
 std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
                                 RouteKind kind) {
@@ -245,23 +268,11 @@ std::optional<Route> find_route(const Decomposition& d, const Vec2& start, const
     route.length = polyline_length(route.points);
     if (kind == RouteKind::midpoint) return route;
 
-    // Portals as seen when leaving region regions[i] across links[i]: the region is convex and
-    // counter-clockwise, so the link end that region's boundary reaches second is on the left.
+    // Portals as seen when leaving region regions[i] across links[i].
     std::vector<std::pair<Vec2, Vec2>> portals;
     portals.reserve(route.links.size());
-    for (std::size_t i = 0; i < route.links.size(); ++i) {
-        const FreeLink& fl = d.free_links[route.links[i]];
-        const auto& poly = d.regions[route.regions[i]];
-        Vec2 c = Vec2::Zero();
-        for (const Vec2& p : poly) c += p;
-        c /= static_cast<double>(poly.size());
-        Vec2 left = fl.b, right = fl.a;
-        if (cross(fl.a, fl.b, c) < 0.0) std::swap(left, right);
-        const Vec2 l2 = left + margin * (right - left);
-        const Vec2 r2 = right + margin * (left - right);
-        portals.push_back({l2, r2});
-    }
-    std::vector<Vec2> crossings = optimal_crossings(start, goal, portals);
+    for (std::size_t i = 0; i < route.links.size(); ++i) portals.push_back(detail::portal(d, route.links[i], route.regions[i], margin));
+    std::vector<Vec2> crossings = detail::optimal_crossings(start, goal, portals);
     std::vector<Vec2> pts;
     pts.reserve(crossings.size() + 2);
     pts.push_back(start);

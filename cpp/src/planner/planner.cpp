@@ -4,6 +4,7 @@
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/genetic/genetic.hpp"
+#include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -153,6 +154,14 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     const Vec2 start_point = end_effector(robot, scenario.start.data());
     const Clock::time_point tg = Clock::now();
     GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.route, *opts.ig_spacing);
+    BodyGuide guide;
+    if (opts.body_guidance && opts.mode == GaMode::hga) {
+        std::vector<double> xy(2 * (k + 1));
+        forward_into(robot, scenario.start.data(), xy.data());
+        std::vector<Vec2> joints;
+        for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
+        guide = guide_body(global, robot, joints, opts.route, *opts.ig_spacing);
+    }
     plan.timings.global_seconds = seconds_since(tg);
     plan.free_links = global.decomposition.free_links;
     plan.route = global.route.points;
@@ -178,6 +187,9 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                  ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
         all_reached = false;
     } else if (opts.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
+        all_reached = false;
+    } else if (!guide.unreachable.empty()) {
+        reason = guide.unreachable;
         all_reached = false;
     } else {
         GeneticSolver solver(checker, opts, *pool_);
@@ -275,6 +287,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                 query.index = i;
                 query.attempt = attempts[i];
                 query.fresh = fresh;
+                if (i < guide.backbones.size()) query.backbone = &guide.backbones[i];
                 fresh = false;
                 auto hook = [&](std::size_t generation, const Evaluation& best) {
                     if (cancelled()) throw Cancelled();

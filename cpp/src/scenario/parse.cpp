@@ -214,7 +214,7 @@ void read_options(PlannerOptions& o, const json& v, const std::string& where) {
                                             "inherit_fraction", "mutation_rate_base", "mutation_rate_tip",
                                             "mutation_step",  "crossover_rate",     "punishment",
                                             "goal_tolerance", "seed",               "threads",
-                                            "smoothness_weight", "collision_check", "ig_spacing", "seed_from_start", "shift_inherited", "approach_rate", "backtracks",
+                                            "smoothness_weight", "collision_check", "ig_spacing", "seed_from_start", "shift_inherited", "body_guidance", "approach_rate", "backtracks",
                                             "route",          "time_limit"};
     expect_object(v, where, keys);
     const std::string p = where + ".";
@@ -236,6 +236,7 @@ void read_options(PlannerOptions& o, const json& v, const std::string& where) {
         else if (key == "threads") o.threads = static_cast<unsigned>(whole_number(x, at, 1024));
         else if (key == "smoothness_weight") o.smoothness_weight = number(x, at);
         else if (key == "seed_from_start") o.seed_from_start = boolean(x, at);
+        else if (key == "body_guidance") o.body_guidance = boolean(x, at);
         else if (key == "shift_inherited") o.shift_inherited = boolean(x, at);
         else if (key == "approach_rate") o.approach_rate = number(x, at);
         else if (key == "backtracks") o.backtracks = whole_number(x, at, 100000);
@@ -263,6 +264,7 @@ json options_json(const PlannerOptions& o) {
                 {"threads", o.threads},
                 {"smoothness_weight", o.smoothness_weight},
                 {"seed_from_start", o.seed_from_start},
+                {"body_guidance", o.body_guidance},
                 {"shift_inherited", o.shift_inherited},
                 {"approach_rate", o.approach_rate},
                 {"backtracks", o.backtracks},

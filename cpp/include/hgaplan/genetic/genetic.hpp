@@ -46,12 +46,15 @@ namespace hgaplan {
 
 /// The score of one chromosome for one IG.
 struct Evaluation {
-    /// F: (valid ? 1 : V_max) * distance + smoothness_weight * joint_change.
+    /// F: (valid ? 1 : V_max) * distance + smoothness_weight * joint_change + body_weight * body.
     double fitness = 0.0;
     /// D_s: end-effector distance to the IG, workspace units.
     double distance = 0.0;
     /// sum_i |q_i - p_i| from the previous configuration, radians.
     double joint_change = 0.0;
+    /// With a backbone (GoalQuery::backbone): the mean distance of the joints between base and
+    /// tip from it, workspace units; 0 without one.
+    double body = 0.0;
     /// Inside the limits and collision-free (and, with collision_check = motion, the certified
     /// straight motion from the previous configuration is collision-free).
     bool valid = false;
@@ -109,6 +112,12 @@ struct GoalQuery {
     /// start-seeded one (a retry after backtracking looks for another posture; at IG 1 the
     /// start stays in, the only configuration a long arm is sure to find valid).
     bool fresh = false;
+    /// Body guidance (our extension; PlannerOptions::body_guidance): the backbone the body should
+    /// lie along for this IG, base first, the IG last (see hgaplan/global/backbone.hpp). With one,
+    /// F gains body_weight times the joints' mean distance from it, and the hga's initial
+    /// population gains postures fitted along it (fit_backbone), blended from the previous
+    /// configuration and moved onto the IG. Null: the paper's fitness. Must outlive solve().
+    const std::vector<Vec2>* backbone = nullptr;
 };
 
 /// The answer for one IG.
@@ -177,6 +186,11 @@ public:
     /// queries each and make poor trajectories anyway. The planner's final re-check uses the full
     /// MotionCheckOptions budget.
     static constexpr std::size_t motion_query_budget = 300;
+
+    /// Weight of the body term (Evaluation::body) in F, per workspace unit: among chromosomes on
+    /// the IG (whose distances differ by less than the tolerance) the one nearest the backbone
+    /// ranks first, while far from the IG the tip's distance still dominates.
+    static constexpr double body_weight = 0.2;
 
     /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread). With
     /// collision_check = motion, a collision-free chromosome outside the tolerance whose fitness

@@ -67,6 +67,14 @@ struct PlannerOptions {
     /// IG spacing from the new goal; the moved copy is on it to first order, so the GA mostly
     /// has to check it rather than search.
     bool shift_inherited = true;
+    /// (body_guidance) hga only: plan for the whole arm, not only its tip (our extension; false =
+    /// the paper's tip-only global planner). The route is one the body can follow: among the
+    /// homotopy classes of the body (the start posture's body followed by the tip's route), only
+    /// those whose taut backbone from the base to the tip is within reach (find_body_route); an
+    /// IG no posture of its class can reach fails the plan at once. Each IG's backbone then
+    /// guides the GA: a fitness term for the joints' distance from it and fitted seeds (see
+    /// GoalQuery::backbone).
+    bool body_guidance = true;
     /// (approach_rate) Probability that an offspring, after mutation, is moved toward the IG
     /// by damped-least-squares steps (approach_target), 0..1; 0 (default) = the paper's
     /// operators. Mutation then explores postures while the step puts the end effector back on

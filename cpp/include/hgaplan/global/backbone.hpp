@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Body-aware global planning (our extension, beyond the paper, whose global planner routes the
+/// end effector alone): where the whole arm can be, not only its tip.
+///
+/// The arm's body is a path from the fixed base to the tip through free space. Certified motions
+/// never let it jump over an obstacle, so while the tip follows a route, the body stays in one
+/// homotopy class: that of the start posture's body followed by the route so far. A class is a
+/// Channel, the free links such a path crosses with back-and-forth crossings cancelled (the
+/// regions are convex and every free link ends on an obstacle or a wall, so paths with the same
+/// reduced sequence are homotopic). The shortest path of a class from the base (taut_path) is
+/// the backbone the body can lie along; its length is the reach the class needs: a point whose
+/// backbone is longer than the arm cannot be reached in that class, whatever the posture.
+#include "hgaplan/global/global_planner.hpp"
+#include "hgaplan/robot/robot.hpp"
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// A homotopy class of paths from a fixed point of free space, as the free links they cross.
+struct Channel {
+    /// Region of the fixed start point.
+    int first_region = -1;
+    /// Free links crossed in order, reduced: never the same link twice in a row.
+    std::vector<int> links;
+    /// regions[i]: the region entered by crossing links[i].
+    std::vector<int> regions;
+
+    /// The region the class ends in.
+    int region() const { return regions.empty() ? first_region : regions.back(); }
+    /// Crosses `link`, a link of region(): appends it, or, when it is the link crossed last,
+    /// cancels that crossing (going back the way one came).
+    void cross(const Decomposition& d, int link);
+    bool operator==(const Channel& o) const { return first_region == o.first_region && links == o.links; }
+};
+
+/// The channel of a polyline in free space (say, an arm's joint positions, base first): the
+/// links its segments cross, in order, reduced. A segment is split until both halves' ends lie
+/// in one region (convex, so the piece between them does too) or in two regions that share a
+/// link. std::nullopt when a point is not in free space.
+std::optional<Channel> channel_of_polyline(const Decomposition& d, const std::vector<Vec2>& points);
+
+/// The shortest path from `from` (in channel.first_region) to `to` (in channel.region()) in the
+/// channel's class, crossing each link at least `margin` (a fraction of its length, 0 <= margin
+/// < 0.5) from its ends. With margin 0 its length is the class's geodesic distance.
+std::vector<Vec2> taut_path(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to,
+                            double margin);
+
+/// Length of a polyline.
+double path_length(const std::vector<Vec2>& points);
+
+/// The channel of the body at every IG when the tip follows `route` from a start posture whose
+/// body has channel `body` (ending in the route's first region): `body` followed by the route's
+/// links crossed before each IG.
+std::vector<Channel> channels_along(const Decomposition& d, const Channel& body, const Route& route,
+                                    const std::vector<Vec2>& goals);
+
+/// A route for the tip that the body can follow: Dijkstra over channels of the body (one state
+/// per class), the tip's path length as the cost, keeping only the states whose backbone to the
+/// tip (taut_path, margin 0) is at most `reach`. The tip crosses each link at the one of five
+/// points (0.1 to 0.9 of its length) whose backbone is shortest. The tip starts at
+/// `tip` with the body in `body`; the route ends at `goal`. std::nullopt when none is found
+/// within `max_states` expanded states.
+std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, const Channel& body, const Vec2& tip,
+                                     const Vec2& goal, double reach, std::size_t max_states = 20000);
+
+/// A posture along a backbone (base first, the tip's target last), follow-the-leader from the
+/// tip: the tip on the backbone's end, each joint before it on the backbone one link length
+/// back, until the backbone is used up; the links left over join the base to the last joint
+/// placed in a zig-zag about the straight line (the slack of a backbone shorter than the arm is
+/// taken up near the base). Angles relative, clamped into the limits; `q` gets dof().
+void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q);
+
+/// Distance from point p to a polyline.
+double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& polyline);
+
+}  // namespace hgaplan
+
+namespace hgaplan {
+
+/// What the body-aware global planner adds to a GlobalPath.
+struct BodyGuide {
+    /// Per IG: the taut backbone of its body's channel from the base to the IG, crossing links
+    /// kDefaultRouteMargin from their ends (the body's corridor). Empty when no guidance applies.
+    std::vector<std::vector<Vec2>> backbones;
+    /// Per IG: the geodesic length the arm needs in that class (the margin-0 backbone's length).
+    std::vector<double> needed_reach;
+    /// The route was replaced by find_body_route's.
+    bool body_route = false;
+    /// Empty, or why the plan cannot succeed: the first IG no posture of its class reaches.
+    std::string unreachable;
+};
+
+/// Makes `global` body-aware for an arm starting at joint positions `joints` (base first, as
+/// forward_into gives them): replaces its route by find_body_route's when one is found (its
+/// crossings optimised when kind is optimised) and resamples the IGs at `spacing`, then fills the
+/// guide. Leaves `global` as it is when the start's body is not in free space or no body route is
+/// found (the guide then still checks the tip route's IGs).
+BodyGuide guide_body(GlobalPath& global, const Robot& robot, const std::vector<Vec2>& joints, RouteKind kind,
+                     double spacing);
+
+}  // namespace hgaplan
