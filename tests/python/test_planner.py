@@ -357,8 +357,9 @@ def test_trajectory_picture_and_gif(tmp_path):
 def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
     # narrow_passage at seed 1: the single greedy pass (the paper's) leaves IG 15 unreached, its
     # best chain posture has no valid motion on; re-solving the previous IG from a fresh
-    # population finds one that has (three backtracking steps, measured).
-    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
+    # population finds one that has (three backtracking steps, measured). Without body guidance:
+    # with it the single pass gets through (it is the greedy tip-only chain that needs this).
+    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"), body_guidance=False)
     single = hgaplan.plan(s, seed=1, backtracks=0)
     assert not single.success and single.metrics["backtracks"] == 0
     plan = hgaplan.plan(s, seed=1)
@@ -376,8 +377,8 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
 def test_a_backtracking_cascade_that_runs_out_puts_the_chain_back():
     # narrow_passage at seed 1 needs three steps (above); with a budget of one or two the cascade
     # runs out, and the plan is the single pass's, configuration for configuration, with the
-    # cascade's work counted on top.
-    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
+    # cascade's work counted on top. Without body guidance, as above.
+    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"), body_guidance=False)
     single = hgaplan.plan(s, seed=1, backtracks=0)
     for budget in (1, 2):
         plan = hgaplan.plan(s, seed=1, backtracks=budget)

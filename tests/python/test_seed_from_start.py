@@ -32,7 +32,8 @@ def test_a_long_arm_passes_its_first_goal_only_when_seeded_from_the_start():
     tip = s.forward(s.start)[-1]
     # A goal a short way from the start's tip, still in free space.
     doc["goal"] = (tip + np.array([-0.4, 0.3])).tolist()
-    options = dict(max_generations=150, time_limit=20, seed=1)
+    # Body guidance off: its fitted seeds start from the start configuration too.
+    options = dict(max_generations=150, time_limit=20, seed=1, body_guidance=False)
     random_start = hgaplan.plan(doc, seed_from_start=False, **options)
     seeded = hgaplan.plan(doc, **options)
     assert not random_start.per_goal[0]["reached"]

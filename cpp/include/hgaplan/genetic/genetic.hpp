@@ -52,15 +52,15 @@ struct Evaluation {
     double distance = 0.0;
     /// sum_i |q_i - p_i| from the previous configuration, radians.
     double joint_change = 0.0;
-    /// With a backbone (GoalQuery::backbone): the mean distance of the joints between base and
-    /// tip from it, workspace units; 0 without one.
-    double body = 0.0;
     /// Inside the limits and collision-free (and, with collision_check = motion, the certified
     /// straight motion from the previous configuration is collision-free).
     bool valid = false;
     /// False when the motion check was skipped because the chromosome could not survive
     /// selection (see GeneticSolver::evaluate); it then counts as invalid.
     bool motion_checked = true;
+    /// With a backbone (GoalQuery::backbone): the mean distance of the joints between base and
+    /// tip from it, workspace units; 0 without one.
+    double body = 0.0;
 };
 
 /// True when a ranks strictly before b (valid first, then lower fitness, then lower index).
