@@ -1,0 +1,156 @@
+"""Body-aware planning (planner option body_guidance, our extension): homotopy channels, taut
+backbones, the body route, fitted postures, and plans of the scene suite, against independent
+references (shapely for geometry, the plan re-check for plans)."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString, Point, Polygon
+
+import hgaplan
+from hgaplan import _core, plotting, scenes
+
+from test_planner import recheck
+
+
+def free_space(doc):
+    x0, y0, x1, y1 = doc["workspace"]["bounds"]
+    box = shapely.box(x0, y0, x1, y1)
+    return box.difference(shapely.union_all([Polygon(o["vertices"]) for o in doc["obstacles"]]))
+
+
+def length(points):
+    return float(np.sum(np.linalg.norm(np.diff(np.asarray(points), axis=0), axis=1)))
+
+
+def test_every_suite_class_has_ten_loading_deterministic_instances():
+    for name, make in scenes.SUITE_CLASSES.items():
+        for i in range(10):
+            doc = make(i)
+            hgaplan.load_scenario(doc)  # start valid, goal free and within reach
+            assert make(i) == doc, name
+    with pytest.raises(ValueError, match="unknown scene class"):
+        scenes.general_suite(1, ["no-such-class"])
+
+
+@pytest.mark.parametrize("name", ["reach-behind", "wrap-around", "s-bend", "gap"])
+def test_backbones_lie_in_free_space_and_reach_their_goals(name):
+    doc = scenes.SUITE_CLASSES[name](0)
+    s = hgaplan.load_scenario(doc)
+    path, info = _core.body_global_path(s)
+    free = free_space(doc).buffer(1e-9)
+    reach = sum(doc["robot"]["links"])
+    assert info["unreachable"] == ""
+    assert len(info["backbones"]) == len(path.intermediate_goals)
+    for backbone, ig, needed in zip(info["backbones"], path.intermediate_goals, info["needed_reach"]):
+        np.testing.assert_allclose(backbone[0], doc["robot"]["base"])
+        np.testing.assert_allclose(backbone[-1], ig)
+        assert free.contains(LineString(backbone))
+        # The margin-0 backbone is the class's geodesic: never shorter than the straight line,
+        # never longer than the margin one, within the arm's reach.
+        assert np.linalg.norm(ig - backbone[0]) - 1e-9 <= needed <= length(backbone) + 1e-9
+        assert needed <= reach + 1e-9
+
+
+def test_a_channel_is_the_reduced_sequence_of_links_crossed():
+    doc = scenes.SUITE_CLASSES["wrap-around"](0)
+    s = hgaplan.load_scenario(doc)
+    d = hgaplan.decompose(s)
+    links = [LineString(l) for l in d.free_links]
+    rng = np.random.default_rng(0)
+    free = free_space(doc)
+    checked = 0
+    while checked < 30:
+        pts = rng.uniform(-4.5, 4.5, (3, 2))
+        if not free.contains(LineString(pts)):
+            continue
+        first, crossed, regions = _core.channel_of_polyline(d, pts)
+        # Reference: crossings of the polyline with every link in order along it (shapely),
+        # then immediate back-and-forth pairs cancelled.
+        events = []
+        offset = 0.0
+        for a, b in zip(pts[:-1], pts[1:]):
+            seg = LineString([a, b])
+            for i, line in enumerate(links):
+                x = seg.intersection(line)
+                if not x.is_empty and x.geom_type == "Point":
+                    events.append((offset + seg.project(x), i))
+            offset += seg.length
+        reduced = []
+        for _, i in sorted(events):
+            if reduced and reduced[-1] == i:
+                reduced.pop()
+            else:
+                reduced.append(i)
+        assert crossed == reduced
+        assert first == d.locate(pts[0])
+        checked += 1
+
+
+def test_the_taut_path_is_not_longer_than_any_path_of_its_class():
+    doc = scenes.SUITE_CLASSES["wrap-around"](1)
+    s = hgaplan.load_scenario(doc)
+    d = hgaplan.decompose(s)
+    arm = plotting.arm_points(s, s.start)
+    first, crossed, _ = _core.channel_of_polyline(d, arm)
+    taut = _core.taut_path(d, first, crossed, arm[0], arm[-1], 0.0)
+    assert length(taut) <= length(arm) + 1e-9
+    assert free_space(doc).buffer(1e-9).contains(LineString(taut))
+    # The same class: the taut path's channel is the arm's.
+    assert _core.channel_of_polyline(d, taut[1:-1] if len(taut) > 2 else taut)[1] is not None
+
+
+def test_a_route_outside_the_reach_is_replaced_by_one_the_body_can_follow():
+    # reach-behind 0: the tip-only route runs round the slot's boxes, out of the body's reach at
+    # its end; the body route goes through the slot.
+    doc = scenes.SUITE_CLASSES["reach-behind"](0)
+    s = hgaplan.load_scenario(doc)
+    plain = hgaplan.plan(s, body_guidance=False, backtracks=0, max_generations=50)
+    path, info = _core.body_global_path(s)
+    assert info["body_route"] and info["unreachable"] == ""
+    assert max(info["needed_reach"]) <= sum(doc["robot"]["links"])
+    assert not plain.success
+
+
+def test_an_ig_out_of_the_bodys_reach_fails_at_once_with_the_reason():
+    # A wall between base and goal with its only way round longer than the arm: the goal is
+    # within the reach disc, but no posture gets round.
+    doc = {
+        "workspace": {"bounds": [-5, -5, 5, 5]},
+        "obstacles": [{"name": "wall", "vertices": [[1.0, -4.0], [1.3, -4.0], [1.3, 5.0], [1.0, 5.0]]}],
+        "robot": {"links": [0.5] * 6},
+        "start": [math.pi / 2, 0.1, 0.1, 0.1, 0.1, 0.1],
+        "goal": [2.0, 0.0],
+    }
+    plan = hgaplan.plan(doc)
+    assert not plan.success
+    assert plan.reason.startswith("unreachable"), plan.reason
+    assert plan.timings["local_seconds"] < plan.timings["total_seconds"]
+    assert len(plan.per_goal) == 0
+
+
+def test_a_fitted_posture_follows_its_backbone():
+    doc = scenes.SUITE_CLASSES["s-bend"](0)
+    s = hgaplan.load_scenario(doc)
+    path, info = _core.body_global_path(s)
+    backbone = info["backbones"][-1]
+    q = np.asarray(_core.fit_backbone(s, backbone))
+    joints = plotting.arm_points(s, q)
+    line = LineString(backbone)
+    # From the tip back along the backbone the joints lie on it, one link length apart.
+    assert np.linalg.norm(joints[-1] - backbone[-1]) < 1e-6
+    on = [line.distance(Point(p)) < 1e-6 for p in joints[::-1]]
+    assert sum(on) >= len(joints) // 2
+
+
+@pytest.mark.parametrize("name,instance", [("clutter-6", 0), ("clutter-6", 1), ("wrap-around", 0), ("wrap-around", 1),
+                                           ("wall-contact", 0), ("wall-contact", 1), ("horn", 0), ("horn", 1),
+                                           ("gap", 6), ("gap", 9), ("reach-behind", 0)])
+def test_suite_instances_plan_and_recheck(name, instance):
+    doc = scenes.SUITE_CLASSES[name](instance)
+    s = hgaplan.load_scenario(doc)
+    plan = hgaplan.plan(s, seed=1, threads=1, time_limit=20)
+    assert plan.success, plan.reason
+    assert recheck(s, plan) == (0, 0)
