@@ -766,7 +766,71 @@ def write_report(out: Path, runs: list[dict], collision: list[dict], info: dict,
 # --------------------------------------------------------------------------------------------
 # The command
 
-SUITES = ["collision", "examples", "scaling", "horn", "threads"]
+SUITES = ["collision", "examples", "scaling", "horn", "threads", "general"]
+#: The suites a plain run does; "general" (hgaplan.scenes.SUITE_CLASSES) is asked for by name.
+DEFAULT_SUITES = ["collision", "examples", "scaling", "horn", "threads"]
+#: Planners of the general suite: hga with its defaults against OMPL's best on these scenes.
+GENERAL_PLANNERS = ["hga", "rrtconnect", "kpiece1", "prm", "stride"]
+
+
+def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[str], have_ompl: bool,
+                 bin_dir: Optional[str], classes: Optional[list[str]] = None) -> list[dict]:
+    """Run jobs of the general scene suite: every class x instance x planner x seed."""
+    from .scenes import general_suite
+
+    jobs = []
+    for cls, instance, scene in general_suite(instances, classes):
+        for planner in planners:
+            if planner not in OURS and not have_ompl:
+                continue
+            for seed in range(1, seeds + 1):
+                jobs.append({"scene": scene, "planner": planner, "seed": seed, "time_limit": limit, "bin_dir": bin_dir,
+                             "suite": "general", "family": cls, "size": instance})
+    return jobs
+
+
+def general_report(runs: list[dict], limit: float) -> list[str]:
+    """Markdown: per class and planner, successes over runs (and over instances some planner
+    solved), median time of the successful runs and its spread, median total joint change."""
+    classes = list(dict.fromkeys(r["family"] for r in runs))
+    planners = list(dict.fromkeys(r["planner"] for r in runs))
+    lines = [f"| class | instances (solved by any) | " + " | ".join(planners) + " |",
+             "| --- | --- | " + " | ".join("---" for _ in planners) + " |"]
+    for cls in classes:
+        rows = [r for r in runs if r["family"] == cls]
+        instances = sorted({r["size"] for r in rows})
+        solved = sorted({r["size"] for r in rows if r.get("success")})
+        cells = []
+        for planner in planners:
+            mine = [r for r in rows if r["planner"] == planner]
+            ok = [r for r in mine if r.get("success")]
+            if not mine:
+                cells.append("-")
+                continue
+            cell = f"{len(ok)}/{len(mine)}"
+            if ok:
+                t = sorted(r["seconds"] for r in ok)
+                change = statistics.median(r["metrics"]["total_joint_change"] for r in ok)
+                cell += f", {_fmt(statistics.median(t))} s (worst {_fmt(t[-1])}), dq {_fmt(change)}"
+            cells.append(cell)
+        lines.append(f"| {cls} | {len(instances)} ({len(solved)}) | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append(f"Each cell: successful runs / runs, the median time of the successful runs and the slowest one "
+                 f"(failures are not in the time; each run had {limit:g} s), and the median total joint change "
+                 f"(radians) of the successful plans. 'Solved by any' counts the instances some planner solved: "
+                 f"the feasibility evidence for instances not feasible by construction.")
+    failures: dict[str, dict[str, int]] = {}
+    for r in runs:
+        if r["planner"] == "hga" and not r.get("success"):
+            reason = (r.get("reason") or r.get("error") or "?").split(":")[0].split(" at IG")[0]
+            reason = "IGs not reached" if "IGs not reached" in reason else reason
+            failures.setdefault(r["family"], {}).setdefault(reason, 0)
+            failures[r["family"]][reason] += 1
+    if failures:
+        lines += ["", "hga's failures by class and kind:", ""]
+        for cls, kinds in failures.items():
+            lines.append(f"- {cls}: " + ", ".join(f"{n} {k}" for k, n in sorted(kinds.items(), key=lambda x: -x[1])))
+    return lines
 
 
 def main(argv: Optional[list[str]] = None) -> int:
@@ -775,7 +839,11 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("--quick", action="store_true", help="CI-sized run (well under 2 minutes on 2 cores)")
     parser.add_argument("--scheduler", default=None, help="dask.distributed scheduler address (default: local processes)")
     parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: half the cores; 0 = inline)")
-    parser.add_argument("--suites", default=",".join(SUITES), help=f"comma-separated subset of {','.join(SUITES)}")
+    parser.add_argument("--suites", "--suite", dest="suites", default=",".join(DEFAULT_SUITES),
+                        help=f"comma-separated subset of {','.join(SUITES)} (default: all but general)")
+    parser.add_argument("--instances", type=int, default=10, help="instances per class of the general suite")
+    parser.add_argument("--classes", default=None, help="comma-separated classes of the general suite (default: all)")
+    parser.add_argument("--planners", default=",".join(GENERAL_PLANNERS), help="planners of the general suite")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per planner on the example scenes")
     parser.add_argument("--scaling-seeds", type=int, default=None, help="seeds per planner on the scaling and horn scenes")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per run (every planner)")
@@ -828,6 +896,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     if find_tool("hga_plan", args.bin_dir) is None:
         print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
         return 2
+    if suites == ["general"]:
+        return _run_general(args, out)
     have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
     if not have_ompl:
         why = "--no-ompl" if args.no_ompl else "hga_ompl not built (CMake did not find OMPL)"
@@ -856,6 +926,36 @@ def main(argv: Optional[list[str]] = None) -> int:
     report = write_report(out, runs, collision, info, settings, desc, have_ompl, args.quick, elapsed, args.report, notes)
     print(f"hgaplan bench: {len(runs)} planning runs, {len(collision)} collision cases in {elapsed:.0f} s; "
           f"report {report}", file=sys.stderr)
+    return 0
+
+
+def _run_general(args, out: Path) -> int:
+    """bench --suite general: the scene suite against OMPL, its report as OUT/general.md."""
+    have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
+    limit = args.time_limit if args.time_limit is not None else (2.0 if args.quick else 10.0)
+    seeds = args.seeds or (1 if args.quick else 3)
+    instances = 1 if args.quick else args.instances
+    classes = [c.strip() for c in args.classes.split(",")] if args.classes else None
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    jobs = general_jobs(instances, seeds, limit, planners, have_ompl, args.bin_dir, classes)
+    t0 = time.perf_counter()
+    with Runner(scheduler=args.scheduler, workers=args.workers) as runner:
+        desc = runner.describe()
+        runs = runner.map(run_planner, jobs, progress=text_progress("general"))
+    elapsed = time.perf_counter() - t0
+    for r in runs:
+        r.pop("configurations", None)
+    (out / "general.json").write_text(json.dumps({"machine": machine_info(), "runner": desc, "elapsed_seconds": elapsed,
+                                                  "runs": runs}, indent=1, default=float))
+    info = machine_info()
+    lines = ["# The general scene suite", "",
+             f"`python -m hgaplan bench --suite general` ({len(runs)} runs in {elapsed:.0f} s, {desc}; "
+             f"{info.get('cpu', '')}). Scenes: `hgaplan.scenes.SUITE_CLASSES`, {instances} instance(s) a class, "
+             f"{seeds} seed(s) a planner, {limit:g} s a run; every planner uses hgaplan's collision checker and "
+             "certified motion check.", ""] + general_report(runs, limit)
+    report = Path(args.report) if args.report else out / "general.md"
+    report.write_text("\n".join(lines) + "\n")
+    print(f"hgaplan bench: {len(runs)} general-suite runs in {elapsed:.0f} s; report {report}", file=sys.stderr)
     return 0
 
 
