@@ -266,7 +266,7 @@ can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc
             forward_into(sc.robot, sc.start.data(), xy.data());
             std::vector<Vec2> joints;
             for (std::size_t j = 0; j <= sc.robot.dof(); ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-            guide = guide_body(global, sc.robot, joints, k, s);
+            guide = guide_body(global, sc.workspace, sc.robot, joints, k, s);
         }
         py::list backbones;
         for (const auto& b : guide.backbones) backbones.append(points_array(b));

@@ -147,6 +147,9 @@ TEST_CASE("no route is a planning failure with a reason") {
 
 TEST_CASE("time limit, cancellation and progress") {
     Scenario s = parse_scenario(two_obstacles);
+    // The tip-only chain: with body guidance every IG is reached by its initial population, and
+    // this test cancels after five generations.
+    s.options.body_guidance = false;
     s.options.time_limit = 1e-4;
     const Plan limited = hgaplan::plan(s);
     CHECK_FALSE(limited.success);

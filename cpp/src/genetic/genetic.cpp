@@ -208,14 +208,17 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
     // Body guidance: the next slots hold postures fitted along the backbone, blended from the
     // previous configuration by these shares and moved onto the IG (deterministic, no draws).
+    // Two fits: the slack bulging to the side the previous posture turns to, and to the other.
     static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
+    constexpr std::size_t fits = 2;
     const std::size_t guided = (options_.mode == GaMode::hga && query.backbone)
-                                   ? std::min<std::size_t>(std::size(guided_shares), n - seeded - shifted)
+                                   ? std::min<std::size_t>(fits * std::size(guided_shares), n - seeded - shifted)
                                    : 0;
     std::vector<double> fitted;
     if (guided > 0) {
-        fitted.resize(k_);
-        fit_backbone(checker_.robot(), *query.backbone, fitted.data());
+        fitted.resize(fits * k_);
+        for (std::size_t f = 0; f < fits; ++f)
+            fit_backbone(checker_.robot(), *query.backbone, fitted.data() + f * k_, query.previous, f == 1);
     }
     ApproachOptions approach;
     approach.tolerance = 0.25 * tolerance_;
@@ -234,10 +237,24 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
             for (std::size_t j = 0; j < k_; ++j) g[j] = reflect_into(g[j] + sigma * rng.normal(), limits[j].lo, limits[j].hi);
         }
     };
+    // With body guidance the seeded part (kept, shifted and fitted chromosomes) is scored first;
+    // when one of them already reaches the IG the random part is drawn but not scored (it ranks
+    // last): on a long arm its chains are never valid, and scoring them was most of the cost.
+    const std::size_t lazy_from = query.backbone ? seeded + shifted + guided : n;
+    bool evaluate_all = true;
     auto initial = [&](std::size_t begin, std::size_t end) {
         MotionScratch scratch;
         std::vector<double> xy(2 * (k_ + 1));
         for (std::size_t i = begin; i < end; ++i) {
+            if (!evaluate_all) {
+                Rng rng(derive_seed(seed, goal, initial_stream, i));
+                random_genes(genes_.data() + i * k_, limits, rng);
+                Evaluation skipped;
+                skipped.fitness = skipped.distance = std::numeric_limits<double>::infinity();
+                skipped.motion_checked = false;
+                evals_[i] = skipped;
+                continue;
+            }
             double* g = genes_.data() + i * k_;
             if (i < seeded) {
                 seed_slot(i, g);
@@ -245,9 +262,11 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 seed_slot(i - seeded, g);
                 approach_target(checker_.robot(), g, query.target, approach, xy.data());
             } else if (i < seeded + shifted + guided) {
-                const double share = guided_shares[i - seeded - shifted];
+                const std::size_t slot = i - seeded - shifted;
+                const double share = guided_shares[slot % std::size(guided_shares)];
+                const double* fit = fitted.data() + (slot / std::size(guided_shares)) * k_;
                 for (std::size_t j = 0; j < k_; ++j) {
-                    const double step = std::remainder(fitted[j] - query.previous[j], 2.0 * 3.14159265358979323846);
+                    const double step = std::remainder(fit[j] - query.previous[j], 2.0 * 3.14159265358979323846);
                     g[j] = std::clamp(query.previous[j] + share * step, limits[j].lo, limits[j].hi);
                 }
                 approach_target(checker_.robot(), g, query.target, approach, xy.data());
@@ -258,8 +277,18 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
             evals_[i] = evaluate(g, query, scratch, xy);
         }
     };
-    pool_.parallel_for(n, std::max<std::size_t>(1, n / (4 * threads)), initial);
-    result.evaluations += n;
+    if (lazy_from < n) {
+        pool_.parallel_for(lazy_from, std::max<std::size_t>(1, lazy_from / (4 * threads)), initial);
+        bool reached = false;
+        for (std::size_t i = 0; i < lazy_from && !reached; ++i) reached = evals_[i].valid && evals_[i].distance <= tolerance_;
+        evaluate_all = !reached;
+        pool_.parallel_for(n - lazy_from, std::max<std::size_t>(1, (n - lazy_from) / (4 * threads)),
+                           [&](std::size_t b, std::size_t e) { initial(lazy_from + b, lazy_from + e); });
+        result.evaluations += evaluate_all ? n : lazy_from;
+    } else {
+        pool_.parallel_for(n, std::max<std::size_t>(1, n / (4 * threads)), initial);
+        result.evaluations += n;
+    }
     has_generation_ = true;
     sort_population();
 

@@ -53,12 +53,13 @@ void Channel::cross(const Decomposition& d, int link) {
     regions.push_back(e.region_a == here ? e.region_b : e.region_a);
 }
 
-std::optional<Channel> channel_of_polyline(const Decomposition& d, const std::vector<Vec2>& points) {
-    if (points.empty()) return std::nullopt;
-    Channel c;
-    c.first_region = d.locate(points[0]);
-    if (c.first_region < 0) return std::nullopt;
-    const std::vector<std::vector<int>> region_links = links_of_regions(d);
+namespace {
+
+// Extends channel c along the segment p..q (p in c.region()'s closure): the links it crosses.
+// The segment is split until both halves' ends lie in one region (convex, so the piece between
+// them does too) or in two regions sharing a link it meets. False when a point is not free.
+bool extend_channel(const Decomposition& d, const std::vector<std::vector<int>>& region_links, Channel& c,
+                    const Vec2& p, const Vec2& q) {
     // Crosses the fewest links from c.region() to `target` (breadth first, at most 4): the way
     // through sliver regions that bisection cannot resolve.
     auto bridge = [&](int target) {
@@ -79,40 +80,48 @@ std::optional<Channel> channel_of_polyline(const Decomposition& d, const std::ve
         for (auto it = links.rbegin(); it != links.rend(); ++it) c.cross(d, *it);
     };
     bool ok = true;
-    // Splits p..q until its ends are in one region, or in two that share a link it meets.
-    std::function<void(const Vec2&, int, const Vec2&, int, int)> walk = [&](const Vec2& p, int rp, const Vec2& q, int rq,
+    std::function<void(const Vec2&, int, const Vec2&, int, int)> walk = [&](const Vec2& a, int ra, const Vec2& b, int rb,
                                                                              int depth) {
-        if (!ok || rp == rq) return;
-        for (int l : region_links[rp]) {
+        if (!ok || ra == rb) return;
+        for (int l : region_links[ra]) {
             const RegionEdge& e = d.edges[l];
-            if ((e.region_a == rq || e.region_b == rq) && segments_meet(p, q, d.free_links[l].a, d.free_links[l].b)) {
-                // p..q leaves convex rp once; the exit is on l, the rest lies in convex rq.
-                if (c.region() != rp) bridge(rp);
-                if (c.region() == rp) c.cross(d, l);
+            if ((e.region_a == rb || e.region_b == rb) && segments_meet(a, b, d.free_links[l].a, d.free_links[l].b)) {
+                // a..b leaves convex ra once; the exit is on l, the rest lies in convex rb.
+                if (c.region() != ra) bridge(ra);
+                if (c.region() == ra) c.cross(d, l);
                 return;
             }
         }
         if (depth > 40) {  // a sliver region or a vertex where regions meet
-            bridge(rq);
+            bridge(rb);
             return;
         }
-        const Vec2 m = 0.5 * (p + q);
+        const Vec2 m = 0.5 * (a + b);
         const int rm = d.locate(m);
         if (rm < 0) {
             ok = false;
             return;
         }
-        walk(p, rp, m, rm, depth + 1);
-        walk(m, rm, q, rq, depth + 1);
+        walk(a, ra, m, rm, depth + 1);
+        walk(m, rm, b, rb, depth + 1);
     };
-    int r = c.first_region;
-    for (std::size_t i = 1; i < points.size() && ok; ++i) {
-        const int rq = d.locate(points[i]);
-        if (rq < 0) return std::nullopt;
-        walk(points[i - 1], r, points[i], rq, 0);
-        r = rq;
-    }
-    if (!ok) return std::nullopt;
+    const int rq = d.locate(q);
+    if (rq < 0) return false;
+    walk(p, c.region(), q, rq, 0);
+    if (ok && c.region() != rq) bridge(rq);
+    return ok;
+}
+
+}  // namespace
+
+std::optional<Channel> channel_of_polyline(const Decomposition& d, const std::vector<Vec2>& points) {
+    if (points.empty()) return std::nullopt;
+    Channel c;
+    c.first_region = d.locate(points[0]);
+    if (c.first_region < 0) return std::nullopt;
+    const std::vector<std::vector<int>> region_links = links_of_regions(d);
+    for (std::size_t i = 1; i < points.size(); ++i)
+        if (!extend_channel(d, region_links, c, points[i - 1], points[i])) return std::nullopt;
     return c;
 }
 
@@ -139,64 +148,86 @@ std::vector<Vec2> taut_path(const Decomposition& d, const Channel& channel, cons
 
 std::vector<Channel> channels_along(const Decomposition& d, const Channel& body, const Route& route,
                                     const std::vector<Vec2>& goals) {
-    // IG j sits at arc length (j + 1) L / n of the route (see intermediate_goals); crossing i at
-    // the arc length of route point i + 1.
-    std::vector<double> at(route.links.size());
-    double s = 0.0;
-    for (std::size_t i = 0; i < route.links.size(); ++i) {
-        s += (route.points[i + 1] - route.points[i]).norm();
-        at[i] = s;
-    }
+    // IG j sits at arc length (j + 1) L / n of the route (see intermediate_goals): walk the
+    // route's vertices and the IGs in order of arc length, extending the body's channel.
+    const std::vector<std::vector<int>> region_links = links_of_regions(d);
     const double length = path_length(route.points);
-    std::vector<Channel> out;
-    out.reserve(goals.size());
-    Channel c = body;
-    std::size_t crossed = 0;
     const std::size_t n = goals.size();
+    std::vector<Channel> out;
+    out.reserve(n);
+    Channel c = body;
+    Vec2 at = route.points.empty() ? Vec2::Zero() : route.points.front();
+    double s = 0.0;
+    std::size_t next_vertex = 1;
     for (std::size_t j = 0; j < n; ++j) {
         const double sj = length * static_cast<double>(j + 1) / static_cast<double>(n);
-        while (crossed < at.size() && at[crossed] < sj - 1e-12 * length) c.cross(d, route.links[crossed++]);
+        while (next_vertex < route.points.size()) {
+            const double seg = (route.points[next_vertex] - route.points[next_vertex - 1]).norm();
+            if (s + seg >= sj) break;
+            extend_channel(d, region_links, c, at, route.points[next_vertex]);
+            at = route.points[next_vertex];
+            s += seg;
+            ++next_vertex;
+        }
+        extend_channel(d, region_links, c, at, goals[j]);
+        at = goals[j];
         out.push_back(c);
+        // The walk goes on from the IG: the rest of its segment is measured from the vertex.
     }
     return out;
 }
 
 std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, const Channel& body, const Vec2& tip,
                                      const Vec2& goal, double reach, std::size_t max_states) {
-    const int goal_region = d.locate(goal);
-    if (goal_region < 0 || body.first_region < 0) return std::nullopt;
-    const std::vector<std::vector<int>> region_links = links_of_regions(d);
+    return find_body_route(d, d, base, body, tip, goal, reach, max_states);
+}
+
+std::optional<Route> find_body_route(const Decomposition& route_d, const Decomposition& body_d, const Vec2& base,
+                                     const Channel& body, const Vec2& tip, const Vec2& goal, double reach,
+                                     std::size_t max_states) {
+    const int goal_region = route_d.locate(goal);
+    const int tip_region = route_d.locate(tip);
+    if (goal_region < 0 || tip_region < 0 || body.first_region < 0) return std::nullopt;
+    const std::vector<std::vector<int>> route_links = links_of_regions(route_d);
+    const std::vector<std::vector<int>> body_links = links_of_regions(body_d);
     struct State {
-        Channel channel;
+        Channel channel;  // of the body, in body_d
+        int region;       // of the tip, in route_d
         double cost;
         int parent;
-        int link;  // crossed to get here (-1: the start)
+        int link;  // of route_d, crossed to get here (-1: the start)
         Vec2 at;   // where the tip is
     };
-    std::vector<State> states{{body, 0.0, -1, -1, tip}};
-    std::map<std::vector<int>, std::size_t> seen{{body.links, 0}};
+    std::vector<State> states{{body, tip_region, 0.0, -1, -1, tip}};
+    auto key = [](const Channel& c, int region) {
+        std::vector<int> k = c.links;
+        k.push_back(-1 - region);
+        return k;
+    };
+    std::map<std::vector<int>, std::size_t> seen{{key(body, tip_region), 0}};
     using Item = std::pair<double, long long>;  // cost, state (>= 0) or -(state + 1) for "at the goal"
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
     queue.push({0.0, 0});
-    auto reachable = [&](const Channel& c, const Vec2& p) { return path_length(taut_path(d, c, base, p, 0.0)) <= reach; };
+    auto need = [&](const Channel& c, const Vec2& p) { return path_length(taut_path(body_d, c, base, p, 0.0)); };
+    // A body nearly taut has no posture to spare: the tip's path costs up to five times more
+    // where its backbone needs over 80% of the reach, and a goal reached taut costs the reach.
+    auto tightness = [&](double n) { return std::max(0.0, n / reach - 0.8) / 0.2; };
     std::size_t expanded = 0;
     while (!queue.empty()) {
         const auto [cost, item] = queue.top();
         queue.pop();
         if (item < 0) {  // the cheapest route to the goal: rebuild it
-            std::vector<int> chain;
+            std::vector<std::size_t> chain;
             for (long long s = -(item + 1); s >= 0; s = states[static_cast<std::size_t>(s)].parent)
-                chain.push_back(static_cast<int>(s));
+                chain.push_back(static_cast<std::size_t>(s));
             std::reverse(chain.begin(), chain.end());
             Route route;
-            route.regions.push_back(body.region());
+            route.regions.push_back(tip_region);
             route.points.push_back(tip);
             for (std::size_t i = 1; i < chain.size(); ++i) {
-                const State& st = states[static_cast<std::size_t>(chain[i])];
-                const RegionEdge& e = d.edges[st.link];
-                const int here = route.regions.back();
+                const State& st = states[chain[i]];
                 route.links.push_back(st.link);
-                route.regions.push_back(e.region_a == here ? e.region_b : e.region_a);
+                route.regions.push_back(st.region);
                 route.points.push_back(st.at);
             }
             route.points.push_back(goal);
@@ -207,36 +238,50 @@ std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, c
         if (cost > states[u].cost) continue;
         if (++expanded > max_states) return std::nullopt;
         const State here = states[u];
-        const int region = here.channel.region();
-        if (region == goal_region && reachable(here.channel, goal))
-            queue.push({here.cost + (goal - here.at).norm(), -static_cast<long long>(u) - 1});
-        for (int l : region_links[region]) {
+        if (here.region == goal_region) {
+            Channel at_goal = here.channel;
+            const double n = extend_channel(body_d, body_links, at_goal, here.at, goal)
+                                 ? need(at_goal, goal)
+                                 : std::numeric_limits<double>::infinity();
+            if (n <= reach) {
+                const double t = tightness(n);
+                queue.push({here.cost + (goal - here.at).norm() * (1.0 + 4.0 * t) + reach * t, -static_cast<long long>(u) - 1});
+            }
+        }
+        for (int l : route_links[here.region]) {
             if (l == here.link) continue;  // straight back over the link just crossed
-            Channel next = here.channel;
-            next.cross(d, l);
-            // The tip crosses where the body needs the least reach (a long link's midpoint can be
-            // out of reach where its end is not), 0.1 of the link's length from its ends.
-            Vec2 m = midpoint(d, l);
-            double need = std::numeric_limits<double>::infinity();
+            const RegionEdge& e = route_d.edges[l];
+            const int region = e.region_a == here.region ? e.region_b : e.region_a;
+            // Where the tip crosses: of five points (0.1 to 0.9 of the link), the one the body
+            // needs the least reach for (a long link's midpoint can be out of reach where its end
+            // is not; and slack for the body is what the local planner needs most: measured, it
+            // planned more of the scene suite than the point keeping the tip's path shortest).
+            Channel next;
+            Vec2 m = Vec2::Zero();
+            double least = std::numeric_limits<double>::infinity();
             for (double t : {0.5, 0.3, 0.7, 0.1, 0.9}) {
-                const Vec2 p = d.free_links[l].a + t * (d.free_links[l].b - d.free_links[l].a);
-                const double n = path_length(taut_path(d, next, base, p, 0.0));
-                if (n < need) {
-                    need = n;
+                const Vec2 p = route_d.free_links[l].a + t * (route_d.free_links[l].b - route_d.free_links[l].a);
+                Channel c = here.channel;
+                if (!extend_channel(body_d, body_links, c, here.at, p)) continue;
+                const double n = need(c, p);
+                if (n < least) {
+                    least = n;
+                    next = std::move(c);
                     m = p;
                 }
             }
-            if (need > reach) continue;
-            const double c = here.cost + (m - here.at).norm();
-            const auto found = seen.find(next.links);
+            if (!(least <= reach)) continue;
+            const double c = here.cost + (m - here.at).norm() * (1.0 + 4.0 * tightness(least));
+            const std::vector<int> k = key(next, region);
+            const auto found = seen.find(k);
             if (found != seen.end() && states[found->second].cost <= c) continue;
             if (found != seen.end()) {
-                states[found->second] = {std::move(next), c, static_cast<int>(u), l, m};
+                states[found->second] = {std::move(next), region, c, static_cast<int>(u), l, m};
                 queue.push({c, static_cast<long long>(found->second)});
             } else {
-                seen.emplace(next.links, states.size());
+                seen.emplace(k, states.size());
                 queue.push({c, static_cast<long long>(states.size())});
-                states.push_back({std::move(next), c, static_cast<int>(u), l, m});
+                states.push_back({std::move(next), region, c, static_cast<int>(u), l, m});
             }
         }
     }
@@ -255,7 +300,7 @@ double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& polyline) {
     return std::sqrt(best);
 }
 
-void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q) {
+void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous, bool flip) {
     const std::size_t k = robot.dof();
     std::vector<Vec2> joints(k + 1, robot.base);
     // Follow the leader from the tip: joint j on the backbone one link length before joint j+1,
@@ -284,27 +329,48 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
         if (!found) break;
         --placed;
     }
-    // The links left over connect the base to joints[placed]: a zig-zag about the straight line,
-    // each joint where the normal through its share of the line meets its link's circle.
+    // The links left over join the base to joints[placed] along a circular arc of their length
+    // (a smooth bulge, as a hyper-redundant arm's slack is), bent to the side the previous
+    // posture's links there turn to.
     if (placed > 0) {
         const Vec2 end = joints[placed];
-        double rest = 0.0;
-        for (std::size_t j = 0; j < placed; ++j) rest += robot.links[j];
-        const Vec2 line = end - robot.base;
-        const double dist = line.norm();
-        const Vec2 u = dist > 0.0 ? Vec2(line / dist) : Vec2(1.0, 0.0);
+        double rest = 0.0, turn = 0.0;
+        for (std::size_t j = 0; j < placed; ++j) {
+            rest += robot.links[j];
+            if (previous && j > 0) turn += previous[j];
+        }
+        const Vec2 chord = end - robot.base;
+        const double dist = chord.norm();
+        const Vec2 u = dist > 0.0 ? Vec2(chord / dist) : Vec2(1.0, 0.0);
         const Vec2 normal(-u.y(), u.x());
+        double side = turn < 0.0 ? 1.0 : -1.0;  // a left-turning arm bulges to the right of its chord
+        if (flip) side = -side;
+        // The arc's angle theta: rest / dist = theta / (2 sin(theta / 2)), theta in (0, 2 pi).
+        double theta = 0.0;
+        if (dist > 1e-12 && rest > dist * (1.0 + 1e-9)) {
+            double lo = 1e-9, hi = 2.0 * 3.14159265358979323846 - 1e-9;
+            for (int it = 0; it < 100; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                (mid / (2.0 * std::sin(0.5 * mid)) < rest / dist ? lo : hi) = mid;
+            }
+            theta = 0.5 * (lo + hi);
+        }
         double along = 0.0;
-        for (std::size_t j = 0; j + 1 <= placed; ++j) {
-            const double l = robot.links[j];
-            along += l;
-            if (j + 1 == placed) break;  // joints[placed] is fixed
-            const Vec2 target = robot.base + (dist * along / rest) * u;
-            const Vec2 w = target - joints[j];
-            const double wn = w.dot(normal);
-            const double disc = wn * wn - w.squaredNorm() + l * l;
-            joints[j + 1] = disc >= 0.0 ? Vec2(target + (-wn + ((j % 2 == 0) ? 1.0 : -1.0) * std::sqrt(disc)) * normal)
-                                        : Vec2(joints[j] + l * w.normalized());
+        for (std::size_t j = 0; j + 1 < placed; ++j) {
+            along += robot.links[j];
+            const double f = along / rest;
+            if (theta <= 0.0) {
+                joints[j + 1] = robot.base + (f * dist) * u;
+                continue;
+            }
+            // On the arc from base to end: centre on the bulge's far side, radius r.
+            const double r = dist / (2.0 * std::sin(0.5 * theta));
+            const double h = r * std::cos(0.5 * theta);  // centre's offset from the chord's middle
+            const Vec2 centre = robot.base + 0.5 * chord - side * h * normal;
+            const Vec2 from = robot.base - centre;
+            const double a = -side * theta * f;  // sweep toward end
+            const double c = std::cos(a), s = std::sin(a);
+            joints[j + 1] = centre + Vec2(c * from.x() - s * from.y(), s * from.x() + c * from.y());
         }
     }
     // Angles from the joint directions; the chain with the true link lengths follows them.
@@ -322,8 +388,45 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
 
 namespace hgaplan {
 
-BodyGuide guide_body(GlobalPath& global, const Robot& robot, const std::vector<Vec2>& joints, RouteKind kind,
-                     double spacing) {
+namespace {
+
+// A 24-gon of radius r around c, clipped to the bounds (Sutherland-Hodgman).
+Polygon disc(const Vec2& c, double r, const Bounds& bounds) {
+    std::vector<Vec2> poly;
+    for (int i = 0; i < 24; ++i) {
+        const double a = 2.0 * 3.14159265358979323846 * i / 24.0;
+        poly.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+    }
+    auto clip = [&](auto inside, auto cut) {
+        std::vector<Vec2> out;
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const Vec2& p = poly[i];
+            const Vec2& q = poly[(i + 1) % poly.size()];
+            if (inside(p)) out.push_back(p);
+            if (inside(p) != inside(q)) out.push_back(cut(p, q));
+        }
+        poly = std::move(out);
+    };
+    auto on_x = [](double x) {
+        return [x](const Vec2& p, const Vec2& q) { return Vec2(x, p.y() + (q.y() - p.y()) * (x - p.x()) / (q.x() - p.x())); };
+    };
+    auto on_y = [](double y) {
+        return [y](const Vec2& p, const Vec2& q) { return Vec2(p.x() + (q.x() - p.x()) * (y - p.y()) / (q.y() - p.y()), y); };
+    };
+    clip([&](const Vec2& p) { return p.x() >= bounds.xmin; }, on_x(bounds.xmin));
+    clip([&](const Vec2& p) { return p.x() <= bounds.xmax; }, on_x(bounds.xmax));
+    clip([&](const Vec2& p) { return p.y() >= bounds.ymin; }, on_y(bounds.ymin));
+    clip([&](const Vec2& p) { return p.y() <= bounds.ymax; }, on_y(bounds.ymax));
+    Polygon out;
+    out.name = "reach-core";
+    out.vertices = std::move(poly);
+    return out;
+}
+
+}  // namespace
+
+BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing) {
     BodyGuide guide;
     if (!global.found() || joints.size() < 2) return guide;
     const Decomposition& d = global.decomposition;
@@ -332,8 +435,24 @@ BodyGuide guide_body(GlobalPath& global, const Robot& robot, const std::vector<V
     const Vec2 base = joints.front(), tip = joints.back();
     const Vec2 goal = global.route.points.back();
     const double reach = robot.reach();
-    if (std::optional<Route> route = find_body_route(d, base, *body, tip, goal, reach)) {
-        if (kind == RouteKind::optimised && !route->links.empty()) {
+    // The tip is routed round a disc about the base (a quarter of the reach, less where the
+    // start's tip or the goal is nearer): a route through the base would have the whole arm
+    // fold up and unfold again, which a long arm cannot do among obstacles.
+    std::optional<Route> route;
+    const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
+    if (core >= 0.5 * robot.mean_link()) {
+        Workspace cored = workspace;
+        cored.obstacles.push_back(disc(base, core, workspace.bounds));
+        try {
+            const Decomposition around = decompose(cored);
+            route = find_body_route(around, d, base, *body, tip, goal, reach);
+        } catch (const std::exception&) {
+            route.reset();  // a degenerate clipped disc: route without it
+        }
+    }
+    if (!route) route = find_body_route(d, base, *body, tip, goal, reach);
+    if (route) {
+        if (kind == RouteKind::optimised && !route->links.empty() && !(core >= 0.5 * robot.mean_link())) {
             std::vector<std::pair<Vec2, Vec2>> portals;
             for (std::size_t i = 0; i < route->links.size(); ++i)
                 portals.push_back(detail::portal(d, route->links[i], route->regions[i], kDefaultRouteMargin));
@@ -344,6 +463,13 @@ BodyGuide guide_body(GlobalPath& global, const Robot& robot, const std::vector<V
                 route->points = std::move(points);
                 route->length = path_length(route->points);
             }
+        }
+        // Links and regions of the decomposition the plan reports (the route may have been
+        // found on the cored one): the crossings of its polyline, back-and-forth cancelled.
+        if (const std::optional<Channel> crossed = channel_of_polyline(d, route->points)) {
+            route->links = crossed->links;
+            route->regions = {crossed->first_region};
+            route->regions.insert(route->regions.end(), crossed->regions.begin(), crossed->regions.end());
         }
         guide.body_route = true;
         global.route = std::move(*route);

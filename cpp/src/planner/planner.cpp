@@ -160,7 +160,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
         forward_into(robot, scenario.start.data(), xy.data());
         std::vector<Vec2> joints;
         for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-        guide = guide_body(global, robot, joints, opts.route, *opts.ig_spacing);
+        guide = guide_body(global, scenario.workspace, robot, joints, opts.route, *opts.ig_spacing);
     }
     plan.timings.global_seconds = seconds_since(tg);
     plan.free_links = global.decomposition.free_links;

@@ -61,19 +61,31 @@ std::vector<Channel> channels_along(const Decomposition& d, const Channel& body,
 
 /// A route for the tip that the body can follow: Dijkstra over channels of the body (one state
 /// per class), the tip's path length as the cost, keeping only the states whose backbone to the
-/// tip (taut_path, margin 0) is at most `reach`. The tip crosses each link at the one of five
-/// points (0.1 to 0.9 of its length) whose backbone is shortest. The tip starts at
+/// tip (taut_path, margin 0) is at most `reach`. The tip crosses each link at one of five points
+/// (0.1 to 0.9 of its length): the one that keeps its path shortest among those the body
+/// reaches with 5% to spare, else the one needing the least reach. The tip starts at
 /// `tip` with the body in `body`; the route ends at `goal`. std::nullopt when none is found
 /// within `max_states` expanded states.
 std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, const Channel& body, const Vec2& tip,
                                      const Vec2& goal, double reach, std::size_t max_states = 20000);
 
+/// As above with the tip routed over the regions of `route_d` while the body's channels and
+/// backbones are those of `body_d` (the same free space, or less of it: route_d may hold extra
+/// obstacles the tip keeps out of). A state is a body channel with the tip's region.
+std::optional<Route> find_body_route(const Decomposition& route_d, const Decomposition& body_d, const Vec2& base,
+                                     const Channel& body, const Vec2& tip, const Vec2& goal, double reach,
+                                     std::size_t max_states = 20000);
+
 /// A posture along a backbone (base first, the tip's target last), follow-the-leader from the
 /// tip: the tip on the backbone's end, each joint before it on the backbone one link length
 /// back, until the backbone is used up; the links left over join the base to the last joint
-/// placed in a zig-zag about the straight line (the slack of a backbone shorter than the arm is
-/// taken up near the base). Angles relative, clamped into the limits; `q` gets dof().
-void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q);
+/// placed along a circular arc of their length (the slack of a backbone shorter than the arm is
+/// taken up near the base, as a smooth bulge), bent to the side the `previous` posture's links
+/// there turn to (null: to the right of the chord; `flip`: to the other side). The arc's joints
+/// are placed by arc length, so the chain built from the angles ends a little off the backbone's
+/// end (the GA moves it onto the IG). Angles relative, clamped into the limits; `q` gets dof().
+void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous = nullptr,
+                  bool flip = false);
 
 /// Distance from point p to a polyline.
 double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& polyline);
@@ -95,12 +107,15 @@ struct BodyGuide {
     std::string unreachable;
 };
 
-/// Makes `global` body-aware for an arm starting at joint positions `joints` (base first, as
-/// forward_into gives them): replaces its route by find_body_route's when one is found (its
-/// crossings optimised when kind is optimised) and resamples the IGs at `spacing`, then fills the
-/// guide. Leaves `global` as it is when the start's body is not in free space or no body route is
+/// Makes `global` (planned on `workspace`) body-aware for an arm starting at joint positions
+/// `joints` (base first, as forward_into gives them): replaces its route by find_body_route's
+/// when one is found and resamples the IGs at `spacing`, then fills the guide. The route is
+/// searched first on the free space less a disc about the base (a quarter of the reach, less
+/// where the start's tip or the goal is nearer), so that the tip goes round the base instead of
+/// folding the arm up through it; without that disc when it finds none. Its crossings are
+/// optimised (kind optimised) only when no disc was used. Leaves `global` as it is when the start's body is not in free space or no body route is
 /// found (the guide then still checks the tip route's IGs).
-BodyGuide guide_body(GlobalPath& global, const Robot& robot, const std::vector<Vec2>& joints, RouteKind kind,
-                     double spacing);
+BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing);
 
 }  // namespace hgaplan
