@@ -57,7 +57,7 @@ def run(scenario, **options):
 # they count one GA run per IG; success is shown with the defaults (backtracking on) as well.
 VARIANTS = {
     "hga": dict(mode="hga"),
-    "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False),  # the paper's Step 0
+    "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False, body_guidance=False),  # the paper's Step 0
     "conventional": dict(mode="conventional"),
 }
 
@@ -65,7 +65,7 @@ VARIANTS = {
 def modes(examples, seeds):
     print("1. hga versus conventional (threads 1, medians over seeds %d..%d)" % (seeds[0], seeds[-1]))
     print("   hga = the defaults (IG_1 seeded from the start, inherited copies moved to the new IG);")
-    print("   hga-paper = the paper's Step 0 (IG_1 random, inherited copies as they are). backtracks=0 here.")
+    print("   hga-paper = the paper's Step 0 (IG_1 random, inherited copies as they are, no body guidance). backtracks=0 here.")
     header = (f"{'scene':<16} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>8} {'gen/IG':>7} {'gen/IG>1':>9} "
               f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9} {'ok+bt':>6}")
     print(header)

@@ -783,9 +783,12 @@ def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[st
         for planner in planners:
             if planner not in OURS and not have_ompl:
                 continue
+            # "hga-tip": hga without body guidance (the tip-only global planner), for comparison.
+            real, options = ("hga", {"body_guidance": "false"}) if planner == "hga-tip" else (planner, None)
             for seed in range(1, seeds + 1):
-                jobs.append({"scene": scene, "planner": planner, "seed": seed, "time_limit": limit, "bin_dir": bin_dir,
-                             "suite": "general", "family": cls, "size": instance})
+                jobs.append({"scene": scene, "planner": real, "seed": seed, "time_limit": limit, "bin_dir": bin_dir,
+                             "options": options, "suite": "general", "family": cls, "size": instance,
+                             "label": planner})
     return jobs
 
 
@@ -793,7 +796,9 @@ def general_report(runs: list[dict], limit: float) -> list[str]:
     """Markdown: per class and planner, successes over runs (and over instances some planner
     solved), median time of the successful runs and its spread, median total joint change."""
     classes = list(dict.fromkeys(r["family"] for r in runs))
-    planners = list(dict.fromkeys(r["planner"] for r in runs))
+    for r in runs:
+        r.setdefault("label", r["planner"])
+    planners = list(dict.fromkeys(r["label"] for r in runs))
     lines = [f"| class | instances (solved by any) | " + " | ".join(planners) + " |",
              "| --- | --- | " + " | ".join("---" for _ in planners) + " |"]
     for cls in classes:
@@ -802,7 +807,7 @@ def general_report(runs: list[dict], limit: float) -> list[str]:
         solved = sorted({r["size"] for r in rows if r.get("success")})
         cells = []
         for planner in planners:
-            mine = [r for r in rows if r["planner"] == planner]
+            mine = [r for r in rows if r["label"] == planner]
             ok = [r for r in mine if r.get("success")]
             if not mine:
                 cells.append("-")
@@ -821,7 +826,7 @@ def general_report(runs: list[dict], limit: float) -> list[str]:
                  f"the feasibility evidence for instances not feasible by construction.")
     failures: dict[str, dict[str, int]] = {}
     for r in runs:
-        if r["planner"] == "hga" and not r.get("success"):
+        if r["label"] == "hga" and not r.get("success"):
             reason = (r.get("reason") or r.get("error") or "?").split(":")[0].split(" at IG")[0]
             reason = "IGs not reached" if "IGs not reached" in reason else reason
             failures.setdefault(r["family"], {}).setdefault(reason, 0)
@@ -843,7 +848,8 @@ def main(argv: Optional[list[str]] = None) -> int:
                         help=f"comma-separated subset of {','.join(SUITES)} (default: all but general)")
     parser.add_argument("--instances", type=int, default=10, help="instances per class of the general suite")
     parser.add_argument("--classes", default=None, help="comma-separated classes of the general suite (default: all)")
-    parser.add_argument("--planners", default=",".join(GENERAL_PLANNERS), help="planners of the general suite")
+    parser.add_argument("--planners", default=",".join(GENERAL_PLANNERS), help="planners of the general suite "
+                        "(hga-tip: hga without body guidance)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per planner on the example scenes")
     parser.add_argument("--scaling-seeds", type=int, default=None, help="seeds per planner on the scaling and horn scenes")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per run (every planner)")

@@ -127,7 +127,10 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
             body += distance_to_polyline(Vec2(xy[2 * j], xy[2 * j + 1]), *query.backbone);
         e.body = k_ > 1 ? body / static_cast<double>(k_ - 1) : 0.0;
     }
-    const double extra = options_.smoothness_weight * change + body_weight * e.body;
+    // The body term stays below one goal tolerance, so it orders chromosomes on the IG (whose
+    // distances differ by less) without ever outweighing a tolerance of distance to it.
+    const double extra =
+        options_.smoothness_weight * change + tolerance_ * e.body / (e.body + checker_.robot().mean_link());
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
     if (e.valid && options_.collision_check == CollisionCheck::motion) {
         // A chromosome that could not survive selection even if valid is not worth the motion
@@ -208,9 +211,11 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
     // Body guidance: the next slots hold postures fitted along the backbone, blended from the
     // previous configuration by these shares and moved onto the IG (deterministic, no draws).
-    // Two fits: the slack bulging to the side the previous posture turns to, and to the other.
+    // Three fits: the slack as an arc bulging to the side the previous posture turns to, to the
+    // other side, and kept as the previous posture has it.
     static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
-    constexpr std::size_t fits = 2;
+    static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep};
+    constexpr std::size_t fits = std::size(slacks);
     const std::size_t guided = (options_.mode == GaMode::hga && query.backbone)
                                    ? std::min<std::size_t>(fits * std::size(guided_shares), n - seeded - shifted)
                                    : 0;
@@ -218,7 +223,7 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     if (guided > 0) {
         fitted.resize(fits * k_);
         for (std::size_t f = 0; f < fits; ++f)
-            fit_backbone(checker_.robot(), *query.backbone, fitted.data() + f * k_, query.previous, f == 1);
+            fit_backbone(checker_.robot(), *query.backbone, fitted.data() + f * k_, query.previous, slacks[f]);
     }
     ApproachOptions approach;
     approach.tolerance = 0.25 * tolerance_;

@@ -300,7 +300,8 @@ double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& polyline) {
     return std::sqrt(best);
 }
 
-void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous, bool flip) {
+void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous, Slack slack) {
+    const bool flip = slack == Slack::arc_flipped;
     const std::size_t k = robot.dof();
     std::vector<Vec2> joints(k + 1, robot.base);
     // Follow the leader from the tip: joint j on the backbone one link length before joint j+1,
@@ -332,6 +333,23 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
     // The links left over join the base to joints[placed] along a circular arc of their length
     // (a smooth bulge, as a hyper-redundant arm's slack is), bent to the side the previous
     // posture's links there turn to.
+    if (placed > 0 && slack == Slack::keep && previous) {
+        // The links left over keep the previous posture's angles; the rest follow the backbone's
+        // directions from wherever they end.
+        double heading = 0.0;
+        for (std::size_t j = 0; j < k; ++j) {
+            if (j < placed) {
+                q[j] = previous[j];
+            } else {
+                const Vec2 d = joints[j + 1] - joints[j];
+                const double absolute = d.squaredNorm() > 0.0 ? std::atan2(d.y(), d.x()) : heading;
+                q[j] = std::clamp(std::remainder(absolute - heading, 2.0 * 3.14159265358979323846), robot.limits[j].lo,
+                                  robot.limits[j].hi);
+            }
+            heading += q[j];
+        }
+        return;
+    }
     if (placed > 0) {
         const Vec2 end = joints[placed];
         double rest = 0.0, turn = 0.0;

@@ -46,7 +46,9 @@ namespace hgaplan {
 
 /// The score of one chromosome for one IG.
 struct Evaluation {
-    /// F: (valid ? 1 : V_max) * distance + smoothness_weight * joint_change + body_weight * body.
+    /// F: (valid ? 1 : V_max) * distance + smoothness_weight * joint_change, plus with a backbone
+    /// tolerance * body / (body + mean link): less than one goal tolerance, so among chromosomes on
+    /// the IG the one nearest the backbone ranks first while it never outweighs distance to the IG.
     double fitness = 0.0;
     /// D_s: end-effector distance to the IG, workspace units.
     double distance = 0.0;
@@ -114,7 +116,7 @@ struct GoalQuery {
     bool fresh = false;
     /// Body guidance (our extension; PlannerOptions::body_guidance): the backbone the body should
     /// lie along for this IG, base first, the IG last (see hgaplan/global/backbone.hpp). With one,
-    /// F gains body_weight times the joints' mean distance from it, and the hga's initial
+    /// F gains a term for the joints' mean distance from it (see Evaluation::fitness), and the hga's initial
     /// population gains postures fitted along it (fit_backbone), blended from the previous
     /// configuration and moved onto the IG. Null: the paper's fitness. Must outlive solve().
     const std::vector<Vec2>* backbone = nullptr;
@@ -187,10 +189,7 @@ public:
     /// MotionCheckOptions budget.
     static constexpr std::size_t motion_query_budget = 300;
 
-    /// Weight of the body term (Evaluation::body) in F, per workspace unit: among chromosomes on
-    /// the IG (whose distances differ by less than the tolerance) the one nearest the backbone
-    /// ranks first, while far from the IG the tip's distance still dominates.
-    static constexpr double body_weight = 0.2;
+
 
     /// Scores chromosome q for `query` (thread-safe; `scratch` one per thread). With
     /// collision_check = motion, a collision-free chromosome outside the tolerance whose fitness
