@@ -1,4 +1,6 @@
-# cmake -DEXE=... -DARGS=a|b|c -DEXPECT_CODE=N [-DEXPECT_STDERR=regex] [-DEXPECT_STDOUT=regex] -P run_and_expect.cmake
+# cmake -DEXE=... -DARGS=a|b|c -DEXPECT_CODE=N [-DEXPECT_STDERR=regex] [-DEXPECT_STDOUT=regex]
+#       [-DEXPECT_STDERR_LINES=N] [-DEXPECT_STDOUT_LINES=N] -P run_and_expect.cmake
+# Without EXPECT_STDERR_LINES, an exit code 2 must come with a one-line error.
 # Runs a program and checks its exit code and output: ctest alone can check one or the other.
 string(REPLACE "|" ";" arg_list "${ARGS}")
 execute_process(COMMAND "${EXE}" ${arg_list} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -13,6 +15,17 @@ if(DEFINED EXPECT_STDOUT AND NOT out MATCHES "${EXPECT_STDOUT}")
 endif()
 string(REGEX MATCHALL "\n" lines "${err}")
 list(LENGTH lines line_count)
-if(EXPECT_CODE EQUAL 2 AND line_count GREATER 1)
+if(DEFINED EXPECT_STDERR_LINES)
+  if(NOT line_count EQUAL EXPECT_STDERR_LINES)
+    message(FATAL_ERROR "stderr should have ${EXPECT_STDERR_LINES} lines, got ${line_count}:\n${err}")
+  endif()
+elseif(EXPECT_CODE EQUAL 2 AND line_count GREATER 1)
   message(FATAL_ERROR "the error should be one line, got ${line_count}:\n${err}")
+endif()
+if(DEFINED EXPECT_STDOUT_LINES)
+  string(REGEX MATCHALL "\n" out_lines "${out}")
+  list(LENGTH out_lines out_line_count)
+  if(NOT out_line_count EQUAL EXPECT_STDOUT_LINES)
+    message(FATAL_ERROR "stdout should have ${EXPECT_STDOUT_LINES} lines, got ${out_line_count}:\n${out}")
+  endif()
 endif()
