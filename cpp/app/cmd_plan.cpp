@@ -9,6 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#if defined(_WIN32)
+#include <io.h>
+#else
+#include <unistd.h>
+#endif
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -23,11 +28,13 @@ constexpr const char* plan_usage = R"(usage: hga_plan plan SCENARIO.json [-o RES
 
 Plans a collision-free trajectory: the MAKLINK global route and its intermediate goals (IGs),
 then the genetic algorithm for each IG, then an independent re-check of every configuration and
-motion. Options override the scenario's "planner" block.
+motion, and writes the result JSON. Options override the scenario's "planner" block.
 
 output:
-  -o, --output FILE         write the result JSON to FILE ('-': to stdout, summary to stderr)
-  -q, --quiet               no progress on stderr
+  -o, --output FILE         write the result JSON to FILE and the summary to stdout; without -o
+                            (or with '-o -') the JSON goes to stdout and the summary to stderr
+  -q, --quiet               no progress on stderr (redrawn in place on a terminal, one line per
+                            IG otherwise); the summary is still printed
   -h, --help                this help
   -V, --version             the version
 
@@ -164,6 +171,47 @@ void apply_override(PlannerOptions& options, const std::string& flag, const std:
     }
 }
 
+bool stderr_is_terminal() {
+#if defined(_WIN32)
+    return _isatty(_fileno(stderr)) != 0;
+#else
+    return isatty(STDERR_FILENO) != 0;
+#endif
+}
+
+/// The progress on stderr: on a terminal one status line redrawn in place with '\r' (keep()
+/// leaves a line on screen), elsewhere (a file, a pipe) plain lines only, never a '\r'.
+class StatusLine {
+public:
+    explicit StatusLine(bool terminal) : terminal_(terminal) {}
+    bool terminal() const { return terminal_; }
+
+    /// Replaces the status line on a terminal; prints nothing otherwise.
+    void redraw(const std::string& text) {
+        if (!terminal_) return;
+        std::cerr << '\r' << text << "\033[K" << std::flush;  // ESC[K: clear the rest of the old line
+        open_ = true;
+    }
+
+    /// A line that stays: over the status line on a terminal, appended otherwise.
+    void keep(const std::string& text) {
+        if (terminal_ && open_) std::cerr << '\r' << text << "\033[K\n";
+        else std::cerr << text << '\n';
+        std::cerr << std::flush;
+        open_ = false;
+    }
+
+    /// Ends an open status line, so that what follows starts on a line of its own.
+    void finish() {
+        if (open_) std::cerr << '\n' << std::flush;
+        open_ = false;
+    }
+
+private:
+    bool terminal_;
+    bool open_ = false;
+};
+
 void print_summary(std::ostream& out, const Plan& plan, const std::string& output) {
     const PlanMetrics& m = plan.metrics;
     const std::size_t n = plan.intermediate_goals.size();
@@ -211,26 +259,39 @@ int run_plan(const std::vector<std::string>& args) {
     }
 
     PlanControl control;
+    StatusLine status(stderr_is_terminal());
     std::size_t last_reported_generation = 0;
     if (!a.quiet) {
         control.progress = [&](const Progress& p) {
+            std::ostringstream line;
+            line << std::setprecision(4);
             switch (p.event) {
                 case Progress::Event::global_done:
-                    std::cerr << "global: " << p.goal_count << " intermediate goals\n";
+                    line << "global: " << p.goal_count << " intermediate goals";
+                    status.keep(line.str());
                     break;
                 case Progress::Event::generation:
-                    // A line now and then for long runs; every IG gets its own line at its end.
-                    if (p.generation % 100 == 0 && p.generation != last_reported_generation) {
+                    // On a terminal the line is redrawn (the planner reports at most every 20 ms);
+                    // in a log, a line now and then for long runs.
+                    line << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": generation " << p.generation
+                         << ", best distance " << p.best_distance << (p.best_valid ? "" : " (invalid)");
+                    if (status.terminal()) {
+                        status.redraw(line.str());
+                    } else if (p.generation % 100 == 0 && p.generation != last_reported_generation) {
                         last_reported_generation = p.generation;
-                        std::cerr << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": generation "
-                                  << p.generation << ", best distance " << std::setprecision(4) << p.best_distance
-                                  << (p.best_valid ? "" : " (invalid)") << '\n';
+                        status.keep(line.str());
                     }
                     break;
                 case Progress::Event::goal_finished:
-                    std::cerr << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": "
-                              << (p.reached ? "reached" : "NOT reached") << " after " << p.generation
-                              << " generations, distance " << std::setprecision(4) << p.best_distance << '\n';
+                    line << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": "
+                         << (p.reached ? "reached" : "NOT reached") << " after " << p.generation
+                         << " generations, distance " << p.best_distance;
+                    // In a log every IG gets its line. On a terminal a reached IG is overwritten by the
+                    // next; one not reached, and the last, stay on screen.
+                    if (status.terminal() && p.reached && p.goal_index + 1 < p.goal_count)
+                        status.redraw(line.str());
+                    else
+                        status.keep(line.str());
                     break;
                 default:
                     break;
@@ -243,19 +304,23 @@ int run_plan(const std::vector<std::string>& args) {
         Planner planner(scenario.options);
         plan = planner.plan(scenario, control);
     } catch (const ScenarioError& e) {
+        status.finish();
         return report_error(e.what());
     }
+    status.finish();
 
     const std::string json = plan.to_json(2);
-    if (a.output == "-") {
+    const bool json_to_stdout = a.output.empty() || a.output == "-";
+    if (json_to_stdout) {
         std::cout << json << '\n';
-    } else if (!a.output.empty()) {
+    } else {
         std::ofstream f(a.output, std::ios::binary | std::ios::trunc);
         f << json << '\n';
         f.close();
         if (!f) return report_error("cannot write the result to '" + a.output + "'");
     }
-    print_summary(a.output == "-" ? std::cerr : std::cout, plan, a.output);
+    std::cout << std::flush;
+    print_summary(json_to_stdout ? std::cerr : std::cout, plan, a.output);
     return plan.success ? 0 : 1;
 }
 

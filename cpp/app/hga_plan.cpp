@@ -16,9 +16,9 @@ constexpr const char* usage = R"(usage: hga_plan <command> [options]
 Hierarchical genetic path planner for planar manipulators among polygonal obstacles.
 
 commands:
-  check SCENARIO.json       validate a scenario and print a summary
+  check SCENARIO.json...    validate scenarios and print a summary (one line per file for several)
   decompose SCENARIO.json   MAKLINK free-link decomposition and route, as JSON
-  plan SCENARIO.json        plan a collision-free trajectory, as JSON
+  plan SCENARIO.json        plan a collision-free trajectory; the result JSON to -o FILE or stdout
 
 Run 'hga_plan <command> --help' for a command's options.
 options:

@@ -28,11 +28,16 @@ set_tests_properties(cli_plan_result_written PROPERTIES DEPENDS cli_plan_success
 add_test(NAME cli_plan_quiet_conventional
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
                  "-DARGS=plan|${HGAPLAN_PLAN_OK}|--quiet|--mode|conventional|--population=100|--max-generations|800|--seed|2"
-                 -DEXPECT_CODE=0 "-DEXPECT_STDOUT=mode conventional" -P ${HGAPLAN_RUN})
+                 -DEXPECT_CODE=0 "-DEXPECT_STDOUT=^{.*\"mode\": \"conventional\"" "-DEXPECT_STDERR=mode conventional" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_json_to_stdout
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|-o|-"
                  -DEXPECT_CODE=0 "-DEXPECT_STDOUT=^{.*\"configurations\"" "-DEXPECT_STDERR=plan: success"
                  -P ${HGAPLAN_RUN})
+# Without -o the result JSON goes to stdout, as with '-o -': the progress and the summary to stderr.
+add_test(NAME cli_plan_json_to_stdout_without_output
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--seed|3"
+                 -DEXPECT_CODE=0 "-DEXPECT_STDOUT=^{.*\"success\": true.*\"seed\": 3.*}"
+                 "-DEXPECT_STDERR=^global: 10 intermediate goals.*IG 10 of 10: reached.*plan: success" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_failure_exit_1
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
                  "-DARGS=plan|${HGAPLAN_PLAN_WALLED}|-q|-o|${HGAPLAN_PLAN_OUT}_failed.json"
@@ -42,7 +47,7 @@ set_tests_properties(cli_plan_failure_result_written PROPERTIES DEPENDS cli_plan
                      PASS_REGULAR_EXPRESSION "\"success\": false.*\"reason\": \"no route")
 add_test(NAME cli_plan_time_limit_exit_1
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|--time-limit|1e-7"
-                 -DEXPECT_CODE=1 "-DEXPECT_STDOUT=time limit" -P ${HGAPLAN_RUN})
+                 -DEXPECT_CODE=1 "-DEXPECT_STDOUT=\"reason\": \"time limit" "-DEXPECT_STDERR=plan: FAILED: time limit" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_bad_option_value
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--population|1"
                  -DEXPECT_CODE=2 "-DEXPECT_STDERR=--population: planner.population" -P ${HGAPLAN_RUN})
