@@ -16,7 +16,7 @@ APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-v
               libcgal-dev libeigen3-dev libbox2d-dev nlohmann-json3-dev doctest-dev)
 # pybind11 >= 2.12 comes from PyPI: Debian 12's 2.10 crashes with numpy 2 when returning Eigen arrays.
 PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
-PIP_RUN=("matplotlib>=3.5" "pillow>=9")
+PIP_RUN=("matplotlib>=3.5" "pillow>=9" "tqdm>=4.60")
 PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6" "dask[distributed]")
 
 log() { printf '\033[1m[hgaplan]\033[0m %s\n' "$*" >&2; }

@@ -25,8 +25,11 @@ def demo(argv: list[str]) -> int:
 
     options = {k: v for k, v in (("seed", args.seed), ("mode", args.mode)) if v is not None}
     scenario = hgaplan.load_scenario(hgaplan.example_path(args.example), **options)
-    plan = hgaplan.plan(scenario, progress=_progress)
-    print(file=sys.stderr)
+    progress = _IGProgress()
+    try:
+        plan = hgaplan.plan(scenario, progress=progress)
+    finally:
+        progress.close()
     args.out.mkdir(parents=True, exist_ok=True)
     result = args.out / f"{args.example}.json"
     result.write_text(plan.to_json())
@@ -45,9 +48,26 @@ def demo(argv: list[str]) -> int:
     return 0 if plan.success else 1
 
 
-def _progress(event) -> None:
-    if event.get("event") == "goal_finished":
-        print(f"\r  IG {event['goal_index'] + 1}/{event['goal_count']}", end="", file=sys.stderr, flush=True)
+class _IGProgress:
+    """The plan's progress over its IGs on stderr (see hgaplan.runner.ProgressBar: redrawn on a
+    terminal, a few plain lines otherwise)."""
+
+    def __init__(self) -> None:
+        self.bar = None
+
+    def __call__(self, event: dict) -> None:
+        if event.get("event") != "goal_finished":
+            return
+        if self.bar is None:
+            from hgaplan.runner import progress_bar
+
+            self.bar = progress_bar("planning", event["goal_count"], unit="IGs")
+        # Backtracking can step back: the bar shows the furthest IG solved so far.
+        self.bar(max(self.bar.done, event["goal_index"] + 1), event["goal_count"])
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 COMMANDS = {

@@ -38,7 +38,7 @@ from typing import Any, Optional, Sequence
 
 import numpy as np
 
-from .runner import Runner, cpu_model, text_progress
+from .runner import Runner, cpu_model, progress_bar
 
 OURS = ["hga", "conventional"]
 OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est"]
@@ -843,12 +843,12 @@ def main(argv: Optional[list[str]] = None) -> int:
             jobs = [{"links": k, "obstacles": n, "evaluations": settings["evaluations"] if k <= 20 else
                      max(settings["evaluations"] // 5, 200), "repeats": settings["repeats"]}
                     for k in settings["collision_links"] for n in settings["collision_obstacles"]]
-            collision = runner.map(collision_rate, jobs, progress=text_progress("collision"))
+            collision = runner.map(collision_rate, jobs, progress=progress_bar("collision"))
             for job, row in zip(jobs, collision):
                 row["obstacles_requested"] = job["obstacles"]
         jobs = plan_jobs(settings, suites, have_ompl, args.bin_dir)
         if jobs:
-            runs = runner.map(run_planner, jobs, progress=text_progress("planning"))
+            runs = runner.map(run_planner, jobs, progress=progress_bar("planning", unit="runs"))
     elapsed = time.perf_counter() - t0
     document = {"machine": info, "settings": settings, "runner": desc, "ompl": have_ompl, "quick": args.quick,
                 "elapsed_seconds": elapsed, "collision": collision, "runs": runs}

@@ -161,7 +161,9 @@ def run_one(example: str, experiment: str, options: dict, keep: bool = False) ->
 
 def _run_all(jobs: list[dict], workers: int, label: str) -> list[dict]:
     """The one place that hands jobs to an executor."""
-    progress = _Progress(label, len(jobs))
+    from .runner import progress_bar
+
+    progress = progress_bar(label, len(jobs), unit="plans")
     try:
         from .runner import Runner
     except ImportError:  # the runner is optional: a plain process pool does the same
@@ -180,35 +182,6 @@ def _run_all(jobs: list[dict], workers: int, label: str) -> list[dict]:
                 progress(len(results), len(jobs))
     progress.close()
     return results
-
-
-class _Progress:
-    """``label [#######.......] 12/40  1m05s, about 1m30s left`` on stderr, updated in place."""
-
-    def __init__(self, label: str, total: int, stream=sys.stderr):
-        self.label, self.total, self.stream = label, total, stream
-        self.start = time.monotonic()
-        self.done = 0
-        self._closed = False
-
-    def __call__(self, done: int, total: int) -> None:
-        self.done = done
-        elapsed = time.monotonic() - self.start
-        left = elapsed / done * (total - done) if done else float("nan")
-        width = 28
-        filled = int(width * done / max(total, 1))
-        eta = f", about {_duration(left)} left" if done and done < total else ""
-        self.stream.write(f"\r{self.label:<26} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}  "
-                          f"{_duration(elapsed)}{eta}   ")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if not self._closed:
-            if self.done == 0:
-                self(0, self.total)
-            self.stream.write("\n")
-            self.stream.flush()
-            self._closed = True
 
 
 def _duration(seconds: float) -> str:

@@ -1,0 +1,139 @@
+"""The command-line conventions: hga_plan check on many files, plan's JSON on stdout without -o,
+progress redrawn with '\\r' only on a terminal (hga_plan and the Python progress bars)."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import pty
+import select
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import hgaplan
+from hgaplan.runner import ProgressBar, Runner
+
+BAD = os.path.join(os.path.dirname(__file__), "..", "data", "bad_self_intersecting.json")
+
+
+def hga_plan() -> str:
+    exe = os.environ.get("HGA_PLAN") or shutil.which("hga_plan")
+    if exe is None:
+        pytest.skip("hga_plan is not on PATH")
+    return exe
+
+
+def test_check_many_files_one_line_each_and_the_worst_exit_code(tmp_path):
+    good = [str(hgaplan.example_path(n)) for n in ("three_obstacles", "u_obstacle")]
+    r = subprocess.run([hga_plan(), "check", *good], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert [line.split(": valid: ")[0] for line in lines] == good
+    assert r.stderr == ""
+
+    r = subprocess.run([hga_plan(), "check", good[0], BAD, str(tmp_path / "missing.json"), good[1]],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert [line.split(": valid: ")[0] for line in r.stdout.splitlines()] == good  # the files after a bad one too
+    errors = r.stderr.splitlines()
+    assert len(errors) == 2
+    assert errors[0].startswith("hga_plan: error: ") and "bad_self_intersecting.json: obstacles[1]" in errors[0]
+    assert errors[1] == f"hga_plan: error: {tmp_path / 'missing.json'}: cannot open the file"
+
+
+def test_plan_without_output_writes_the_json_to_stdout():
+    path = hgaplan.example_path("three_link_40")
+    r = subprocess.run([hga_plan(), "plan", str(path), "--seed", "2", "--threads", "1"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)  # nothing but the document
+    assert doc["success"] is True and doc["options"]["seed"] == 2
+    assert "plan: success" in r.stderr and "IG 1 of" in r.stderr
+
+
+def _run_on_a_terminal(args: list[str]) -> tuple[int, bytes]:
+    """Runs args with stderr on a pseudo-terminal (stdout to /dev/null); returns (exit code, stderr)."""
+    leader, follower = pty.openpty()
+    with open(os.devnull, "wb") as null:
+        proc = subprocess.Popen(args, stdout=null, stderr=follower, stdin=subprocess.DEVNULL)
+    os.close(follower)
+    chunks = []
+    try:
+        while True:
+            ready, _, _ = select.select([leader], [], [], 120)
+            if not ready:
+                proc.kill()
+                pytest.fail("hga_plan printed nothing for 120 s")
+            try:
+                chunk = os.read(leader, 65536)
+            except OSError:  # EIO: the child closed the terminal
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+    finally:
+        os.close(leader)
+        code = proc.wait(timeout=60)
+    return code, b"".join(chunks)
+
+
+def test_plan_progress_redraws_on_a_terminal_only():
+    # Many generations per IG (the paper's random seeding), so that the status line is redrawn.
+    args = [hga_plan(), "plan", str(hgaplan.example_path("two_obstacles")), "--seed", "1", "--threads", "1",
+            "--seed-from-start", "false", "--shift-inherited", "false"]
+    r = subprocess.run(args, capture_output=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert b"\r" not in r.stderr
+    assert r.stderr.count(b": reached after ") == json.loads(r.stdout)["metrics"]["goals_reached"]
+
+    code, terminal = _run_on_a_terminal(args)
+    assert code == 0
+    assert b"\r" in terminal.replace(b"\r\n", b"")  # the terminal's own newlines aside: redrawn lines
+    assert b"plan: success" in terminal
+
+
+def _negate(x: int) -> int:
+    return -x
+
+
+def test_progress_bar_prints_plain_lines_off_a_terminal():
+    out = io.StringIO()
+    bar = ProgressBar("planning", stream=out)
+    with Runner(workers=0) as runner:
+        assert runner.map(_negate, [{"x": i} for i in range(25)], progress=bar) == [-i for i in range(25)]
+    text = out.getvalue()
+    assert "\r" not in text
+    lines = text.splitlines()
+    assert lines[0].startswith("planning: 3/25 jobs, ")  # one line per tenth, not one per job
+    assert [int(line.split()[1].split("/")[0]) for line in lines] == [3, 5, 8, 10, 13, 15, 18, 20, 23, 25]
+
+
+class _FakeTerminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_is_a_tqdm_bar_on_a_terminal():
+    out = _FakeTerminal()
+    bar = ProgressBar("planning", stream=out)
+    for done in range(1, 6):
+        bar(done, 5)
+    text = out.getvalue()
+    assert "\r" in text and "planning" in text and "5/5" in text
+    assert bar._bar is not None and bar._bar.n == 5
+
+
+def test_demo_progress_has_no_carriage_return_in_a_log(capsys):
+    from hgaplan.__main__ import _IGProgress
+
+    progress = _IGProgress()
+    plan = hgaplan.plan(hgaplan.example_path("three_link_40"), progress=progress, seed=2)
+    progress.close()
+    err = capsys.readouterr().err
+    assert "\r" not in err
+    n = len(plan.intermediate_goals)
+    assert err.splitlines()[-1].startswith(f"planning: {n}/{n} IGs")
