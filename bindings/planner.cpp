@@ -13,7 +13,9 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <iomanip>
 #include <optional>
+#include <sstream>
 
 namespace py = pybind11;
 
@@ -174,8 +176,13 @@ total_generations, total_evaluations, backtracks, evaluations_per_second.)pbdoc"
              "The result document, the same as hga_plan plan writes (indent < 0: one line).")
         .def("__bool__", [](const Plan& p) { return p.success; })
         .def("__repr__", [](const Plan& p) {
-            return std::string("Plan(success=") + (p.success ? "True" : "False") + ", configurations=" +
-                   std::to_string(p.configurations.rows()) + (p.reason.empty() ? "" : ", reason='" + p.reason + "'") + ")";
+            std::ostringstream out;
+            out << std::setprecision(3) << "Plan(success=" << (p.success ? "True" : "False");
+            if (!p.success) out << ", reason=" << std::string(py::repr(py::str(p.reason)));
+            out << ", " << p.metrics.goals_reached << " of " << p.intermediate_goals.size() << " IGs reached, "
+                << p.configurations.rows() << (p.configurations.rows() == 1 ? " configuration, " : " configurations, ")
+                << p.timings.total_seconds << " s)";
+            return out.str();
         });
 
     py::class_<Planner>(m, "Planner", R"pbdoc(A planner with fixed options and its own thread pool, reusable

@@ -9,6 +9,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <iomanip>
+#include <sstream>
+
 namespace py = pybind11;
 
 namespace hgaplan::python {
@@ -116,6 +119,16 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
                                "The planner options as a JSON object text, every option present.")
         .def("to_json", [](const ScenarioHandle& h) { return scenario_to_json(h.scenario); },
              "The scenario as format v1 JSON text.")
+        .def("__repr__", [](const ScenarioHandle& h) {
+            // Python's repr of the name: quotes, escapes and non-ASCII come out as Python writes them.
+            const Scenario& s = h.scenario;
+            std::ostringstream out;
+            out << std::setprecision(6) << "Scenario(" << std::string(py::repr(py::str(s.name))) << ", " << s.robot.dof()
+                << (s.robot.dof() == 1 ? " link" : " links") << " (reach " << s.robot.reach() << "), "
+                << s.workspace.obstacles.size() << (s.workspace.obstacles.size() == 1 ? " obstacle" : " obstacles")
+                << ", goal [" << s.goal.x() << ", " << s.goal.y() << "])";
+            return out.str();
+        })
         .def("forward", [](const ScenarioHandle& h, const Eigen::Ref<const Eigen::VectorXd>& q) {
             return JointPositions(forward(h.scenario.robot, configuration(h, q)));
         }, py::arg("q"), "Joint positions of configuration q: a (k+1, 2) array, base first, end effector last.")

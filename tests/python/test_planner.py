@@ -392,3 +392,16 @@ def test_the_backtracking_budget_is_validated():
     s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"))
     with pytest.raises(hgaplan.ScenarioError, match="planner.backtracks"):
         hgaplan.plan(s, backtracks=-1)
+
+
+def test_repr_tells_the_outcome_the_igs_and_the_time():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    plan = hgaplan.plan(s, seed=2)
+    n = len(plan.intermediate_goals)
+    text = repr(plan)
+    assert text.startswith(f"Plan(success=True, {n} of {n} IGs reached, {n + 1} configurations, ")
+    seconds = float(text.rsplit(", ", 1)[1].removesuffix(" s)"))
+    assert seconds == pytest.approx(plan.timings["total_seconds"], rel=5e-3)
+    failed = hgaplan.plan(s, time_limit=1e-9)
+    assert repr(failed).startswith(f"Plan(success=False, reason={failed.reason!r}, 0 of {n} IGs reached, "
+                                   "1 configuration, ")

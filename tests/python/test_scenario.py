@@ -144,3 +144,10 @@ def test_size_limits_are_errors_not_memory_exhaustion():
 def test_wrong_source_type():
     with pytest.raises(hgaplan.ScenarioError, match="expected a path, a JSON string, a dict"):
         hgaplan.load_scenario(42)
+
+
+def test_repr_names_the_scenario_its_links_and_obstacles():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    assert repr(s) == "Scenario('three_obstacles', 6 links (reach 6), 3 obstacles, goal [-3.5, 4])"
+    one = load_with(lambda d: d.update(name='a "quoted"\nname', obstacles=d["obstacles"][:1]))
+    assert repr(one).startswith("Scenario('a \"quoted\"\\nname', 6 links (reach 6), 1 obstacle, ")
