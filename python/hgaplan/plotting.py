@@ -27,12 +27,30 @@ __all__ = [
     "save_plan_figure",
     "interpolate_plan",
     "save_plan_animation",
+    "animation_titles",
+    "save_plan_html",
+    "PALETTE",
 ]
 
-OBSTACLE_STYLE = {"facecolor": "0.55", "edgecolor": "0.2", "linewidth": 1.0, "zorder": 2}
-LINK_STYLE = {"color": "tab:blue", "linewidth": 0.9, "zorder": 3}
+#: One colour scheme for the picture, the animation and the HTML viewer (hex, so the viewer's
+#: CSS and SVG use the same values).
+PALETTE = {
+    "obstacle_face": "#8c8c8c",
+    "obstacle_edge": "#333333",
+    "free_link": "#17becf",  # the MAKLINK free links
+    "route": "#ff7f0e",  # the end-effector route, dashed
+    "ig": "#ff7f0e",  # the intermediate goals, dots
+    "start": "#000000",  # the start pose
+    "final": "#1f77b4",  # the arm: the final pose in the picture, the moving arm in the animation and viewer
+    "trace": "#9467bd",  # the end effector's path through the configurations
+    "goal": "#ffd700",  # the goal, a star
+}
+
+OBSTACLE_STYLE = {"facecolor": PALETTE["obstacle_face"], "edgecolor": PALETTE["obstacle_edge"], "linewidth": 1.0,
+                  "zorder": 2}
+LINK_STYLE = {"color": PALETTE["free_link"], "linewidth": 0.9, "zorder": 3}
 GRAPH_STYLE = {"color": "tab:orange", "linewidth": 1.0, "zorder": 4}
-ROUTE_STYLE = {"color": "tab:red", "linewidth": 1.8, "linestyle": "--", "zorder": 6}
+ROUTE_STYLE = {"color": PALETTE["route"], "linewidth": 1.8, "linestyle": "--", "zorder": 6}
 
 
 def _geometry(scene: Any) -> Tuple[Tuple[float, float, float, float], list]:
@@ -141,11 +159,11 @@ def plot_route(route_points, ax=None, *, intermediate_goals=None, start=None, go
     if intermediate_goals is not None:
         igs = np.asarray(intermediate_goals, dtype=float).reshape(-1, 2)
         if len(igs):
-            ax.scatter(igs[:, 0], igs[:, 1], s=9, color="tab:red", zorder=7, label="intermediate goals")
+            ax.scatter(igs[:, 0], igs[:, 1], s=9, color=PALETTE["ig"], zorder=7, label="intermediate goals")
     if start is not None:
         ax.scatter([start[0]], [start[1]], marker="o", s=40, color="tab:green", edgecolor="black", zorder=8, label="start")
     if goal is not None:
-        ax.scatter([goal[0]], [goal[1]], marker="*", s=90, color="gold", edgecolor="black", zorder=8, label="goal")
+        ax.scatter([goal[0]], [goal[1]], marker="*", s=90, color=PALETTE["goal"], edgecolor="black", zorder=8, label="goal")
     ax.set_aspect("equal")
     return ax
 
@@ -216,53 +234,105 @@ def plot_arm(scenario: Any, q, ax=None, *, color="tab:blue", alpha: float = 1.0,
     return ax
 
 
-def plot_plan(scenario: Any, plan: Any, ax=None, *, every: int = 1, rows: Optional[Sequence[int]] = None,
-              route: bool = True, cmap: str = "viridis", names: bool = False):
-    """The workspace, the route and its intermediate goals, and the arm's configurations overlaid,
-    coloured from the start (dark) to the last (light), like the paper's trajectory figures.
-    ``every`` keeps one configuration in so many (the start and the last are always drawn);
-    ``rows`` picks configurations explicitly (a partial trajectory, as in Figure 7(a)-(c))."""
-    from matplotlib import colormaps
+def _route_and_goals(plan: Any, ax, label: bool) -> None:
+    points = _plan_part(plan, "route").reshape(-1, 2)
+    if len(points):
+        ax.plot(points[:, 0], points[:, 1], label="route" if label else None, **ROUTE_STYLE)
+    igs = _plan_part(plan, "intermediate_goals").reshape(-1, 2)
+    if len(igs):
+        ax.scatter(igs[:, 0], igs[:, 1], s=12, color=PALETTE["ig"], edgecolor="black", linewidth=0.4, zorder=7,
+                   label=f"intermediate goals ({len(igs)})" if label else None)
 
+
+def _goal(scenario: Any, ax, label: bool) -> None:
+    goal = np.asarray(scenario.goal, dtype=float)
+    ax.plot([goal[0]], [goal[1]], linestyle="none", marker="*", color=PALETTE["goal"], markeredgecolor="black",
+            markersize=13, zorder=9, label="goal" if label else None)
+
+
+def plot_plan(scenario: Any, plan: Any, ax=None, *, every: int = 1, rows: Optional[Sequence[int]] = None,
+              route: bool = True, names: bool = False, legend: bool = True):
+    """The workspace, the route and its intermediate goals, and the arm's configurations overlaid,
+    fading in from the start to the last (the final pose drawn solid), the start pose black and
+    the end effector's path, with a legend naming each. ``every`` keeps one configuration in so
+    many (the start and the last are always drawn); ``rows`` picks configurations explicitly (a
+    partial trajectory, as in Figure 7(a)-(c)). Colours: PALETTE."""
     ax = plot_workspace(scenario, ax, names=names)
     configs = _plan_part(plan, "configurations")
     n = len(configs)
     if route:
-        points = _plan_part(plan, "route").reshape(-1, 2)
-        if len(points):
-            igs = _plan_part(plan, "intermediate_goals").reshape(-1, 2)
-            plot_route(points, ax, intermediate_goals=igs)
+        _route_and_goals(plan, ax, legend)
     if rows is None:
         rows = sorted(set(range(0, n, max(1, int(every)))) | ({n - 1} if n else set()))
-    colours = colormaps[cmap]
-    for r in rows:
-        plot_arm(scenario, configs[r], ax, color=colours(0.85 * r / max(1, n - 1)), alpha=0.85, linewidth=1.1,
-                 joints=False)
+    drawn = [r for r in rows if 0 < r < n - 1]
+    for j, r in enumerate(drawn):
+        plot_arm(scenario, configs[r], ax, color=PALETTE["final"], alpha=0.12 + 0.38 * r / max(1, n - 1), linewidth=1.0,
+                 joints=False, zorder=5)
+    if drawn and legend:
+        ax.plot([], [], color=PALETTE["final"], alpha=0.35, linewidth=1.0,
+                label=f"configurations in between ({len(drawn)}, fading in)")
     if n:
-        plot_arm(scenario, configs[0], ax, color="black", linewidth=1.6)
-        plot_arm(scenario, configs[-1], ax, color="tab:red", linewidth=1.6)
+        plot_arm(scenario, configs[0], ax, color=PALETTE["start"], linewidth=1.6)
+        plot_arm(scenario, configs[-1], ax, color=PALETTE["final"], linewidth=2.0)
         ee = np.array([arm_points(scenario, q)[-1] for q in configs])
-        ax.plot(ee[:, 0], ee[:, 1], "-", color="tab:red", linewidth=0.8, alpha=0.7, zorder=8)
-    goal = np.asarray(scenario.goal, dtype=float)
-    ax.plot([goal[0]], [goal[1]], marker="*", color="gold", markeredgecolor="black", markersize=12, zorder=9)
+        ax.plot(ee[:, 0], ee[:, 1], "-", color=PALETTE["trace"], linewidth=1.0, alpha=0.9, zorder=8,
+                label="end-effector trace" if legend else None)
+        if legend:
+            ax.plot([], [], "-o", color=PALETTE["start"], linewidth=1.6, markersize=2.5, label="start pose")
+            ax.plot([], [], "-o", color=PALETTE["final"], linewidth=2.0, markersize=2.5,
+                    label="final pose" if n > 1 else "start = final pose")
+    _goal(scenario, ax, legend)
+    if legend:
+        _legend(ax)
     return ax
 
 
-def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(8.0, 5.0), title: Optional[str] = None):
-    """A Figure of the whole trajectory (see plot_plan), titled with the outcome."""
+def _legend(ax) -> None:
+    # Order: the arm first, then what the planner made, then the goal.
+    order = ["arm", "start pose", "final pose", "start = final pose", "configurations in between", "end-effector trace",
+             "route", "intermediate goals", "goal"]
+    handles, labels = ax.get_legend_handles_labels()
+    rank = {lab: next((i for i, o in enumerate(order) if lab.startswith(o)), len(order)) for lab in labels}
+    pairs = sorted(zip(handles, labels), key=lambda p: rank[p[1]])
+    ax.legend([h for h, _ in pairs], [lab for _, lab in pairs], loc="center left", bbox_to_anchor=(1.01, 0.5),
+              fontsize=7, frameon=False)
+
+
+def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(9.0, 4.4), title: Optional[str] = None,
+                legend: bool = True):
+    """A Figure of the whole trajectory (see plot_plan), titled with the outcome, the IGs and the
+    plan's time."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=figsize, layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
-    plot_plan(scenario, plan, ax, every=every)
+    plot_plan(scenario, plan, ax, every=every, legend=legend)
     if title is None:
-        success = plan["success"] if isinstance(plan, dict) else plan.success
-        reason = plan["reason"] if isinstance(plan, dict) else plan.reason
         name = getattr(scenario, "name", "") or "plan"
-        n = len(_plan_part(plan, "configurations"))
-        title = f"{name}: {n} configurations, " + ("success" if success else f"FAILED ({reason})")
+        title = f"{name}: {_outcome(plan)}"
     ax.set_title(title, fontsize=9)
     return fig
+
+
+def _value(plan: Any, name: str) -> Any:
+    """A part of a Plan or a result dict; None when a (partial) dict lacks it."""
+    return plan.get(name) if isinstance(plan, dict) else getattr(plan, name, None)
+
+
+def _outcome(plan: Any) -> str:
+    """``success, 22 of 22 IGs, 23 configurations, 276 ms`` or ``FAILED (reason), ...``."""
+    success, reason = _value(plan, "success"), _value(plan, "reason")
+    n = len(_plan_part(plan, "intermediate_goals").reshape(-1, 2))
+    reached = sum(1 for g in _value(plan, "per_goal") or [] if g.get("reached"))
+    configs = len(_plan_part(plan, "configurations"))
+    seconds = (_value(plan, "timings") or {}).get("total_seconds")
+    time_text = f", {_ms(seconds)}" if seconds is not None else ""
+    head = "success" if success else f"FAILED ({reason})"
+    return f"{head}, {reached} of {n} IGs reached, {configs} configurations{time_text}"
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1000:.3g} ms" if seconds < 10 else f"{seconds:.3g} s"
 
 
 def save_plan_figure(scenario: Any, plan: Any, path, *, dpi: int = 150, **kwargs) -> None:
@@ -282,26 +352,54 @@ def interpolate_plan(plan: Any, frames_per_motion: int = 4) -> np.ndarray:
     return np.vstack(frames + [configs[-1:]])
 
 
+def animation_titles(scenario: Any, plan: Any, frames_per_motion: int = 4) -> list:
+    """The title of each frame of save_plan_animation: the scene, the IG the arm is moving to
+    (IG i is the goal of the motion from configuration i-1 to i) and the plan's time."""
+    steps = max(1, int(frames_per_motion))
+    configs = _plan_part(plan, "configurations")
+    n_igs = len(_plan_part(plan, "intermediate_goals").reshape(-1, 2))
+    seconds = (_value(plan, "timings") or {}).get("total_seconds")
+    name = getattr(scenario, "name", "") or "plan"
+    planned = f", planned in {_ms(seconds)}" if seconds is not None else ""
+    count = len(interpolate_plan(plan, frames_per_motion))
+    titles = []
+    for r in range(count):
+        if r == count - 1:
+            where = f"final pose, {len(configs) - 1} of {n_igs} IGs" if len(configs) > 1 else "start pose"
+        elif r == 0:
+            where = f"start pose, moving to IG 1 of {n_igs}"
+        else:
+            where = f"moving to IG {r // steps + 1} of {n_igs}"
+        titles.append(f"{name}: {where}{planned}")
+    return titles
+
+
 def save_plan_animation(scenario: Any, plan: Any, path, *, frames_per_motion: int = 4, fps: float = 12.0,
-                        figsize=(6.4, 4.0), dpi: int = 80, trail: bool = True) -> int:
-    """An animated GIF of the arm moving along the plan (Pillow writes it; matplotlib's Agg canvas
-    renders each frame, no pyplot). Returns the number of frames."""
+                        figsize=(7.6, 4.0), dpi: int = 80, trail: bool = True, legend: bool = True) -> int:
+    """An animated GIF of the arm moving along the plan, in the colours of the picture (PALETTE),
+    titled with the IG the arm is moving to and the plan's time (Pillow writes it; matplotlib's
+    Agg canvas renders each frame, no pyplot). Returns the number of frames."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from PIL import Image
 
     frames = interpolate_plan(plan, frames_per_motion)
+    titles = animation_titles(scenario, plan, frames_per_motion)
+    configs = _plan_part(plan, "configurations")
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     canvas = FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     plot_workspace(scenario, ax)
-    points = _plan_part(plan, "route").reshape(-1, 2)
-    if len(points):
-        ax.plot(points[:, 0], points[:, 1], **ROUTE_STYLE)
-    goal = np.asarray(scenario.goal, dtype=float)
-    ax.plot([goal[0]], [goal[1]], marker="*", color="gold", markeredgecolor="black", markersize=12, zorder=9)
-    (arm_line,) = ax.plot([], [], "-o", color="tab:blue", linewidth=2.0, markersize=3, zorder=7)
-    (trail_line,) = ax.plot([], [], "-", color="tab:red", linewidth=0.8, alpha=0.7, zorder=6)
+    _route_and_goals(plan, ax, legend)
+    _goal(scenario, ax, legend)
+    if len(configs):
+        plot_arm(scenario, configs[0], ax, color=PALETTE["start"], alpha=0.35, linewidth=1.2, joints=False, zorder=5)
+    (arm_line,) = ax.plot([], [], "-o", color=PALETTE["final"], linewidth=2.0, markersize=3, zorder=7, label="arm")
+    (trail_line,) = ax.plot([], [], "-", color=PALETTE["trace"], linewidth=1.0, alpha=0.9, zorder=6,
+                            label="end-effector trace" if trail else None)
+    if legend:
+        ax.plot([], [], "-", color=PALETTE["start"], alpha=0.35, linewidth=1.2, label="start pose")
+        _legend(ax)
     ee = []
     images = []
     for r, q in enumerate(frames):
@@ -311,10 +409,22 @@ def save_plan_animation(scenario: Any, plan: Any, path, *, frames_per_motion: in
         if trail:
             e = np.asarray(ee)
             trail_line.set_data(e[:, 0], e[:, 1])
-        ax.set_title(f"frame {r + 1} of {len(frames)}", fontsize=8)
+        ax.set_title(titles[r], fontsize=8)
         canvas.draw()
         rgba = np.asarray(canvas.buffer_rgba())
         images.append(Image.fromarray(rgba[:, :, :3].copy()).convert("P", palette=Image.ADAPTIVE))
     duration = int(round(1000.0 / fps))
     images[0].save(path, save_all=True, append_images=images[1:], duration=duration, loop=0, optimize=False)
     return len(images)
+
+
+def save_plan_html(scenario: Any, plans: Any, path, *, labels: Optional[Sequence[str]] = None,
+                   title: Optional[str] = None):
+    """The plan viewer: one self-contained HTML page (inline SVG and JavaScript, no network) of
+    one or more plans of ``scenario`` side by side, with a slider and a play button over the
+    configurations, the free links as a toggle, per-IG figures on hover and a banner for a
+    failed plan. ``plans``: a Plan, a result dict or a path to a result JSON file, or a list of
+    them. Returns the path. See hgaplan.viewer. Needs no matplotlib."""
+    from .viewer import save_plan_html as save
+
+    return save(scenario, plans, path, labels=labels, title=title)

@@ -405,3 +405,23 @@ def test_repr_tells_the_outcome_the_igs_and_the_time():
     failed = hgaplan.plan(s, time_limit=1e-9)
     assert repr(failed).startswith(f"Plan(success=False, reason={failed.reason!r}, 0 of {n} IGs reached, "
                                    "1 configuration, ")
+
+
+def test_the_picture_has_a_legend_and_the_animation_titles_name_the_ig():
+    pytest.importorskip("matplotlib")
+    from hgaplan import plotting
+
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    plan = hgaplan.plan(s, seed=2)
+    n = len(plan.intermediate_goals)
+    ax = plotting.plan_figure(s, plan).axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels[:2] == ["start pose", "final pose"]
+    assert {"end-effector trace", "route", f"intermediate goals ({n})", "goal"} <= set(labels)
+    ms = f"{plan.timings['total_seconds'] * 1000:.3g} ms"
+    assert ax.get_title() == f"three_link_40: success, {n} of {n} IGs reached, {n + 1} configurations, {ms}"
+    titles = plotting.animation_titles(s, plan, frames_per_motion=2)
+    assert len(titles) == 2 * n + 1
+    assert titles[0] == f"three_link_40: start pose, moving to IG 1 of {n}, planned in {ms}"
+    assert titles[2 * 3 + 1].startswith(f"three_link_40: moving to IG 4 of {n},")  # on the motion from q3 to q4
+    assert titles[-1].startswith(f"three_link_40: final pose, {n} of {n} IGs,")
