@@ -18,20 +18,37 @@ APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-v
 PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
 PIP_RUN=("matplotlib>=3.5" "pillow>=9" "tqdm>=4.60")
 PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6" "dask[distributed]")
+# The plan viewer's test loads the page in a real headless browser (tests/python/test_viewer.py).
+APT_TEST=(chromium)
 
 log() { printf '\033[1m[hgaplan]\033[0m %s\n' "$*" >&2; }
 
+# apt-get, waiting for a lock that someone else's apt or unattended-upgrades holds: dpkg's lock
+# by apt's own timeout, the package lists' lock (apt-get update) by retrying.
+apt_get() {
+    local sudo="" attempt
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    for attempt in 1 2 3 4 5 6 7 8 9 10; do
+        if DEBIAN_FRONTEND=noninteractive $sudo apt-get -o DPkg::Lock::Timeout=300 "$@"; then
+            return 0
+        fi
+        [ "$attempt" -lt 10 ] || break
+        log "apt-get $1 failed (attempt $attempt; another apt may hold its lock): retrying in 15 s"
+        sleep 15
+    done
+    return 1
+}
+
 install_system_packages() {
-    local missing=()
-    for p in "${APT_PACKAGES[@]}"; do
+    local wanted=("${APT_PACKAGES[@]}") missing=()
+    [ "$MODE" = "test" ] && wanted+=("${APT_TEST[@]}")
+    for p in "${wanted[@]}"; do
         dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
     done
     [ ${#missing[@]} -eq 0 ] && return
     log "installing Debian packages: ${missing[*]}"
-    local sudo=""
-    [ "$(id -u)" -eq 0 ] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+    apt_get update -qq
+    apt_get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
 setup_python() {

@@ -1,4 +1,5 @@
-"""python -m hgaplan <command>: demo, reproduce (the paper's experiments), bench (the suite)."""
+"""python -m hgaplan <command>: demo, view (the HTML plan viewer), reproduce (the paper's experiments),
+bench (the suite)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from typing import Optional
 
 
 def demo(argv: list[str]) -> int:
-    """Plan a built-in example and write the result JSON, a picture and an animated GIF."""
+    """Plan a built-in example and write the result JSON, a picture, an animated GIF and the HTML viewer."""
     parser = argparse.ArgumentParser(prog="python -m hgaplan demo", description=demo.__doc__)
     parser.add_argument("--example", default="three_obstacles", help="built-in example name (default: three_obstacles)")
     parser.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: ./out)")
@@ -37,6 +38,8 @@ def demo(argv: list[str]) -> int:
     plotting.save_plan_figure(scenario, plan, picture)
     animation = args.out / f"{args.example}.gif"
     plotting.save_plan_animation(scenario, plan, animation)
+    page = args.out / f"{args.example}.html"
+    plotting.save_plan_html(scenario, plan, page)
     m = plan.metrics
     print(f"{args.example}: {'success' if plan.success else 'FAILED: ' + plan.reason}")
     print(f"  {len(plan.configurations)} configurations along {len(plan.intermediate_goals)} intermediate goals, "
@@ -45,6 +48,7 @@ def demo(argv: list[str]) -> int:
     print(f"  result:    {result}")
     print(f"  picture:   {picture}")
     print(f"  animation: {animation}")
+    print(f"  viewer:    {page}")
     return 0 if plan.success else 1
 
 
@@ -70,8 +74,37 @@ class _IGProgress:
             self.bar.close()
 
 
+def view(argv: list[str]) -> int:
+    """Write the plan viewer: one self-contained HTML page (no network) of one or more plans of a
+    scenario side by side, with a slider and a play button over the configurations."""
+    parser = argparse.ArgumentParser(prog="python -m hgaplan view", description=view.__doc__)
+    parser.add_argument("scenario", help="the scenario JSON file (or a built-in example's name)")
+    parser.add_argument("plans", nargs="+", help="result JSON files of hga_plan plan -o (or the demo)")
+    parser.add_argument("-o", "--output", type=Path, required=True, help="the HTML file to write")
+    parser.add_argument("--label", action="append", default=None,
+                        help="a panel's title, once per plan in order (default: file name, mode and seed)")
+    parser.add_argument("--title", default=None, help="the page's title")
+    args = parser.parse_args(argv)
+
+    import hgaplan
+    from hgaplan import ScenarioError
+    from hgaplan.viewer import save_plan_html
+
+    source = args.scenario
+    if not Path(source).exists() and source in hgaplan.examples():
+        source = hgaplan.example_path(source)
+    if args.label is not None and len(args.label) != len(args.plans):
+        raise ScenarioError(f"--label: {len(args.label)} labels for {len(args.plans)} plans")
+    if args.output.suffix.lower() not in (".html", ".htm"):
+        raise ScenarioError(f"-o {args.output}: the viewer is an HTML page: name it *.html")
+    path = save_plan_html(source, args.plans, args.output, labels=args.label, title=args.title)
+    print(f"viewer: {path} ({len(args.plans)} plan{'s' if len(args.plans) != 1 else ''}); open it in a browser")
+    return 0
+
+
 COMMANDS = {
-    "demo": "plan a built-in example, write JSON, PNG and GIF",
+    "demo": "plan a built-in example, write JSON, PNG, GIF and the HTML viewer",
+    "view": "write the HTML plan viewer for a scenario and its plans",
     "reproduce": "run the paper's experiments and write the report",
     "bench": "run the benchmark suite (hgaplan vs OMPL) and write the report",
 }
@@ -90,6 +123,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:
         if command == "demo":
             return demo(rest)
+        if command == "view":
+            return view(rest)
         if command == "reproduce":
             from hgaplan import reproduce
 
