@@ -5,7 +5,7 @@
 1. hga (the defaults, and the paper's Step 0) versus conventional on the example scenes,
    single-threaded, backtracking off: plan time, generations per IG (also without IG_1),
    evaluations per second, success (also with the default backtracking); medians over seeds,
-   and the conventional/hga ratios.
+   the worst seed's generations per IG and time, and the conventional/hga ratios of the medians.
 2. Threads 1 versus 2 at population 400: evaluations per second of the same plan (the results
    are bit-identical, so the work is the same), median over seeds, and the ratio.
 3. The paper's first example (6 links, 3 obstacles) with about 30 IGs, single-threaded.
@@ -67,7 +67,8 @@ def modes(examples, seeds):
     print("   hga = the defaults (IG_1 seeded from the start, inherited copies moved to the new IG);")
     print("   hga-paper = the paper's Step 0 (IG_1 random, inherited copies as they are). backtracks=0 here.")
     header = (f"{'scene':<16} {'mode':<13} {'ok':>5} {'IGs':>4} {'time ms':>8} {'gen/IG':>7} {'gen/IG>1':>9} "
-              f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9} {'ok+bt':>6}")
+              f"{'median':>7} {'reached':>8} {'evals/s':>9} {'link var':>9} {'ok+bt':>6}   "
+              f"{'worst seed: gen/IG':>18} {'time ms':>8}")
     print(header)
     ratios = []
     for name in examples:
@@ -80,15 +81,20 @@ def modes(examples, seeds):
             # The same with the default backtracking budget: success only.
             ok_bt = sum(hgaplan.plan(s, seed=seed, threads=1, **variant).success for seed in seeds)
             summary[mode] = m
+            # The spread: the seed with the most generations per IG, and its plan time.
+            worst = max(range(len(rows)), key=lambda i: (rows[i]["gens_per_ig"], rows[i]["seconds"]))
             print(f"{name:<16} {mode:<13} {ok:>2}/{len(rows):<2} {m['igs']:>4.0f} {m['seconds'] * 1e3:>8.1f} "
                   f"{m['gens_per_ig']:>7.2f} {m['gens_per_ig_after_first']:>9.2f} {m['median_gens_per_ig']:>7.1f} "
                   f"{m['gens_per_reached_ig']:>8.2f} {m['evals_per_second']:>9.3g} {m['average_variation']:>9.4f} "
-                  f"{ok_bt:>3}/{len(rows)}")
+                  f"{ok_bt:>3}/{len(rows)}   {'seed ' + str(seeds[worst]) + ': ':>10}{rows[worst]['gens_per_ig']:>8.2f} "
+                  f"{rows[worst]['seconds'] * 1e3:>8.1f}")
         ratios.append((name, summary))
     print()
-    print("   columns: gen/IG mean over all IGs (an unreached IG counts max_generations), gen/IG>1 the same")
-    print("   without IG_1, median over IGs, reached: mean over reached IGs (Figure 13); ok+bt: success with")
-    print("   the default backtracks (8)")
+    print("   columns: time ms to gen/IG>1 and link var are medians over the seeds of each plan's value;")
+    print("   gen/IG is a plan's mean over all its IGs (an unreached IG counts max_generations), gen/IG>1 the")
+    print("   same without IG_1, median the plan's median over IGs, reached its mean over reached IGs (Figure 13);")
+    print("   ok+bt: success with the default backtracks (8); worst seed: the seed whose plan has the most")
+    print("   generations per IG, with that plan's gen/IG and time")
     for name, summary in ratios:
         conventional = summary["conventional"]
         for mode in ("hga", "hga-paper"):
