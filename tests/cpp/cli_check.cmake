@@ -5,7 +5,7 @@ set_tests_properties(cli_check_good PROPERTIES PASS_REGULAR_EXPRESSION "three_ob
 # Exit code 2 and the message: run through cmake -P so both can be checked.
 add_test(NAME cli_check_bad_exit_code
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> -DARGS=check|${PROJECT_SOURCE_DIR}/tests/data/bad_self_intersecting.json
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=obstacles\\[1\\] \\(\"B\"\\): is self-intersecting: edge 0"
+                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=obstacles\\[1\\] \\(\"B\"\\): is self-intersecting: the edge vertices\\[0\\]-\\[1\\]"
                  -P ${CMAKE_CURRENT_LIST_DIR}/run_and_expect.cmake)
 add_test(NAME cli_check_missing_file
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> -DARGS=check|/nonexistent/x.json

@@ -87,16 +87,16 @@ TEST_CASE("huge numbers and degenerate bounds are rejected") {
 TEST_CASE("bad polygons say what is wrong and which obstacle") {
     check_error(replaced(good(), "[[2, 3], [3, 3], [3, 4], [2, 4]]", "[[2, 3], [3, 3], [2, 3]]"), "obstacles[0] (\"A\"): needs at least 3");
     check_error(replaced(good(), "[[2, 3], [3, 3], [3, 4], [2, 4]]", "[[2, 3], [3, 3], [4, 3]]"), "needs at least 3 distinct, non-collinear");
-    check_error(replaced(good(), "[[2, 3], [3, 3], [3, 4], [2, 4]]", "[[2, 3], [3, 4], [3, 3], [2, 4]]"), "is self-intersecting: edge 0");
+    check_error(replaced(good(), "[[2, 3], [3, 3], [3, 4], [2, 4]]", "[[2, 3], [3, 4], [3, 3], [2, 4]]"), "is self-intersecting: the edge vertices[0]-[1]");
     check_error(replaced(good(), "[[2, 3], [3, 3], [3, 4], [2, 4]]", "[[2, 3], [8, 3], [3, 4]]"), "vertices[1]: vertex [8, 3] is outside");
 }
 
 TEST_CASE("robot, start and goal checks") {
-    check_error(replaced(good(), "\"links\": [1, 1, 1]", "\"links\": [1, 0, 1]"), "robot.links[1]: link length must be > 0");
-    check_error(replaced(good(), "[[-3.1416, 3.1416]]", "[[1, -1]]"), "robot.joint_limits[0]: lo (1) is greater than hi (-1)");
+    check_error(replaced(good(), "\"links\": [1, 1, 1]", "\"links\": [1, 0, 1]"), "robot.links[1]: the length of link 2 must be > 0");
+    check_error(replaced(good(), "[[-3.1416, 3.1416]]", "[[1, -1]]"), "robot.joint_limits[0]: joint 1's lo (1) is greater than its hi (-1)");
     check_error(replaced(good(), "[[-3.1416, 3.1416]]", "[[-1, 1], [-1, 1]]"), "robot.joint_limits: has 2 entries");
     check_error(replaced(good(), "\"start\": [0.1, 0.1, 0.1]", "\"start\": [0.1, 0.1]"), "start: has 2 joint angles");
-    check_error(replaced(good(), "\"start\": [0.1, 0.1, 0.1]", "\"start\": [0.1, 4.0, 0.1]"), "start[1]: 4 is outside robot.joint_limits[1]");
+    check_error(replaced(good(), "\"start\": [0.1, 0.1, 0.1]", "\"start\": [0.1, 4.0, 0.1]"), "start[1]: joint 2's angle 4 is outside its limits robot.joint_limits[1]");
     check_error(replaced(good(), "\"base\": [0.0, 0.0]", "\"base\": [2.5, 3.5]"), "robot.base: [2.5, 3.5] is inside obstacles[0] (\"A\")");
     check_error(replaced(good(), "\"base\": [0.0, 0.0]", "\"base\": [0.0, -2.0]"), "robot.base: [0, -2] is outside");
     check_error(replaced(good(), "\"goal\": [-1.5, 1.5]", "\"goal\": [2.5, 3.5]"), "goal: [2.5, 3.5] is inside or on the boundary of obstacles[0]");

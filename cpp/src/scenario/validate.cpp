@@ -54,11 +54,12 @@ void validate_obstacle(const Workspace& ws, std::size_t index) {
     if (ring.size() < 3) {
         fail(label, "needs at least 3 distinct, non-collinear vertices (has " + std::to_string(ring.size()) + ")");
     }
-    // Crossing edges are reported on the input's own edge numbering.
+    // Crossing edges are named by the input's own vertex indices (0-based, as the JSON paths).
     if (const auto crossing = find_edge_crossing(polygon.vertices)) {
         const std::size_t n = polygon.vertices.size();
         const auto edge = [&](std::size_t e) {
-            return "edge " + std::to_string(e) + " " + fmt(polygon.vertices[e]) + "-" + fmt(polygon.vertices[(e + 1) % n]);
+            return "the edge vertices[" + std::to_string(e) + "]-[" + std::to_string((e + 1) % n) + "] " +
+                   fmt(polygon.vertices[e]) + "-" + fmt(polygon.vertices[(e + 1) % n]);
         };
         // Repeated vertices make zero-length edges that "touch" their neighbours; check the cleaned ring then.
         bool repeated = false;
@@ -88,7 +89,8 @@ void validate_robot(const Scenario& s) {
     for (std::size_t i = 0; i < r.links.size(); ++i) {
         const std::string where = "robot.links[" + std::to_string(i) + "]";
         check_number(r.links[i], where);
-        if (!(r.links[i] > 1e-12 * ws.bounds.diagonal())) fail(where, "link length must be > 0, got " + fmt(r.links[i]));
+        if (!(r.links[i] > 1e-12 * ws.bounds.diagonal()))
+            fail(where, "the length of link " + std::to_string(i + 1) + " must be > 0, got " + fmt(r.links[i]));
     }
     check_number(r.width, "robot.width");
     if (r.width < 0) fail("robot.width", "must be >= 0, got " + fmt(r.width));
@@ -100,10 +102,11 @@ void validate_robot(const Scenario& s) {
         const std::string where = "robot.joint_limits[" + std::to_string(i) + "]";
         check_number(r.limits[i].lo, where + "[0]");
         check_number(r.limits[i].hi, where + "[1]");
+        const std::string joint = "joint " + std::to_string(i + 1) + "'s ";
         if (r.limits[i].lo > r.limits[i].hi) {
-            fail(where, "lo (" + fmt(r.limits[i].lo) + ") is greater than hi (" + fmt(r.limits[i].hi) + ")");
+            fail(where, joint + "lo (" + fmt(r.limits[i].lo) + ") is greater than its hi (" + fmt(r.limits[i].hi) + ")");
         }
-        if (r.limits[i].hi - r.limits[i].lo > 4 * M_PI + 1e-9) fail(where, "spans more than 4 pi radians");
+        if (r.limits[i].hi - r.limits[i].lo > 4 * M_PI + 1e-9) fail(where, joint + "range spans more than 4 pi radians");
     }
     check_number(r.base.x(), "robot.base[0]");
     check_number(r.base.y(), "robot.base[1]");
@@ -136,8 +139,8 @@ void validate_scenario(const Scenario& s) {
         const std::string where = "start[" + std::to_string(i) + "]";
         check_number(s.start[i], where);
         if (s.start[i] < r.limits[i].lo || s.start[i] > r.limits[i].hi) {
-            fail(where, fmt(s.start[i]) + " is outside robot.joint_limits[" + std::to_string(i) + "] [" + fmt(r.limits[i].lo) + ", " +
-                            fmt(r.limits[i].hi) + "]");
+            fail(where, "joint " + std::to_string(i + 1) + "'s angle " + fmt(s.start[i]) + " is outside its limits robot.joint_limits[" +
+                            std::to_string(i) + "] [" + fmt(r.limits[i].lo) + ", " + fmt(r.limits[i].hi) + "]");
         }
     }
 
