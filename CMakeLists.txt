@@ -22,6 +22,12 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HgaplanWarnings)
 
 # All four come from Debian packages (see README); CGAL 5.5 (Debian 12) and 6.0 (Debian 13) are header-only.
+# CGAL's config resets policies with its own cmake_minimum_required and then looks for Boost, so
+# CMake >= 3.30 (Debian 13's 3.31) warns that CMP0167 (FindBoost removed) is unset there. Not a
+# bug: FindBoost defers to Boost's own BoostConfig.cmake (Debian's libboost-dev ships it), which is
+# what NEW uses directly. The default applies only where a policy is left unset, i.e. inside CGAL's
+# scope; our own scope already has NEW from the 3.31 policy maximum above.
+set(CMAKE_POLICY_DEFAULT_CMP0167 NEW)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)
