@@ -446,8 +446,8 @@ def _img(report: Report, key: str, alt: str) -> str:
 
 
 def write_report(report: Report, path: Path) -> str:
-    """The Markdown report; images are referenced as ``<out dir name>/<file>`` so the report can sit
-    next to the folder (docs/reproduction.md + docs/reproduction/)."""
+    """The Markdown report; images are referenced as ``report.prefix + <file>``: no prefix inside the
+    output folder, the folder's path relative to the report elsewhere (``--report``)."""
     s = report.settings
     L: list[str] = []
     add = L.append
@@ -765,8 +765,10 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m hgaplan reproduce",
                                      description="Run the paper's experiments (hga vs the conventional GA) and write the report.")
     parser.add_argument("--out", type=Path, default=Path("reproduction"),
-                        help="folder for figures and results (default: ./reproduction); the report is <out>.md beside it "
-                             "and <out>/report.md")
+                        help="folder for the report (<out>/report.md), figures and results (default: ./reproduction)")
+    parser.add_argument("--report", type=Path, default=None,
+                        help="also write the report here, its images linked relative to it (the repository keeps "
+                             "docs/reproduction.md beside docs/reproduction/)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per example, mode and check (default 20; quick 3)")
     parser.add_argument("--quick", action="store_true", help="few seeds, small populations, three examples (< 2 minutes)")
     parser.add_argument("--workers", type=int, default=None, help="parallel plans (default: all cores)")
@@ -813,10 +815,15 @@ def main(argv: Optional[list[str]] = None) -> int:
         report.seconds = time.monotonic() - started
     (out / "results.json").write_text(json.dumps({"settings": asdict(s), "seconds": report.seconds, "quick": args.quick,
                                                   "revision": report.revision, "runs": runs}, separators=(",", ":")))
-    beside = out.parent / f"{out.name}.md"
-    report.prefix = f"{out.name}/"
-    write_report(report, beside)
     report.prefix = ""
     write_report(report, out / "report.md")
-    print(f"report:  {beside}\nfigures: {out}/ ({len(report.figures)} files)\ntime:    {_duration(report.seconds)}", file=sys.stderr)
+    written = [out / "report.md"]
+    if args.report is not None and args.report.resolve() != (out / "report.md").resolve():
+        args.report.parent.mkdir(parents=True, exist_ok=True)
+        relative = Path(os.path.relpath(out.resolve(), args.report.parent.resolve())).as_posix()
+        report.prefix = "" if relative == "." else f"{relative}/"
+        write_report(report, args.report)
+        written.append(args.report)
+    print(f"report:  {', '.join(map(str, written))}\nfigures: {out}/ ({len(report.figures)} files)\n"
+          f"time:    {_duration(report.seconds)}", file=sys.stderr)
     return 0
