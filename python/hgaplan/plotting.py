@@ -270,7 +270,7 @@ def plot_plan(scenario: Any, plan: Any, ax=None, *, every: int = 1, rows: Option
                  joints=False, zorder=5)
     if drawn and legend:
         ax.plot([], [], color=PALETTE["final"], alpha=0.35, linewidth=1.0,
-                label=f"configurations in between ({len(drawn)}, fading in)")
+                label=f"configurations in between ({len(drawn)})")
     if n:
         plot_arm(scenario, configs[0], ax, color=PALETTE["start"], linewidth=1.6)
         plot_arm(scenario, configs[-1], ax, color=PALETTE["final"], linewidth=2.0)
@@ -294,8 +294,18 @@ def _legend(ax) -> None:
     handles, labels = ax.get_legend_handles_labels()
     rank = {lab: next((i for i, o in enumerate(order) if lab.startswith(o)), len(order)) for lab in labels}
     pairs = sorted(zip(handles, labels), key=lambda p: rank[p[1]])
-    ax.legend([h for h, _ in pairs], [lab for _, lab in pairs], loc="center left", bbox_to_anchor=(1.01, 0.5),
-              fontsize=7, frameon=False)
+    handles, labels = [h for h, _ in pairs], [lab for _, lab in pairs]
+    fig = ax.figure
+    engine = fig.get_layout_engine() if hasattr(fig, "get_layout_engine") else None
+    if type(engine).__name__ == "ConstrainedLayoutEngine" and len(fig.axes) == 1:
+        # Beside the axes, where the constrained layout makes room for it (matplotlib >= 3.7); a
+        # legend placed outside the axes by hand would be cut off.
+        try:
+            fig.legend(handles, labels, loc="outside right center", fontsize=7, frameon=False)
+            return
+        except ValueError:  # an older matplotlib: no "outside" locations
+            pass
+    ax.legend(handles, labels, loc="best", fontsize=7, framealpha=0.85)
 
 
 def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(9.0, 4.4), title: Optional[str] = None,

@@ -414,8 +414,10 @@ def test_the_picture_has_a_legend_and_the_animation_titles_name_the_ig():
     s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
     plan = hgaplan.plan(s, seed=2)
     n = len(plan.intermediate_goals)
-    ax = plotting.plan_figure(s, plan).axes[0]
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    fig = plotting.plan_figure(s, plan)
+    ax = fig.axes[0]
+    legend = fig.legends[0] if fig.legends else ax.get_legend()
+    labels = [t.get_text() for t in legend.get_texts()]
     assert labels[:2] == ["start pose", "final pose"]
     assert {"end-effector trace", "route", f"intermediate goals ({n})", "goal"} <= set(labels)
     ms = f"{plan.timings['total_seconds'] * 1000:.3g} ms"
