@@ -38,11 +38,22 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/global_planner.hpp"
 
+// CGAL's Epic_converter returns std::make_pair(Line_2(), false) for a line it cannot convert: the
+// default Line_2's doubles are never set, and GCC 12 (-O2, the sanitizer build) warns that the pair
+// copies them (-Wmaybe-uninitialized). They are never read (the false says so), and the code is
+// CGAL's, so the warning is silenced for its headers only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +61,6 @@
 #include <iterator>
 #include <limits>
 #include <map>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -284,7 +294,9 @@ struct WallEdge {
 
 class Maklink {
 public:
-    explicit Maklink(const Workspace& ws) : bounds_(ws.bounds), rings_(free_space_rings(ws)) {}
+    // The grid is sized for the boundary edges plus the links to come (about 3 per edge).
+    explicit Maklink(const Workspace& ws)
+        : bounds_(ws.bounds), rings_(free_space_rings(ws)), grid_(bounds_, 3 * edge_count(rings_) + 16) {}
 
     Decomposition run(DecompositionStats& stats) {
         build_boundary();
@@ -338,10 +350,13 @@ private:
     }
     static double along(int wall, const Vec2& p) { return wall < 2 ? p.y() : p.x(); }
 
+    static std::size_t edge_count(const std::vector<std::vector<Vec2>>& rings) {
+        std::size_t n = 0;
+        for (const auto& ring : rings) n += ring.size();
+        return n;
+    }
+
     void build_boundary() {
-        std::size_t n_edges = 0;
-        for (const auto& ring : rings_) n_edges += ring.size();
-        grid_.emplace(bounds_, 3 * n_edges + 16);
         for (const auto& ring : rings_) {
             std::vector<int> ids;
             ids.reserve(ring.size());
@@ -402,7 +417,7 @@ private:
 
     void add_segment(int a, int b) {
         segs_.push_back(Segment{a, b});
-        grid_->insert(static_cast<int>(segs_.size()) - 1, pts_[a], pts_[b]);
+        grid_.insert(static_cast<int>(segs_.size()) - 1, pts_[a], pts_[b]);
     }
 
     /// The gaps of corner c: consecutive rays next, rays..., prev.
@@ -455,7 +470,7 @@ private:
     /// Whether the open segment ab meets no boundary edge or link (exact).
     bool segment_clear(const Vec2& a, const Vec2& b) {
         const ISegment s(ip(a), ip(b));
-        return !grid_->any(a, b, [&](int id) {
+        return !grid_.any(a, b, [&](int id) {
             const Vec2& p = pts_[segs_[id].a];
             const Vec2& q = pts_[segs_[id].b];
             const bool pa = p == a || p == b, qa = q == a || q == b;
@@ -712,7 +727,9 @@ private:
     std::vector<Segment> links_;
     /// Wall feet created for links: (vertex, the wall edge (from, to) it splits).
     std::vector<std::pair<int, std::pair<int, int>>> feet_;
-    std::optional<SegmentGrid> grid_;
+    // A plain member built in the constructor: as a std::optional emplaced in build_boundary, GCC 12
+    // at -O2 with ASan warned (-Wmaybe-uninitialized) about destroying the never-engaged optional.
+    SegmentGrid grid_;
     PointGrid vgrid_;
     int n_boundary_vertices_ = 0;
 };
