@@ -57,7 +57,10 @@ def test_plan_without_output_writes_the_json_to_stdout():
 
 def _run_on_a_terminal(args: list[str]) -> tuple[int, bytes]:
     """Runs args with stderr on a pseudo-terminal (stdout to /dev/null); returns (exit code, stderr)."""
-    leader, follower = pty.openpty()
+    try:
+        leader, follower = pty.openpty()
+    except OSError as e:  # a sandbox without /dev/ptmx
+        pytest.skip(f"no pseudo-terminal to run hga_plan on: {e}")
     with open(os.devnull, "wb") as null:
         proc = subprocess.Popen(args, stdout=null, stderr=follower, stdin=subprocess.DEVNULL)
     os.close(follower)
