@@ -33,8 +33,8 @@ motion, and writes the result JSON. Options override the scenario's "planner" bl
 output:
   -o, --output FILE         write the result JSON to FILE and the summary to stdout; without -o
                             (or with '-o -') the JSON goes to stdout and the summary to stderr
-  -q, --quiet               no progress on stderr (redrawn in place on a terminal, one line per
-                            IG otherwise); the summary is still printed
+  -q, --quiet               no progress on stderr (without -q: a status line redrawn in place on
+                            a terminal, one plain line per IG otherwise); the summary is still printed
   -h, --help                this help
   -V, --version             the version
 
