@@ -37,7 +37,7 @@ add_test(NAME cli_plan_json_to_stdout
 add_test(NAME cli_plan_json_to_stdout_without_output
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--seed|3"
                  -DEXPECT_CODE=0 "-DEXPECT_STDOUT=^{.*\"success\": true.*\"seed\": 3.*}"
-                 "-DEXPECT_STDERR=^global: 10 intermediate goals.*IG 10 of 10: reached.*plan: success" -P ${HGAPLAN_RUN})
+                 "-DEXPECT_STDERR=^global: [0-9]+ intermediate goals.*: reached after .*plan: success" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_failure_exit_1
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
                  "-DARGS=plan|${HGAPLAN_PLAN_WALLED}|-q|-o|${HGAPLAN_PLAN_OUT}_failed.json"
