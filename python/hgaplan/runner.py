@@ -215,6 +215,12 @@ def progress_bar(label: str, total: Optional[int] = None, stream=None, unit: str
     return ProgressBar(label, total, stream, unit)
 
 
+def text_progress(label: str, stream=None) -> ProgressBar:
+    """The former name of :func:`progress_bar` (it was a hand-drawn bar that wrote '\\r' into logs),
+    kept so that callers written against it get the same tqdm bar."""
+    return ProgressBar(label, None, stream)
+
+
 def _is_terminal(stream) -> bool:
     try:
         return bool(stream.isatty())

@@ -15,7 +15,7 @@ import sys
 import pytest
 
 import hgaplan
-from hgaplan.runner import ProgressBar, Runner
+from hgaplan.runner import ProgressBar, Runner, text_progress
 
 BAD = os.path.join(os.path.dirname(__file__), "..", "data", "bad_self_intersecting.json")
 
@@ -85,18 +85,20 @@ def _run_on_a_terminal(args: list[str]) -> tuple[int, bytes]:
 
 
 def test_plan_progress_redraws_on_a_terminal_only():
-    # Many generations per IG (the paper's random seeding), so that the status line is redrawn.
+    # The conventional GA (a random population for every IG) runs generations, so that the status
+    # line is redrawn; whether the plan succeeds does not matter here (exit 0 or 1).
     args = [hga_plan(), "plan", str(hgaplan.example_path("two_obstacles")), "--seed", "1", "--threads", "1",
-            "--seed-from-start", "false", "--shift-inherited", "false"]
+            "--mode", "conventional", "--max-generations", "200", "--backtracks", "0"]
     r = subprocess.run(args, capture_output=True, timeout=120)
-    assert r.returncode == 0, r.stderr
+    assert r.returncode in (0, 1), r.stderr
     assert b"\r" not in r.stderr
-    assert r.stderr.count(b": reached after ") == json.loads(r.stdout)["metrics"]["goals_reached"]
+    finished = r.stderr.count(b": reached after ") + r.stderr.count(b": NOT reached after ")
+    assert finished == len(json.loads(r.stdout)["per_goal"]) > 0  # one plain line per IG
 
     code, terminal = _run_on_a_terminal(args)
-    assert code == 0
+    assert code == r.returncode
     assert b"\r" in terminal.replace(b"\r\n", b"")  # the terminal's own newlines aside: redrawn lines
-    assert b"plan: success" in terminal
+    assert b"plan: " in terminal
 
 
 def _negate(x: int) -> int:
@@ -113,6 +115,16 @@ def test_progress_bar_prints_plain_lines_off_a_terminal():
     lines = text.splitlines()
     assert lines[0].startswith("planning: 3/25 jobs, ")  # one line per tenth, not one per job
     assert [int(line.split()[1].split("/")[0]) for line in lines] == [3, 5, 8, 10, 13, 15, 18, 20, 23, 25]
+
+
+def test_the_former_text_progress_is_the_same_bar():
+    out = io.StringIO()
+    bar = text_progress("collision", stream=out)
+    assert isinstance(bar, ProgressBar)
+    for done in range(1, 4):
+        bar(done, 3)
+    lines = [line.rsplit(", ", 1)[0] for line in out.getvalue().splitlines()]  # the elapsed time aside
+    assert lines == ["collision: 1/3 jobs", "collision: 2/3 jobs", "collision: 3/3 jobs"]
 
 
 class _FakeTerminal(io.StringIO):
