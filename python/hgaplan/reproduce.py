@@ -161,7 +161,9 @@ def run_one(example: str, experiment: str, options: dict, keep: bool = False) ->
 
 def _run_all(jobs: list[dict], workers: int, label: str) -> list[dict]:
     """The one place that hands jobs to an executor."""
-    progress = _Progress(label, len(jobs))
+    from .runner import progress_bar
+
+    progress = progress_bar(label, len(jobs), unit="plans")
     try:
         from .runner import Runner
     except ImportError:  # the runner is optional: a plain process pool does the same
@@ -180,35 +182,6 @@ def _run_all(jobs: list[dict], workers: int, label: str) -> list[dict]:
                 progress(len(results), len(jobs))
     progress.close()
     return results
-
-
-class _Progress:
-    """``label [#######.......] 12/40  1m05s, about 1m30s left`` on stderr, updated in place."""
-
-    def __init__(self, label: str, total: int, stream=sys.stderr):
-        self.label, self.total, self.stream = label, total, stream
-        self.start = time.monotonic()
-        self.done = 0
-        self._closed = False
-
-    def __call__(self, done: int, total: int) -> None:
-        self.done = done
-        elapsed = time.monotonic() - self.start
-        left = elapsed / done * (total - done) if done else float("nan")
-        width = 28
-        filled = int(width * done / max(total, 1))
-        eta = f", about {_duration(left)} left" if done and done < total else ""
-        self.stream.write(f"\r{self.label:<26} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}  "
-                          f"{_duration(elapsed)}{eta}   ")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if not self._closed:
-            if self.done == 0:
-                self(0, self.total)
-            self.stream.write("\n")
-            self.stream.flush()
-            self._closed = True
 
 
 def _duration(seconds: float) -> str:
@@ -473,8 +446,8 @@ def _img(report: Report, key: str, alt: str) -> str:
 
 
 def write_report(report: Report, path: Path) -> str:
-    """The Markdown report; images are referenced as ``<out dir name>/<file>`` so the report can sit
-    next to the folder (docs/reproduction.md + docs/reproduction/)."""
+    """The Markdown report; images are referenced as ``report.prefix + <file>``: no prefix inside the
+    output folder, the folder's path relative to the report elsewhere (``--report``)."""
     s = report.settings
     L: list[str] = []
     add = L.append
@@ -792,8 +765,10 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m hgaplan reproduce",
                                      description="Run the paper's experiments (hga vs the conventional GA) and write the report.")
     parser.add_argument("--out", type=Path, default=Path("reproduction"),
-                        help="folder for figures and results (default: ./reproduction); the report is <out>.md beside it "
-                             "and <out>/report.md")
+                        help="folder for the report (<out>/report.md), figures and results (default: ./reproduction)")
+    parser.add_argument("--report", type=Path, default=None,
+                        help="also write the report here, its images linked relative to it (the repository keeps "
+                             "docs/reproduction.md beside docs/reproduction/)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per example, mode and check (default 20; quick 3)")
     parser.add_argument("--quick", action="store_true", help="few seeds, small populations, three examples (< 2 minutes)")
     parser.add_argument("--workers", type=int, default=None, help="parallel plans (default: all cores)")
@@ -840,10 +815,15 @@ def main(argv: Optional[list[str]] = None) -> int:
         report.seconds = time.monotonic() - started
     (out / "results.json").write_text(json.dumps({"settings": asdict(s), "seconds": report.seconds, "quick": args.quick,
                                                   "revision": report.revision, "runs": runs}, separators=(",", ":")))
-    beside = out.parent / f"{out.name}.md"
-    report.prefix = f"{out.name}/"
-    write_report(report, beside)
     report.prefix = ""
     write_report(report, out / "report.md")
-    print(f"report:  {beside}\nfigures: {out}/ ({len(report.figures)} files)\ntime:    {_duration(report.seconds)}", file=sys.stderr)
+    written = [out / "report.md"]
+    if args.report is not None and args.report.resolve() != (out / "report.md").resolve():
+        args.report.parent.mkdir(parents=True, exist_ok=True)
+        relative = Path(os.path.relpath(out.resolve(), args.report.parent.resolve())).as_posix()
+        report.prefix = "" if relative == "." else f"{relative}/"
+        write_report(report, args.report)
+        written.append(args.report)
+    print(f"report:  {', '.join(map(str, written))}\nfigures: {out}/ ({len(report.figures)} files)\n"
+          f"time:    {_duration(report.seconds)}", file=sys.stderr)
     return 0

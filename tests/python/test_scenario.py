@@ -95,7 +95,7 @@ def set_vertices(index, vertices):
         (set_vertices(1, [[0, 3], [1, 3]]), r'obstacles\[1\] \("B"\): needs at least 3 distinct'),
         (set_vertices(1, [[0, 3], [1, 3], [1, 3], [0, 3]]), r'obstacles\[1\] \("B"\): needs at least 3 distinct'),
         (set_vertices(1, [[0, 3], [1, 3], [2, 3]]), r"needs at least 3 distinct, non-collinear vertices"),
-        (set_vertices(2, [[-3, 1], [-2, 2], [-2, 1], [-3, 2]]), r'obstacles\[2\] \("C"\): is self-intersecting: edge 0 .* crosses edge 2'),
+        (set_vertices(2, [[-3, 1], [-2, 2], [-2, 1], [-3, 2]]), r'obstacles\[2\] \("C"\): is self-intersecting: the edge vertices\[0\]-\[1\] .* crosses the edge vertices\[2\]-\[3\]'),
         (set_vertices(0, [[3, 5], [9, 5], [4, 6]]), r'obstacles\[0\] \("A"\).vertices\[1\]: vertex \[9, 5\] is outside the workspace'),
         (set_vertices(0, [[3, 5], [4, 5], [4]]), r"obstacles\[0\] \(\"A\"\).vertices\[2\]: expected a point"),
     ],
@@ -109,12 +109,12 @@ def test_bad_polygons(change, message):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (lambda d: d["robot"]["links"].__setitem__(3, 0), r"robot.links\[3\]: link length must be > 0"),
-        (lambda d: d["robot"]["links"].__setitem__(3, -1), r"robot.links\[3\]: link length must be > 0"),
+        (lambda d: d["robot"]["links"].__setitem__(3, 0), r"robot.links\[3\]: the length of link 4 must be > 0, got 0"),
+        (lambda d: d["robot"]["links"].__setitem__(3, -1), r"robot.links\[3\]: the length of link 4 must be > 0"),
         (lambda d: d["robot"].update(links=[1] * 5), r"start: has 6 joint angles, the robot has 5 joints"),
         (lambda d: d["robot"].update(joint_limits=[[-1, 1]] * 4), r"robot.joint_limits: has 4 entries"),
-        (lambda d: d["robot"].update(joint_limits=[[1, -1]]), r"robot.joint_limits\[0\]: lo \(1\) is greater than hi \(-1\)"),
-        (lambda d: d["start"].__setitem__(2, 3.5), r"start\[2\]: 3.5 is outside robot.joint_limits\[2\]"),
+        (lambda d: d["robot"].update(joint_limits=[[1, -1]]), r"robot.joint_limits\[0\]: joint 1's lo \(1\) is greater than its hi \(-1\)"),
+        (lambda d: d["start"].__setitem__(2, 3.5), r"start\[2\]: joint 3's angle 3.5 is outside its limits robot.joint_limits\[2\]"),
         (lambda d: d["robot"].update(base=[0, -3]), r"robot.base: \[0, -3\] is outside the workspace bounds"),
         (lambda d: d["robot"].update(base=[1.0, 3.7]), r'robot.base: \[1, 3.7\] is inside obstacles\[1\] \("B"\)'),
         (lambda d: d["robot"].update(width=-0.1), r"robot.width: must be >= 0"),
@@ -144,3 +144,10 @@ def test_size_limits_are_errors_not_memory_exhaustion():
 def test_wrong_source_type():
     with pytest.raises(hgaplan.ScenarioError, match="expected a path, a JSON string, a dict"):
         hgaplan.load_scenario(42)
+
+
+def test_repr_names_the_scenario_its_links_and_obstacles():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    assert repr(s) == "Scenario('three_obstacles', 6 links (reach 6), 3 obstacles, goal [-3.5, 4])"
+    one = load_with(lambda d: d.update(name='a "quoted"\nname', obstacles=d["obstacles"][:1]))
+    assert repr(one).startswith("Scenario('a \"quoted\"\\nname', 6 links (reach 6), 1 obstacle, ")
