@@ -112,7 +112,7 @@ GeneticSolver::GeneticSolver(const CollisionChecker& checker, const PlannerOptio
 void GeneticSolver::reset() { has_generation_ = false; }
 
 Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch,
-                                   std::vector<double>& xy, double survival_bound) const {
+                                   std::vector<double>& xy, double survival_bound, std::size_t budget) const {
     const Robot& robot = checker_.robot();
     Evaluation e;
     xy.resize(2 * (k_ + 1));
@@ -141,7 +141,9 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
             e.valid = false;
             e.motion_checked = false;
         } else {
-            e.valid = check_motion(checker_, query.previous, q, motion_options_, &scratch, &motion_start_).free();
+            MotionCheckOptions motion = motion_options_;
+            motion.max_queries = budget;
+            e.valid = check_motion(checker_, query.previous, q, motion, &scratch, &motion_start_).free();
         }
     }
     e.fitness = (e.valid ? 1.0 : options_.punishment) * e.distance + extra;
@@ -279,7 +281,9 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                 Rng rng(derive_seed(seed, goal, initial_stream, i));
                 random_genes(g, limits, rng);
             }
-            evals_[i] = evaluate(g, query, scratch, xy);
+            const bool fitted_seed = i >= seeded + shifted && i < seeded + shifted + guided;
+            evals_[i] = evaluate(g, query, scratch, xy, std::numeric_limits<double>::infinity(),
+                                 fitted_seed ? fitted_query_budget : motion_query_budget);
         }
     };
     if (lazy_from < n) {

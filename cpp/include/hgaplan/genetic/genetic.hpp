@@ -195,8 +195,15 @@ public:
     /// collision_check = motion, a collision-free chromosome outside the tolerance whose fitness
     /// would be >= `survival_bound` even if valid skips the motion check: it is marked invalid
     /// with motion_checked = false, as it cannot survive selection either way.
+    /// `budget` is the motion check's query budget (motion_query_budget unless given).
     Evaluation evaluate(const double* q, const GoalQuery& query, MotionScratch& scratch, std::vector<double>& xy,
-                        double survival_bound = std::numeric_limits<double>::infinity()) const;
+                        double survival_bound = std::numeric_limits<double>::infinity(),
+                        std::size_t budget = motion_query_budget) const;
+
+    /// Query budget of a fitted seed's motion (body guidance): a fit is a posture the body can
+    /// take at this IG, often a long sweep from the previous one; there are few of them, so they
+    /// may spend what a long certified motion needs.
+    static constexpr std::size_t fitted_query_budget = 4000;
 
 private:
     void sort_population();
