@@ -155,7 +155,7 @@ def test_a_fitted_posture_follows_its_backbone():
 @pytest.mark.parametrize("name,instance", [("clutter-6", 1), ("clutter-6", 3), ("clutter-10", 0), ("clutter-16", 1),
                                            ("wrap-around", 0), ("wrap-around", 2), ("wall-contact", 0),
                                            ("wall-contact", 1), ("horn", 0), ("horn", 1), ("gap", 1), ("gap", 2),
-                                           ("reach-behind", 0), ("reach-behind", 4)])
+                                           ("reach-behind", 1), ("reach-behind", 3)])
 def test_suite_instances_plan_and_recheck(name, instance):
     doc = scenes.SUITE_CLASSES[name](instance)
     s = hgaplan.load_scenario(doc)
