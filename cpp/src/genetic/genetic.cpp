@@ -213,10 +213,10 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
     // Body guidance: the next slots hold postures fitted along the backbone, blended from the
     // previous configuration by these shares and moved onto the IG (deterministic, no draws).
-    // Three fits: the slack as an arc bulging to the side the previous posture turns to, to the
-    // other side, and kept as the previous posture has it.
+    // Four fits: the slack as an arc bulging to the side the previous posture turns to, to the
+    // other side, kept as the previous posture has it, and as a zig-zag.
     static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
-    static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep};
+    static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep, Slack::zigzag};
     constexpr std::size_t fits = std::size(slacks);
     const std::size_t guided = (options_.mode == GaMode::hga && query.backbone)
                                    ? std::min<std::size_t>(fits * std::size(guided_shares), n - seeded - shifted)

@@ -350,7 +350,28 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
         }
         return;
     }
-    if (placed > 0) {
+    if (placed > 0 && slack == Slack::zigzag) {
+        // A zig-zag about the straight line to joints[placed]: each joint where the normal
+        // through its share of the line meets its link's circle, on alternate sides.
+        const Vec2 end = joints[placed];
+        double rest = 0.0;
+        for (std::size_t j = 0; j < placed; ++j) rest += robot.links[j];
+        const Vec2 line = end - robot.base;
+        const double dist = line.norm();
+        const Vec2 u = dist > 0.0 ? Vec2(line / dist) : Vec2(1.0, 0.0);
+        const Vec2 normal(-u.y(), u.x());
+        double along = 0.0;
+        for (std::size_t j = 0; j + 1 < placed; ++j) {
+            const double l = robot.links[j];
+            along += l;
+            const Vec2 target = robot.base + (dist * along / rest) * u;
+            const Vec2 w = target - joints[j];
+            const double wn = w.dot(normal);
+            const double disc = wn * wn - w.squaredNorm() + l * l;
+            joints[j + 1] = disc >= 0.0 ? Vec2(target + (-wn + ((j % 2 == 0) ? 1.0 : -1.0) * std::sqrt(disc)) * normal)
+                                        : Vec2(joints[j] + l * w.normalized());
+        }
+    } else if (placed > 0) {
         const Vec2 end = joints[placed];
         double rest = 0.0, turn = 0.0;
         for (std::size_t j = 0; j < placed; ++j) {
