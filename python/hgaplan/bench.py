@@ -947,7 +947,7 @@ def _run_general(args, out: Path) -> int:
     t0 = time.perf_counter()
     with Runner(scheduler=args.scheduler, workers=args.workers) as runner:
         desc = runner.describe()
-        runs = runner.map(run_planner, jobs, progress=text_progress("general"))
+        runs = runner.map(run_planner, jobs, progress=progress_bar("general", unit="runs"))
     elapsed = time.perf_counter() - t0
     for r in runs:
         r.pop("configurations", None)

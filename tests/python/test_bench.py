@@ -121,6 +121,21 @@ def test_suite_without_ompl_says_so(tmp_path):
     assert "## 5. Threads" in report
 
 
+def test_general_suite_writes_its_report(tmp_path):
+    out = tmp_path / "bench"
+    args = ["--out", str(out), "--suite", "general", "--quick", "--classes", "wall-contact,gap", "--workers", "0",
+            "--planners", "hga,hga-tip,rrtconnect"]
+    assert bench.main(args) == 0
+    doc = json.loads((out / "general.json").read_text())
+    have_ompl = bench.find_tool("hga_ompl") is not None
+    assert {(r["family"], r["label"]) for r in doc["runs"]} == {
+        (c, p) for c in ("wall-contact", "gap") for p in ("hga", "hga-tip") + (("rrtconnect",) if have_ompl else ())}
+    assert all(r.get("error") is None for r in doc["runs"]), [r.get("error") for r in doc["runs"]]
+    report = (out / "general.md").read_text()
+    assert "| wall-contact | 1 (" in report and "| gap | 1 (" in report
+    assert report.splitlines()[4].startswith("| class | instances (solved by any) | hga | hga-tip")
+
+
 def test_bad_suite_is_an_error(capsys):
     with pytest.raises(SystemExit):
         bench.main(["--suites", "nonsense"])
