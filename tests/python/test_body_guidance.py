@@ -132,20 +132,19 @@ def test_an_ig_out_of_the_bodys_reach_fails_at_once_with_the_reason():
 
 
 def test_a_fitted_posture_follows_its_backbone():
-    doc = scenes.SUITE_CLASSES["s-bend"](0)
+    doc = scenes.SUITE_CLASSES["coiled-start"](0)
     s = hgaplan.load_scenario(doc)
     path, info = _core.body_global_path(s)
     backbone = info["backbones"][-1]
     q = np.asarray(_core.fit_backbone(s, backbone))
     joints = plotting.arm_points(s, q)
     line = LineString(backbone)
-    # From the tip back along the backbone the joints lie on it, one link length apart; the
-    # slack's arc, its joints placed by arc length, shifts the whole chain by a little (the GA
-    # moves the tip onto the IG afterwards).
+    # From the tip back along the backbone the joints lie on it, one link length apart; the slack
+    # is an arc whose chords end exactly where that part begins.
     link = doc["robot"]["links"][0]
-    assert np.linalg.norm(joints[-1] - backbone[-1]) < 0.01 * link
+    assert np.linalg.norm(joints[-1] - backbone[-1]) < 1e-6 * link
     directions = np.diff(joints, axis=0)
-    on = [line.distance(Point(p)) < 0.01 * link for p in joints[::-1]]
+    on = [line.distance(Point(p)) < 1e-6 * link for p in joints[::-1]]
     assert sum(on) >= len(joints) // 2
     np.testing.assert_allclose(np.linalg.norm(directions, axis=1), doc["robot"]["links"])
 
@@ -154,7 +153,7 @@ def test_a_fitted_posture_follows_its_backbone():
 # `bench --suite general`, not asserted here).
 @pytest.mark.parametrize("name,instance", [("clutter-6", 1), ("clutter-6", 3), ("clutter-10", 0), ("clutter-16", 1),
                                            ("wrap-around", 0), ("wrap-around", 2), ("wall-contact", 0),
-                                           ("wall-contact", 1), ("horn", 0), ("horn", 1), ("gap", 1), ("gap", 2),
+                                           ("wall-contact", 2), ("horn", 0), ("horn", 1), ("gap", 2), ("gap", 3),
                                            ("reach-behind", 1), ("reach-behind", 3)])
 def test_suite_instances_plan_and_recheck(name, instance):
     doc = scenes.SUITE_CLASSES[name](instance)

@@ -384,32 +384,49 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
         const Vec2 normal(-u.y(), u.x());
         double side = turn < 0.0 ? 1.0 : -1.0;  // a left-turning arm bulges to the right of its chord
         if (flip) side = -side;
-        // The arc's angle theta: rest / dist = theta / (2 sin(theta / 2)), theta in (0, 2 pi).
-        double theta = 0.0;
+        // The circle through base and end on which the links, as chords, walk exactly from one to
+        // the other: radius r with 2 r sin(T(r) / 2) = dist, T(r) = sum_j 2 asin(l_j / 2r) the
+        // angle the chords subtend (below 2 pi). 2 r sin(T / 2) rises from about 0 (T near 2 pi)
+        // to rest (r large), so bisection finds it.
+        constexpr double two_pi = 2.0 * 3.14159265358979323846;
+        double longest = 0.0;
+        for (std::size_t j = 0; j < placed; ++j) longest = std::max(longest, robot.links[j]);
+        auto subtended = [&](double r) {
+            double t = 0.0;
+            for (std::size_t j = 0; j < placed; ++j) t += 2.0 * std::asin(std::min(1.0, robot.links[j] / (2.0 * r)));
+            return t;
+        };
+        double r = 0.0;
         if (dist > 1e-12 && rest > dist * (1.0 + 1e-9)) {
-            double lo = 1e-9, hi = 2.0 * 3.14159265358979323846 - 1e-9;
-            for (int it = 0; it < 100; ++it) {
+            double lo = 0.5 * longest, hi = 1e6 * rest;
+            if (subtended(lo) >= two_pi) {  // the smallest radius whose chords still leave a gap
+                double a = lo, b = hi;
+                for (int it = 0; it < 200; ++it) ((subtended(0.5 * (a + b)) >= two_pi) ? a : b) = 0.5 * (a + b);
+                lo = b;
+            }
+            for (int it = 0; it < 200; ++it) {
                 const double mid = 0.5 * (lo + hi);
-                (mid / (2.0 * std::sin(0.5 * mid)) < rest / dist ? lo : hi) = mid;
+                (2.0 * mid * std::sin(0.5 * subtended(mid)) < dist ? lo : hi) = mid;
             }
-            theta = 0.5 * (lo + hi);
+            r = 0.5 * (lo + hi);
         }
-        double along = 0.0;
-        for (std::size_t j = 0; j + 1 < placed; ++j) {
-            along += robot.links[j];
-            const double f = along / rest;
-            if (theta <= 0.0) {
-                joints[j + 1] = robot.base + (f * dist) * u;
-                continue;
+        if (r <= 0.0) {
+            double along = 0.0;
+            for (std::size_t j = 0; j + 1 < placed; ++j) {
+                along += robot.links[j];
+                joints[j + 1] = robot.base + (dist * along / rest) * u;
             }
-            // On the arc from base to end: centre on the bulge's far side, radius r.
-            const double r = dist / (2.0 * std::sin(0.5 * theta));
+        } else {
+            const double theta = subtended(r);
             const double h = r * std::cos(0.5 * theta);  // centre's offset from the chord's middle
             const Vec2 centre = robot.base + 0.5 * chord - side * h * normal;
             const Vec2 from = robot.base - centre;
-            const double a = -side * theta * f;  // sweep toward end
-            const double c = std::cos(a), s = std::sin(a);
-            joints[j + 1] = centre + Vec2(c * from.x() - s * from.y(), s * from.x() + c * from.y());
+            double a = 0.0;
+            for (std::size_t j = 0; j + 1 < placed; ++j) {
+                a -= side * 2.0 * std::asin(std::min(1.0, robot.links[j] / (2.0 * r)));  // sweep toward end
+                const double c = std::cos(a), sn = std::sin(a);
+                joints[j + 1] = centre + Vec2(c * from.x() - sn * from.y(), sn * from.x() + c * from.y());
+            }
         }
     }
     // Angles from the joint directions; the chain with the true link lengths follows them.

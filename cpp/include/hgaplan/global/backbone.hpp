@@ -83,9 +83,9 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
 /// taken up near the base, as a smooth bulge), bent to the side the `previous` posture's links
 /// there turn to (null: to the right of the chord; Slack::arc_flipped: to the other side), or
 /// (Slack::keep) keep the previous posture's angles, the backbone's part then starting where
-/// they end, or (Slack::zigzag) zig-zag about the straight line from the base. The arc's joints
-/// are placed by arc length, so the chain built from the angles ends a little off the backbone's
-/// end (the GA moves it onto the IG). Angles relative, clamped into the limits; `q` gets dof().
+/// they end, or (Slack::zigzag) zig-zag about the straight line from the base. The arc is the
+/// circle on which the links, as chords, reach the last joint placed exactly. Angles relative,
+/// clamped into the limits; `q` gets dof().
 enum class Slack {
     arc,          ///< a circular arc bulging to the side the previous posture turns to
     arc_flipped,  ///< the same arc bulging to the other side
