@@ -1,9 +1,18 @@
-"""Collision evaluations per second, single thread: hgaplan's checker next to a plain loop of
-Box2D overlap tests over all pairs (no broadphase, no early exit), in the same run.
+"""Collision checks per second, one thread, old against new in the same run.
 
-    python benchmarks/bench_collision.py [--evaluations N] [--repeats R]
+    python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300] [--quick]
 
-Prints medians over the repeats and the ratio; both sides compute forward kinematics.
+Configuration checks: hgaplan's checker as it is (``collides_batch``) against the checker as it
+was before issue 11 (``_core.collides_reference_batch``) on the same configurations (the report's
+scenes and perturbations of the start pose: a mix of valid and colliding), with the ns per
+link-piece pair next to a plain segment-crossing test, and the answers compared.
+
+Certified motion checks of one IG step: from a valid pose q0 to q1 = q0 plus a damped-least-
+squares step that moves the tip by the planner's default IG spacing (half the mean link length)
+toward a random point ("step"), and the same plus the GA's default mutation (each joint with
+probability 0.05 at the base to 0.3 at the tip, by N(0, 0.15) rad; "mutated"). As the GA does,
+all motions of a batch share one prepare_motion_start(q0). Old (``reference=True``) and new run
+on the same motions; the printed figures are medians over the repeats.
 """
 
 from __future__ import annotations
@@ -16,43 +25,141 @@ import numpy as np
 
 import hgaplan
 from hgaplan import _core
-from hgaplan.scenes import hexagon_scene, random_scene
+from hgaplan.scenes import random_scene
 
 
-def samples(scenario, n, rng, spread):
-    """Perturbations of the start pose, clipped to the limits: a mix of valid and colliding poses."""
-    lo, hi = scenario.joint_limits[:, 0], scenario.joint_limits[:, 1]
-    return np.clip(scenario.start + rng.normal(0.0, spread, size=(n, scenario.dof)), lo, hi)
+def scene(links: int, obstacles: int, seed: int = 0):
+    # The benchmark report's scenes (hgaplan.bench.collision_rate).
+    radius = (0.02, 0.07) if obstacles <= 30 else (0.008, 0.025)
+    return hgaplan.load_scenario(random_scene(seed, links, obstacles, radius=radius))
 
 
-def median_rate(fn, Q, repeats):
+def configurations(s, n: int, rng) -> np.ndarray:
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    spread = 0.15 * 6 / s.dof ** 0.5 / 2.5
+    return np.clip(s.start + rng.normal(0.0, spread, size=(n, s.dof)), lo, hi)
+
+
+def median_seconds(fn, repeats: int) -> float:
+    fn()  # warm-up
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        fn(Q)
+        fn()
         times.append(time.perf_counter() - t0)
-    return len(Q) / statistics.median(times)
+    return statistics.median(times)
+
+
+def dls_step(s, q: np.ndarray, target: np.ndarray, damping: float = 1e-3) -> np.ndarray:
+    p = s.forward(q)
+    lengths = np.diff(p, axis=0)
+    # d tip / d q_i = sum over links j >= i of the rotated link vector.
+    J = np.stack([-np.cumsum(lengths[::-1, 1])[::-1], np.cumsum(lengths[::-1, 0])[::-1]])
+    e = target - p[-1]
+    return q + J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(2), e)
+
+
+def motions(s, n: int, rng, mutated: bool):
+    """q0 (a valid pose near the start) and n one-IG-step targets, each valid as a configuration
+    (the GA checks the configuration before the motion)."""
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    q0 = s.start
+    spacing = 0.5 * float(np.mean(s.links)) if hasattr(s, "links") else 0.5 * float(
+        np.mean(np.linalg.norm(np.diff(s.forward(s.start), axis=0), axis=1)))
+    k = s.dof
+    rates = 0.05 + (0.3 - 0.05) * np.arange(k) / max(1, k - 1)
+    tip = s.forward(q0)[-1]
+    out = []
+    tries = 0
+    while len(out) < n and tries < 200 * n:
+        tries += 1
+        angle = rng.uniform(0, 2 * np.pi)
+        q1 = dls_step(s, q0, tip + spacing * np.array([np.cos(angle), np.sin(angle)]))
+        if mutated:
+            mask = rng.random(k) < rates
+            q1 = q1 + mask * rng.normal(0.0, 0.15, k)
+        q1 = np.clip(q1, lo, hi)
+        if not s.collides(q1):
+            out.append(q1)
+    return q0, np.array(out)
+
+
+def plain_segment_ns(n: int = 2_000_000) -> float:
+    rng = np.random.default_rng(0)
+    seg = rng.uniform(-1, 1, size=(n, 8))
+    t = median_seconds(lambda: _core.plain_segment_tests(seg), 3)
+    return 1e9 * t / n
+
+
+def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
+    print(f"\nConfiguration checks, one thread (plain segment-crossing test: {seg_ns:.1f} ns)")
+    print(f"{'links':>5}{'obst':>6}{'pieces':>7}{'colliding':>10}{'old /s':>13}{'new /s':>13}{'new/old':>9}"
+          f"{'ns/pair old':>13}{'ns/pair new':>13}{'same':>6}")
+    rows = []
+    for k in links:
+        for o in obstacles:
+            s = scene(k, o)
+            n = max(2000, evaluations * 6 // k)
+            Q = configurations(s, n, np.random.default_rng(0))
+            new = s.collides_batch(Q)
+            old = _core.collides_reference_batch(s, Q)
+            same = bool(np.array_equal(new, old))
+            t_new = median_seconds(lambda: s.collides_batch(Q), repeats)
+            t_old = median_seconds(lambda: _core.collides_reference_batch(s, Q), repeats)
+            pairs = k * len(s.pieces)
+            r_new, r_old = n / t_new, n / t_old
+            rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces), colliding=float(new.mean()),
+                             old=r_old, new=r_new, same=same))
+            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>13,.0f}{r_new:>13,.0f}"
+                  f"{r_new / r_old:>8.1f}x{1e9 / (r_old * pairs):>13.2f}{1e9 / (r_new * pairs):>13.2f}{'yes' if same else 'NO':>6}")
+    return rows
+
+
+def motion_rows(links, obstacles, count, repeats):
+    print("\nCertified motion checks of one IG step, one thread (shared prepare_motion_start)")
+    print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'new /s':>11}{'new/old':>9}"
+          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}{'new frees old rejects':>23}")
+    rows = []
+    for k in links:
+        for o in obstacles:
+            s = scene(k, o)
+            for mutated in (False, True):
+                q0, Q1 = motions(s, count, np.random.default_rng(1), mutated)
+                st_new, q_new = _core.check_motions_batch(s, q0, Q1)
+                st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
+                t_new = median_seconds(lambda: _core.check_motions_batch(s, q0, Q1), repeats)
+                t_old = median_seconds(lambda: _core.check_motions_batch(s, q0, Q1, reference=True), repeats)
+                n = len(Q1)
+                sharper = int(np.sum((st_new == 0) & (st_old != 0)))
+                worse = int(np.sum((st_new != 0) & (st_old == 0)))
+                row = dict(links=k, obstacles=len(s.obstacles), kind="mutated" if mutated else "step", motions=n,
+                           free=float(np.mean(st_new == 0)), old=n / t_old, new=n / t_new,
+                           queries_old=float(q_old.mean()), queries_new=float(q_new.mean()),
+                           us_per_query_old=1e6 * t_old / max(1, q_old.sum()),
+                           us_per_query_new=1e6 * t_new / max(1, q_new.sum()), sharper=sharper, worse=worse)
+                rows.append(row)
+                print(f"{k:>5}{len(s.obstacles):>6}{row['kind']:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
+                      f"{row['new']:>11,.0f}{row['new'] / row['old']:>8.1f}x{row['queries_old']:>14.1f}"
+                      f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}{row['us_per_query_new']:>10.3f}"
+                      f"{f'{sharper} (and {worse} the other way)':>23}")
+    return rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--evaluations", type=int, default=200_000)
+    parser.add_argument("--links", type=int, nargs="+", default=[6, 20, 50, 100])
+    parser.add_argument("--obstacles", type=int, nargs="+", default=[3, 30, 300])
+    parser.add_argument("--evaluations", type=int, default=100_000, help="configurations at 6 links (fewer for longer arms)")
+    parser.add_argument("--motions", type=int, default=300, help="motions per row")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--skip-configurations", action="store_true")
+    parser.add_argument("--skip-motions", action="store_true")
     args = parser.parse_args()
-    cases = [
-        ("6 links, 3 hexagons", hexagon_scene(), 0.15),
-        ("20 links, 30 obstacles", random_scene(1, 20, 30), 0.12),
-        ("100 links, 100 obstacles", random_scene(2, 100, 100, radius=(0.01, 0.03)), 0.02),
-    ]
-    print(f"{'scene':<26}{'pieces':>7}{'colliding':>10}{'hgaplan /s':>14}{'box2d all-pairs /s':>20}{'ratio':>8}")
-    for name, doc, spread in cases:
-        s = hgaplan.load_scenario(doc)
-        n = args.evaluations if s.dof <= 20 else args.evaluations // 10
-        Q = samples(s, n, np.random.default_rng(0), spread)
-        colliding = s.collides_batch(Q).mean()
-        ours = median_rate(s.collides_batch, Q, args.repeats)
-        ref = median_rate(lambda X: _core.box2d_reference_collides_batch(s, X), Q, args.repeats)
-        print(f"{name:<26}{len(s.pieces):>7}{colliding:>10.0%}{ours:>14,.0f}{ref:>20,.0f}{ours / ref:>7.1f}x")
+    seg_ns = plain_segment_ns()
+    if not args.skip_configurations:
+        configuration_rows(args.links, args.obstacles, args.evaluations, args.repeats, seg_ns)
+    if not args.skip_motions:
+        motion_rows(args.links, args.obstacles, args.motions, args.repeats)
 
 
 if __name__ == "__main__":

@@ -20,5 +20,6 @@ struct ScenarioHandle {
 void init_scenario(pybind11::module_& m);
 void init_global(pybind11::module_& m);
 void init_planner(pybind11::module_& m);
+void init_collision(pybind11::module_& m);
 
 }  // namespace hgaplan::python

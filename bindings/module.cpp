@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
     hgaplan::python::init_scenario(m);
     hgaplan::python::init_global(m);
     hgaplan::python::init_planner(m);
+    hgaplan::python::init_collision(m);
 }

@@ -1,4 +1,5 @@
 #include "hgaplan/collision/checker.hpp"
+#include "hgaplan/collision/reference.hpp"
 
 #include "hgaplan/geometry/polygon_ops.hpp"
 #include "hgaplan/kinematics/forward.hpp"
@@ -286,6 +287,31 @@ struct CollisionChecker::Impl {
         return {};
     }
 
+    /// The pre-issue-11 first_contact, kept as the reference (see reference.hpp).
+    Contact first_contact_reference(const double* xy) const {
+        const std::size_t k = robot.dof();
+        Scratch<LinkShape, 32> scratch(k);
+        LinkShape* shapes = scratch.data();
+        for (std::size_t i = 0; i < k; ++i) {
+            shapes[i] = link_shape(xy, i, half_width);
+            if (outside_bounds(shapes[i])) return {Contact::Kind::wall, static_cast<int>(i), -1};
+        }
+        for (std::size_t i = 0; i < k; ++i) {
+            const int piece = piece_hit(shapes[i]);
+            if (piece >= 0) return {Contact::Kind::obstacle, static_cast<int>(i), pieces[piece].owner};
+        }
+        if (robot.self_collision) {
+            for (std::size_t i = 0; i + 2 < k; ++i) {
+                for (std::size_t j = i + 2; j < k; ++j) {
+                    if (shapes[i].box.overlaps(shapes[j].box) && links_overlap(shapes[i], shapes[j])) {
+                        return {Contact::Kind::self, static_cast<int>(i), static_cast<int>(j)};
+                    }
+                }
+            }
+        }
+        return {};
+    }
+
     /// `moving_points_only`: for link 0 of a segment arm, measure the wall distance from its far
     /// end alone. The base never moves and lies in the closed bounds, and a segment from a point
     /// inside a convex region stays inside while its other end does, so the far end's distance to
@@ -420,6 +446,18 @@ double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std
     if (links_overlap(sa, sb)) return 0.0;
     const double d = outline_distance(sa.points.data(), sa.count, sb.points.data(), sb.count);
     return d <= impl_->tolerance ? 0.0 : d;
+}
+
+bool collides_positions_reference(const CollisionChecker& checker, const double* xy) {
+    return checker.impl_->first_contact_reference(xy).collides();
+}
+
+bool collides_reference(const CollisionChecker& checker, const double* q) {
+    const Robot& robot = checker.robot();
+    if (!robot.within_limits(q)) return true;
+    Scratch<double, 66> xy(2 * (robot.dof() + 1));
+    forward_into(robot, q, xy.data());
+    return collides_positions_reference(checker, xy.data());
 }
 
 }  // namespace hgaplan

@@ -6,12 +6,19 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#ifdef HGA_DEBUG_MOTION
+#include <cstdio>
+#include <cstdlib>
+#endif
 
 namespace hgaplan {
 
 namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
+constexpr std::size_t block = MotionStart::pair_block;
+/// Up to this many links the second, quadratic safe step is used (its table is k x k).
+constexpr std::size_t quadratic_links = 128;
 
 Contact limits_contact(const Robot& robot, const double* q) {
     Contact c;
@@ -25,23 +32,24 @@ Contact limits_contact(const Robot& robot, const double* q) {
     return c;
 }
 
-}  // namespace
-
-namespace {
-
-// The constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs.
+// The constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs
+// (a, b), b >= a + 2, listed (0,2), (0,3), ..., (1,3), ...; offset[a] is the index of (a, a + 2).
 void list_pairs(const Robot& robot, MotionScratch& s) {
     const std::size_t k = robot.dof();
     s.pair_a.clear();
     s.pair_b.clear();
+    s.offset.assign(k, 0);
     if (!robot.self_collision) return;
     for (std::size_t a = 0; a < k; ++a) {
+        s.offset[a] = s.pair_a.size();
         for (std::size_t b = a + 2; b < k; ++b) {
             s.pair_a.push_back(static_cast<int>(a));
             s.pair_b.push_back(static_cast<int>(b));
         }
     }
 }
+
+std::size_t blocks_of_row(std::size_t k, std::size_t a) { return k > a + 2 ? (k - a - 2 + block - 1) / block : 0; }
 
 // A lower bound of the distance between links a and b (segments, or bars of full width w): the
 // midpoints' distance minus both half-lengths and the width.
@@ -50,6 +58,39 @@ double pair_lower_bound(const Robot& robot, const double* xy, std::size_t a, std
     const double bx = 0.5 * (xy[2 * b] + xy[2 * b + 2]), by = 0.5 * (xy[2 * b + 1] + xy[2 * b + 3]);
     return std::hypot(ax - bx, ay - by) - 0.5 * (robot.links[a] + robot.links[b]) - robot.width;
 }
+
+/// Forward kinematics of one configuration, computed link by link only as far as asked: the
+/// motion check's constraints at one t rarely need the whole arm. Same operations in the same
+/// order as forward_into, so the positions are the same.
+struct LazyForward {
+    const Robot* robot = nullptr;
+    const double* q = nullptr;
+    double* xy = nullptr;
+    std::size_t done = 0;  // links whose far joint is in xy
+    double x = 0.0, y = 0.0, heading = 0.0;
+
+    void reset(const Robot& r, const double* angles, double* out) {
+        robot = &r;
+        q = angles;
+        xy = out;
+        done = 0;
+        x = r.base.x();
+        y = r.base.y();
+        heading = 0.0;
+        xy[0] = x;
+        xy[1] = y;
+    }
+    /// Makes joints 0..link+1 (both ends of `link`) available.
+    void upto(std::size_t link) {
+        for (; done <= link; ++done) {
+            heading += q[done];
+            x += robot->links[done] * std::cos(heading);
+            y += robot->links[done] * std::sin(heading);
+            xy[2 * done + 2] = x;
+            xy[2 * done + 3] = y;
+        }
+    }
+};
 
 }  // namespace
 
@@ -60,13 +101,23 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     start.q.assign(q0, q0 + k);
     MotionScratch s;
     list_pairs(robot, s);
-    std::vector<double> xy(2 * (k + 1));
+    std::vector<double>& xy = start.xy;
+    xy.resize(2 * (k + 1));
     forward_into(robot, q0, xy.data());
     start.distance.resize(k + s.pair_a.size());
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     for (std::size_t p = 0; p < s.pair_a.size(); ++p)
         start.distance[k + p] = checker.link_pair_distance(xy.data(), static_cast<std::size_t>(s.pair_a[p]),
                                                            static_cast<std::size_t>(s.pair_b[p]));
+    if (robot.self_collision) {
+        for (std::size_t a = 0; a < k; ++a) {
+            const std::size_t n = k > a + 2 ? k - a - 2 : 0;
+            for (std::size_t first = 0; first < n; first += block) {
+                const double* d = start.distance.data() + k + s.offset[a] + first;
+                start.pair_block_min.push_back(*std::min_element(d, d + std::min(block, n - first)));
+            }
+        }
+    }
     return start;
 }
 
@@ -87,99 +138,211 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
     }
 
-    list_pairs(robot, s);
+    if (s.pair_a.size() != (robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0) || s.offset.size() != k)
+        list_pairs(robot, s);
     const std::size_t m = k + s.pair_a.size();
     s.q.resize(k);
     s.xy.resize(2 * (k + 1));
     s.dq.resize(k);
     s.bound.resize(m);
 
-    for (std::size_t i = 0; i < k; ++i) s.dq[i] = q1[i] - q0[i];
     const double half_width = 0.5 * robot.width;
-    // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i.
-    // R(i, j) = l_i + ... + l_j + w/2: no point of link j is farther from joint i.
-    s.cum.assign(k + 1, 0.0);
-    for (std::size_t i = 0; i < k; ++i) s.cum[i + 1] = s.cum[i] + robot.links[i];
-    auto reach_bound = [&](std::size_t i, std::size_t j) { return s.cum[j + 1] - s.cum[i] + half_width; };
-    // Up to 64 links the bounds are summed term by term, O(k^3), and the second, quadratic safe
-    // step below is used; beyond, the bounds come from suffix sums S_j(i) =
-    // sum_{i <= l <= j} R(l, j) |dq_l|, O(k^2) (link j: S_j(0), pair (a, j): S_j(a + 1)), and
-    // the step is d / B alone.
-    const bool small = k <= 64;
-    if (small) {
-        for (std::size_t j = 0; j < k; ++j) {
-            double b = 0.0;
-            for (std::size_t i = 0; i <= j; ++i) b += reach_bound(i, j) * std::fabs(s.dq[i]);
-            s.bound[j] = b;
-        }
-        for (std::size_t p = 0; p < s.pair_a.size(); ++p) {
-            const auto a = static_cast<std::size_t>(s.pair_a[p]);
-            const auto b = static_cast<std::size_t>(s.pair_b[p]);
-            double bb = 0.0;
-            for (std::size_t i = a + 1; i <= b; ++i) bb += reach_bound(i, b) * std::fabs(s.dq[i]);
-            s.bound[k + p] = bb;
-        }
-        // tail(m, j) = sum_{m <= i <= j} |dq_i| G(i, j), G(i, j) = sum_{i < l <= j} R(l, j) |dq_l|
-        // being the rate at which the distance from joint i to link j can grow (k x k, row j).
-        s.tail.assign(k * k, 0.0);
-        for (std::size_t j = 0; j < k; ++j) {
+    // R(i, j) = l_i + ... + l_j + w/2 = cum[j+1] - cum[i] + w/2: no point of link j is farther
+    // from joint i. The bound of link j is B_j = sum_{i <= j} R(i, j) |dq_i|, of pair (a, b)
+    // B_ab = sum_{a < i <= b} R(i, b) |dq_i|. With prefix sums A_j = sum_{i <= j} |dq_i| and
+    // C_j = sum_{i <= j} cum[i] |dq_i| both are O(1): B_ab = (cum[b+1] + w/2)(A_b - A_a) -
+    // (C_b - C_a). The differences cancel, so each bound gets 1e-12 (cum[b+1] + w/2) A_b + C_b)
+    // added: more than the rounding of sums of up to 1000 terms, so the bound is never below
+    // the exact one (a larger bound only shortens steps).
+    s.cum.resize(k + 1);
+    s.prefix_a.resize(k + 1);
+    s.prefix_c.resize(k + 1);
+    s.cum[0] = 0.0;
+    s.prefix_a[0] = 0.0;  // prefix_a[i + 1] = A_i, so prefix_a[a + 1] = A_a and prefix_a[0] = A_{-1}
+    s.prefix_c[0] = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+        s.dq[i] = q1[i] - q0[i];
+        s.cum[i + 1] = s.cum[i] + robot.links[i];
+        const double ad = std::fabs(s.dq[i]);
+        s.prefix_a[i + 1] = s.prefix_a[i] + ad;
+        s.prefix_c[i + 1] = s.prefix_c[i] + s.cum[i] * ad;
+    }
+    // Joints first..b move link b: the bound of link b (first = 0) or of pair (first - 1, b).
+    auto reach_sum = [&](std::size_t first, std::size_t b) {
+        const double cb = s.cum[b + 1] + half_width;
+        const double da = s.prefix_a[b + 1] - s.prefix_a[first];
+        const double dc = s.prefix_c[b + 1] - s.prefix_c[first];
+        return std::max(0.0, cb * da - dc) + 1e-12 * (cb * s.prefix_a[b + 1] + s.prefix_c[b + 1]);
+    };
+    for (std::size_t j = 0; j < k; ++j) s.bound[j] = reach_sum(0, j);
+
+    // The quadratic safe step (arms up to quadratic_links): tail(j, i) = sum_{i <= m <= j}
+    // |dq_m| G(m, j), G(m, j) = sum_{m < l <= j} R(l, j) |dq_l| being the rate at which the
+    // distance from joint m to link j can grow. Row j is filled the first time it is needed.
+    const bool quadratic = k <= quadratic_links;
+    if (quadratic) {
+        s.tail.resize(k * k);
+        s.tail_done.assign(k, 0);
+    }
+    auto tail_row = [&](std::size_t j) {
+        double* row = s.tail.data() + j * k;
+        if (!s.tail_done[j]) {
             double g = 0.0, t_sum = 0.0;
             for (std::size_t i = j + 1; i-- > 0;) {
-                if (i < j) g += reach_bound(i + 1, j) * std::fabs(s.dq[i + 1]);
+                if (i < j) g += (s.cum[j + 1] - s.cum[i + 1] + half_width) * std::fabs(s.dq[i + 1]);
                 t_sum += std::fabs(s.dq[i]) * g;
-                s.tail[j * k + i] = t_sum;
+                row[i] = t_sum;
             }
+            s.tail_done[j] = 1;
         }
-    } else {
-        s.suffix.assign(k + 1, 0.0);
-        // offset[a]: index of pair (a, a + 2) among the pairs, listed (0,2), (0,3), ..., (1,3), ...
-        s.offset.assign(k, 0);
-        for (std::size_t a = 1; a < k; ++a) s.offset[a] = s.offset[a - 1] + (k > a + 1 ? k - a - 1 : 0);
-        for (std::size_t j = 0; j < k; ++j) {
-            double acc = 0.0;
-            for (std::size_t i = j + 1; i-- > 0;) {
-                acc += reach_bound(i, j) * std::fabs(s.dq[i]);
-                s.suffix[i] = acc;
-            }
-            s.bound[j] = s.suffix[0];
-            if (robot.self_collision) {
-                for (std::size_t a = 0; a + 2 <= j; ++a) s.bound[k + s.offset[a] + (j - a - 2)] = s.suffix[a + 1];
-            }
-        }
-    }
+        return row;
+    };
+    LazyForward fk;
     // sum_{first <= i <= j} |dq_i| r_ij(t), r_ij the current largest distance from joint i to
-    // link j's ends, plus w/2.
+    // link j's ends, plus w/2 (positions at the current t, up to link j, in s.xy).
     auto current_rate = [&](std::size_t first, std::size_t j) {
         const double* xy = s.xy.data();
+        const double xa = xy[2 * j], ya = xy[2 * j + 1], xb = xy[2 * j + 2], yb = xy[2 * j + 3];
         double b = 0.0;
         for (std::size_t i = first; i <= j; ++i) {
             const double ad = std::fabs(s.dq[i]);
-            if (ad == 0.0) continue;
-            const double r0 = std::hypot(xy[2 * j] - xy[2 * i], xy[2 * j + 1] - xy[2 * i + 1]);
-            const double r1 = std::hypot(xy[2 * j + 2] - xy[2 * i], xy[2 * j + 3] - xy[2 * i + 1]);
-            b += ad * (std::max(r0, r1) + half_width);
+            const double r0 = (xa - xy[2 * i]) * (xa - xy[2 * i]) + (ya - xy[2 * i + 1]) * (ya - xy[2 * i + 1]);
+            const double r1 = (xb - xy[2 * i]) * (xb - xy[2 * i]) + (yb - xy[2 * i + 1]) * (yb - xy[2 * i + 1]);
+            b += ad * (std::sqrt(std::max(r0, r1)) + half_width);
         }
         return b;
     };
-    // The safe step for constraint c at distance d (positions at the current t in s.xy): the
-    // larger of d / B and the root h of b h + a h^2 = d; both bound the displacement over h.
-    auto safe_step = [&](std::size_t c, double d) {
+    // The safe step for constraint c at distance d: the larger of d / B and the root h of
+    // b h + a h^2 = d; both bound the displacement over h. `positions` says whether s.xy holds
+    // the configuration the distance was measured at (the quadratic step needs it).
+    auto safe_step = [&](std::size_t c, double d, bool positions) {
         const double B = s.bound[c];
         if (!(B > 0.0)) return infinity;
-        if (!small) return d / B;
+        const double linear = d / B;
+        if (linear >= 1.0 || !quadratic || !positions) return linear;
         const std::size_t first = c < k ? 0 : static_cast<std::size_t>(s.pair_a[c - k]) + 1;
         const std::size_t j = c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]);
         const double b = current_rate(first, j);
-        const double a = 0.5 * s.tail[j * k + first];
+        const double a = 0.5 * tail_row(j)[first];
         const double h2 = a > 0.0 ? 2.0 * d / (b + std::sqrt(b * b + 4.0 * a * d)) : (b > 0.0 ? d / b : infinity);
-        return std::max(d / B, h2);
+        return std::max(linear, h2);
     };
 
-    // Fast rejection: a collision found at a sample is a real one, and most motions that collide
-    // do so at one of a few samples. The samples follow the van der Corput sequence (1/2, 1/4,
-    // 3/4, 1/8, ...) and end at t = 1: 2 for a motion whose tip moves at most one shortest
-    // link, more for longer sweeps, at most 16. Only a motion whose samples are all free pays for
-    // the certificate below.
+    const double tol = checker.tolerance();
+    // The distance of constraint c at the current t: exact, or for a link pair a cheap lower
+    // bound when that already certifies the rest of the motion.
+    auto measure = [&](std::size_t c, double t_now) {
+        ++result.queries;
+        if (c < k) {
+            fk.upto(c);
+            return checker.link_clearance(s.xy.data(), c);
+        }
+        const auto a = static_cast<std::size_t>(s.pair_a[c - k]);
+        const auto b = static_cast<std::size_t>(s.pair_b[c - k]);
+        fk.upto(b);
+        const double lower = pair_lower_bound(robot, s.xy.data(), a, b);
+        if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
+        return checker.link_pair_distance(s.xy.data(), a, b);
+    };
+    auto fail = [&](double t, std::size_t c) {
+        result.status = MotionStatus::contact;
+        result.t = t;
+        result.contact = checker.check(s.q.data());
+        if (!result.contact.collides()) {
+            // Within the tolerance but not overlapping: name the constraint.
+            if (c < k) {
+                result.contact.kind = Contact::Kind::obstacle;
+                result.contact.link = static_cast<int>(c);
+            } else {
+                result.contact.kind = Contact::Kind::self;
+                result.contact.link = s.pair_a[c - k];
+                result.contact.other = s.pair_b[c - k];
+            }
+        }
+        return result;
+    };
+
+    // Step 1, the constraints at t = 0. A constraint whose distance is at least its bound is
+    // certified for the whole motion and never looked at again; the others go into a min-heap of
+    // (horizon, constraint), so each later step costs O(log m) however many constraints there
+    // are (a long arm has k + (k-1)(k-2)/2 of them). With a prepared start, whole blocks of
+    // pairs are certified at once: their bounds grow with b, so the block's last bound bounds
+    // all of them.
+    std::copy(q0, q0 + k, s.q.begin());
+    fk.reset(robot, s.q.data(), s.xy.data());
+    const bool have_start = start && start->distance.size() == m && start->q.size() == k;
+    std::size_t n_blocks = 0;
+    if (have_start && robot.self_collision)
+        for (std::size_t a = 0; a < k; ++a) n_blocks += blocks_of_row(k, a);
+    const bool have_blocks = have_start && start->pair_block_min.size() == n_blocks;
+    auto later = [](const std::pair<double, std::size_t>& x, const std::pair<double, std::size_t>& y) {
+        return x.first > y.first || (x.first == y.first && x.second > y.second);
+    };
+    auto& heap = s.heap;
+    heap.clear();
+    bool out_of_budget = false;
+    if (have_start && start->xy.size() == s.xy.size()) {
+        std::copy(start->xy.begin(), start->xy.end(), s.xy.begin());
+        fk.done = k;
+    }
+    auto consider = [&](std::size_t c, double d) {
+        if (!(d > tol)) return false;
+        double h = safe_step(c, d, false);
+        if (h < 1.0 && quadratic) {
+            fk.upto(c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]));
+            h = safe_step(c, d, true);
+        }
+        if (h < 1.0) heap.emplace_back(h, c);
+        return true;
+    };
+    for (std::size_t j = 0; j < k; ++j) {
+        if (!have_start && result.queries >= options.max_queries) {
+            out_of_budget = true;
+            break;
+        }
+        const double d = have_start ? start->distance[j] : measure(j, 0.0);
+        if (!consider(j, d)) return fail(0.0, j);
+    }
+    if (robot.self_collision && !out_of_budget) {
+        std::size_t block_index = 0;
+        for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
+            const std::size_t row = k + s.offset[a];
+            for (std::size_t first = a + 2; first < k; first += block, ++block_index) {
+                const std::size_t last = std::min(k, first + block) - 1;
+                if (have_blocks && start->pair_block_min[block_index] >= reach_sum(a + 1, last) &&
+                    start->pair_block_min[block_index] > tol) {
+                    continue;  // the whole block is certified for t in [0, 1]
+                }
+                for (std::size_t b = first; b <= last; ++b) {
+                    const std::size_t c = row + (b - a - 2);
+                    s.bound[c] = reach_sum(a + 1, b);
+                    double d;
+                    if (have_start) {
+                        d = start->distance[c];
+                    } else {
+                        if (result.queries >= options.max_queries) {
+                            out_of_budget = true;
+                            break;
+                        }
+                        d = measure(c, 0.0);
+                    }
+                    if (!consider(c, d)) return fail(0.0, c);
+                }
+            }
+        }
+    }
+    if (out_of_budget) {
+        result.status = MotionStatus::budget;
+        result.t = 0.0;
+        return result;
+    }
+    if (heap.empty()) return result;  // every constraint is certified for the whole motion
+
+    // Step 2, fast rejection: a collision found at a sample is a real one, and most motions that
+    // collide do so at one of a few samples. The samples follow the van der Corput sequence (1/2,
+    // 1/4, 3/4, 1/8, ...) and end at t = 1: 2 for a motion whose tip moves at most one shortest
+    // link, more for longer sweeps, at most 16. Only motions that step 1 could not certify at
+    // once get here.
     const double sweep = k ? s.bound[k - 1] : 0.0;  // the tip's bound is the largest
     constexpr std::size_t max_probes = 16;
     std::size_t probes = 2;
@@ -203,64 +366,12 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
     }
 
-    const double tol = checker.tolerance();
-    // The distance of constraint c at the current t: exact, or for a link pair a cheap lower
-    // bound when that already certifies the rest of the motion.
-    auto measure = [&](std::size_t c, double t_now) {
-        ++result.queries;
-        if (c < k) return checker.link_clearance(s.xy.data(), c);
-        const auto a = static_cast<std::size_t>(s.pair_a[c - k]);
-        const auto b = static_cast<std::size_t>(s.pair_b[c - k]);
-        const double lower = pair_lower_bound(robot, s.xy.data(), a, b);
-        if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
-        return checker.link_pair_distance(s.xy.data(), a, b);
-    };
-    auto fail = [&](double t, std::size_t c) {
-        result.status = MotionStatus::contact;
-        result.t = t;
-        result.contact = checker.check(s.q.data());
-        if (!result.contact.collides()) {
-            // Within the tolerance but not overlapping: name the constraint.
-            if (c < k) {
-                result.contact.kind = Contact::Kind::obstacle;
-                result.contact.link = static_cast<int>(c);
-            } else {
-                result.contact.kind = Contact::Kind::self;
-                result.contact.link = s.pair_a[c - k];
-                result.contact.other = s.pair_b[c - k];
-            }
-        }
-        return result;
-    };
-
-    std::copy(q0, q0 + k, s.q.begin());
-    forward_into(robot, s.q.data(), s.xy.data());
-    const bool have_start = start && start->distance.size() == m && start->q.size() == k;
-    // A min-heap of (horizon, constraint): only constraints whose horizon is before t = 1 are
-    // kept, and each step costs O(log m) however many constraints there are (a long arm has
-    // k + (k-1)(k-2)/2 of them).
-    auto later = [](const std::pair<double, std::size_t>& x, const std::pair<double, std::size_t>& y) {
-        return x.first > y.first || (x.first == y.first && x.second > y.second);
-    };
-    auto& heap = s.heap;
-    heap.clear();
-    for (std::size_t c = 0; c < m; ++c) {
-        if (!have_start && result.queries >= options.max_queries) {
-            result.status = MotionStatus::budget;
-            result.t = 0.0;
-            return result;
-        }
-        const double d = have_start ? start->distance[c] : measure(c, 0.0);
-        if (!(d > tol)) return fail(0.0, c);
-        const double h = safe_step(c, d);
-        if (h < 1.0) heap.emplace_back(h, c);
-    }
+    // Step 3, conservative advancement of the remaining constraints.
     std::make_heap(heap.begin(), heap.end(), later);
-
     while (!heap.empty()) {
         const double t = heap.front().first;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + t * s.dq[i];
-        forward_into(robot, s.q.data(), s.xy.data());
+        fk.reset(robot, s.q.data(), s.xy.data());
         while (!heap.empty() && heap.front().first <= t) {
             std::pop_heap(heap.begin(), heap.end(), later);
             const std::size_t c = heap.back().second;
@@ -271,10 +382,13 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 return result;
             }
             const double d = measure(c, t);
+#ifdef HGA_DEBUG_MOTION
+            if (std::getenv("HGA_DEBUG_MOTION")) std::fprintf(stderr, "pop %zu %s %g d=%g B=%g\n", c, c < k ? "link" : "pair", t, d, s.bound[c]);
+#endif
             if (!(d > tol)) return fail(t, c);
             // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
             // the constraint is measured again and the budget ends it).
-            const double h = t + safe_step(c, d);
+            const double h = t + safe_step(c, d, true);
             if (h < 1.0) {
                 heap.emplace_back(h, c);
                 std::push_heap(heap.begin(), heap.end(), later);

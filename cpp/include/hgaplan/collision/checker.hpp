@@ -77,6 +77,7 @@ public:
     double tolerance() const;
 
 private:
+    friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

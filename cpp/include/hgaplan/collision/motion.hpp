@@ -58,6 +58,10 @@ struct MotionScratch {
     std::vector<int> pair_a, pair_b;
     std::vector<std::size_t> offset;
     std::vector<std::pair<double, std::size_t>> heap;
+    // Used by the fast check (issue 11): prefix sums of |dq|, bounds of the constraints that are
+    // not certified at once, and which rows of `tail` are computed.
+    std::vector<double> prefix_a, prefix_c, block_bound;
+    std::vector<char> tail_done;
 };
 
 /// The distances at a motion's start configuration, shared by every motion that starts there
@@ -67,6 +71,13 @@ struct MotionStart {
     /// Per constraint: link clearances, then non-adjacent link-pair distances (pairs in order
     /// (0,2), (0,3), ..., (1,3), ...).
     std::vector<double> distance;
+    /// For each link a, the smallest of its pair distances over each block of
+    /// `pair_block` consecutive far links b (b = a + 2, a + 3, ...): lets check_motion certify a
+    /// whole block of pairs with one comparison. Left empty, each pair is compared alone.
+    std::vector<double> pair_block_min;
+    /// q's joint positions (as from forward_into); may be left empty.
+    std::vector<double> xy;
+    static constexpr std::size_t pair_block = 16;
 };
 
 /// Measures the constraints at q0 once.

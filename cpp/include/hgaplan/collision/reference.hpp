@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The configuration and motion checks as they were before the long-arm work (issue 11), kept
+/// beside the fast paths so that benchmarks compare old and new in one run and tests check that
+/// configuration answers are unchanged. Not meant for planning: they are slower, not different.
+#include "hgaplan/collision/motion.hpp"
+
+namespace hgaplan {
+
+/// The previous CollisionChecker::collides_positions: every link against the walls, then the
+/// obstacles (broadphase per link), then every non-adjacent pair (box test, then exact).
+bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
+
+/// The previous CollisionChecker::collides (limits, forward kinematics, then as above).
+bool collides_reference(const CollisionChecker& checker, const double* q);
+
+/// The previous check_motion (same certificate family, all constraints listed per motion).
+MotionResult check_motion_reference(const CollisionChecker& checker, const double* q0, const double* q1,
+                                    const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr,
+                                    const MotionStart* start = nullptr);
+
+}  // namespace hgaplan
