@@ -39,7 +39,7 @@ struct Piece {
 /// A link's outline: 2 points (a segment) or 4 corners of a bar, counter-clockwise.
 struct LinkShape {
     std::array<Vec2, 4> points;
-    int count = 2;
+    int count;  // no default: an array of shapes must cost nothing to create (link_shape sets it)
     Box box;
 };
 
@@ -199,6 +199,215 @@ struct CollisionChecker::Impl {
     double pad = 0.0;
 
     static constexpr std::size_t tree_threshold = 24;
+
+    // The configuration check's broadphase (issue 11): a uniform grid over the pieces' boxes
+    // (cell -> pieces whose box meets the cell, in CSR form), and the boxes again as arrays.
+    // Cells are found with one monotone formula for links and pieces, so a link box that
+    // overlaps a piece box always shares a cell with it: the grid drops only pairs whose boxes
+    // are apart, and the answers are those of the all-pairs scan.
+    double grid_x0 = 0.0, grid_y0 = 0.0, grid_inv = 1.0;
+    int grid_nx = 1, grid_ny = 1;
+    std::vector<int> cell_start, cell_items;
+    /// Self-collision: arms of at least this many links sort their links into strips (below).
+    static constexpr std::size_t strip_threshold = 12;
+    /// Up to this many pieces the configuration check scans their boxes instead of the grid.
+    static constexpr std::size_t scan_threshold = 8;
+    std::vector<Box> piece_boxes;
+
+    int cell_x(double x) const { return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1); }
+    int cell_y(double y) const { return std::clamp(static_cast<int>(std::floor((y - grid_y0) * grid_inv)), 0, grid_ny - 1); }
+
+    void build_grid() {
+        piece_boxes.clear();
+        for (const Piece& p : pieces) piece_boxes.push_back(p.box);
+        const Bounds& b = workspace.bounds;
+        double x0 = b.xmin, y0 = b.ymin, x1 = b.xmax, y1 = b.ymax;
+        for (const Piece& p : pieces) {
+            x0 = std::min(x0, p.box.xmin);
+            y0 = std::min(y0, p.box.ymin);
+            x1 = std::max(x1, p.box.xmax);
+            y1 = std::max(y1, p.box.ymax);
+        }
+        // About four cells per piece, square, at most 2^16 cells.
+        const double target = std::clamp(4.0 * static_cast<double>(pieces.size()), 1.0, 65536.0);
+        const double w = std::max(x1 - x0, 1e-300), h = std::max(y1 - y0, 1e-300);
+        const double cell = std::sqrt(w * h / target);
+        grid_x0 = x0;
+        grid_y0 = y0;
+        grid_inv = 1.0 / cell;
+        grid_nx = static_cast<int>(std::clamp(std::ceil(w / cell), 1.0, 65536.0));
+        grid_ny = static_cast<int>(std::clamp(std::ceil(h / cell), 1.0, 65536.0));
+        const std::size_t cells = static_cast<std::size_t>(grid_nx) * static_cast<std::size_t>(grid_ny);
+        std::vector<std::vector<int>> lists(cells);
+        for (std::size_t i = 0; i < pieces.size(); ++i) {
+            const Box& pb = pieces[i].box;
+            for (int cy = cell_y(pb.ymin); cy <= cell_y(pb.ymax); ++cy)
+                for (int cx = cell_x(pb.xmin); cx <= cell_x(pb.xmax); ++cx)
+                    lists[static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx)]
+                        .push_back(static_cast<int>(i));
+        }
+        cell_start.assign(cells + 1, 0);
+        cell_items.clear();
+        for (std::size_t c = 0; c < cells; ++c) {
+            cell_items.insert(cell_items.end(), lists[c].begin(), lists[c].end());
+            cell_start[c + 1] = static_cast<int>(cell_items.size());
+        }
+    }
+
+    /// Any crossing of non-adjacent links, all pairs with a box test first (short arms). `links`
+    /// gives box(i) and shape(i).
+    template <class Links>
+    static bool self_all_pairs(const Links& links, std::size_t k) {
+        for (std::size_t i = 0; i + 2 < k; ++i) {
+            const Box bi = links.box(i);
+            for (std::size_t j = i + 2; j < k; ++j) {
+                if (bi.overlaps(links.box(j)) && links_overlap(links.shape(i), links.shape(j))) return true;
+            }
+        }
+        return false;
+    }
+
+    /// The same answer as self_all_pairs with a broadphase: the links are sorted into vertical
+    /// strips of width W (a little more than the widest link box) by their boxes' xmin, with a
+    /// counting sort. Two boxes that overlap have xmin less than W apart, so they lie in the same
+    /// or neighbouring strips; only those pairs get the box test. O(k + strips + close pairs).
+    template <class Links>
+    static bool self_strips(const Links& links, std::size_t k) {
+        double x0 = links.box(0).xmin, x1 = x0, widest = 0.0;
+        for (std::size_t i = 0; i < k; ++i) {
+            const Box bi = links.box(i);
+            x0 = std::min(x0, bi.xmin);
+            x1 = std::max(x1, bi.xmin);
+            widest = std::max(widest, bi.xmax - bi.xmin);
+        }
+        // The margin covers the rounding of the widths and of the strip formula (relative 1e-16
+        // per strip, at most 4k strips).
+        const double w = widest * (1.0 + 1e-9) + 1e-300;
+        const double strips_needed = std::floor((x1 - x0) / w) + 1.0;
+        const std::size_t strips = static_cast<std::size_t>(std::min(strips_needed, 4.0 * static_cast<double>(k)));
+        if (strips <= 2) return self_all_pairs(links, k);
+        const double inv = 1.0 / w;
+        Scratch<int, 512> strip_of(k), count(strips + 1), order(k);
+        int* so = strip_of.data();
+        int* cnt = count.data();
+        int* ord = order.data();
+        std::fill(cnt, cnt + strips + 1, 0);
+        for (std::size_t i = 0; i < k; ++i) {
+            const double f = std::floor((links.box(i).xmin - x0) * inv);
+            so[i] = static_cast<int>(std::min(f, static_cast<double>(strips - 1)));
+            ++cnt[so[i] + 1];
+        }
+        for (std::size_t s = 0; s < strips; ++s) cnt[s + 1] += cnt[s];
+        // cnt[s] is now where strip s begins in `order`; fill, then restore the starts.
+        for (std::size_t i = 0; i < k; ++i) ord[cnt[so[i]]++] = static_cast<int>(i);
+        for (std::size_t s = strips; s > 0; --s) cnt[s] = cnt[s - 1];
+        cnt[0] = 0;
+        for (std::size_t s = 0; s < strips; ++s) {
+            const int end = cnt[std::min(s + 2, strips)];  // the rest of strip s and all of s + 1
+            for (int u = cnt[s]; u < cnt[s + 1]; ++u) {
+                const std::size_t i = static_cast<std::size_t>(ord[u]);
+                const Box bi = links.box(i);
+                for (int v = u + 1; v < end; ++v) {
+                    const std::size_t j = static_cast<std::size_t>(ord[v]);
+                    if ((i > j ? i - j : j - i) < 2 || !bi.overlaps(links.box(j))) continue;
+                    // links_overlap in the all-pairs scan's argument order: near touching, its
+                    // rounding depends on which link comes first.
+                    if (i < j ? links_overlap(links.shape(i), links.shape(j)) : links_overlap(links.shape(j), links.shape(i)))
+                        return true;
+                }
+            }
+        }
+        return false;
+    }
+
+    /// Segment links seen through their boxes, kept as arrays; shapes are built only for the
+    /// narrow phase (most pairs never get there).
+    struct SegmentLinks {
+        const double* xy;
+        const double *x0, *y0, *x1, *y1;
+        Box box(std::size_t i) const { return {x0[i], y0[i], x1[i], y1[i]}; }
+        LinkShape shape(std::size_t i) const { return link_shape(xy, i, 0.0); }
+    };
+    struct ShapeLinks {
+        const LinkShape* shapes;
+        const Box& box(std::size_t i) const { return shapes[i].box; }
+        const LinkShape& shape(std::size_t i) const { return shapes[i]; }
+    };
+
+    template <class Links>
+    bool obstacles_or_self(const Links& links, std::size_t k) const {
+        if (pieces.size() <= scan_threshold) {
+            // Few pieces: their boxes, one after the other, beat any index.
+            const std::size_t np = pieces.size();
+            for (std::size_t i = 0; i < k; ++i) {
+                const Box bi = links.box(i);
+                for (std::size_t n = 0; n < np; ++n) {
+                    if (piece_boxes[n].overlaps(bi) && link_hits_piece(links.shape(i), pieces[n])) return true;
+                }
+            }
+        } else {
+            if (grid_obstacles(links, k)) return true;
+        }
+        if (robot.self_collision && k >= 3)
+            return k >= strip_threshold ? self_strips(links, k) : self_all_pairs(links, k);
+        return false;
+    }
+
+    template <class Links>
+    bool grid_obstacles(const Links& links, std::size_t k) const {
+        for (std::size_t i = 0; i < k; ++i) {
+            const Box bi = links.box(i);
+            const int cx0 = cell_x(bi.xmin), cx1 = cell_x(bi.xmax);
+            const int cy0 = cell_y(bi.ymin), cy1 = cell_y(bi.ymax);
+            for (int cy = cy0; cy <= cy1; ++cy) {
+                const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx);
+                for (int cx = cx0; cx <= cx1; ++cx) {
+                    const std::size_t c = row + static_cast<std::size_t>(cx);
+                    for (int n = cell_start[c]; n < cell_start[c + 1]; ++n) {
+                        const Piece& p = pieces[static_cast<std::size_t>(cell_items[static_cast<std::size_t>(n)])];
+                        if (p.box.overlaps(bi) && link_hits_piece(links.shape(i), p)) return true;
+                    }
+                }
+            }
+        }
+        return false;
+    }
+
+    /// collides_positions: the same answer as first_contact(xy).collides(), with the grid for the
+    /// obstacles and the strips for self-collision; walls, then obstacles, then self.
+    bool collides_fast(const double* xy) const {
+        const std::size_t k = robot.dof();
+        const Bounds& b = workspace.bounds;
+        if (half_width == 0.0) {
+            // A segment leaves the (convex) bounds exactly when one of its ends does.
+            bool out = false;
+            for (std::size_t i = 0; i <= k; ++i) {
+                const double x = xy[2 * i], y = xy[2 * i + 1];
+                out |= (x < b.xmin) | (y < b.ymin) | (x > b.xmax) | (y > b.ymax);
+            }
+            if (out) return true;
+            Scratch<double, 4 * 128> boxes(4 * k);
+            double* x0 = boxes.data();
+            double* y0 = x0 + k;
+            double* x1 = y0 + k;
+            double* y1 = x1 + k;
+            // As link_shape computes its box (same min/max, same order).
+            for (std::size_t i = 0; i < k; ++i) {
+                x0[i] = std::min(xy[2 * i], xy[2 * i + 2]);
+                x1[i] = std::max(xy[2 * i], xy[2 * i + 2]);
+                y0[i] = std::min(xy[2 * i + 1], xy[2 * i + 3]);
+                y1[i] = std::max(xy[2 * i + 1], xy[2 * i + 3]);
+            }
+            return obstacles_or_self(SegmentLinks{xy, x0, y0, x1, y1}, k);
+        }
+        Scratch<LinkShape, 64> scratch(k);
+        LinkShape* shapes = scratch.data();
+        for (std::size_t i = 0; i < k; ++i) {
+            shapes[i] = link_shape(xy, i, half_width);
+            if (outside_bounds(shapes[i])) return true;
+        }
+        return obstacles_or_self(ShapeLinks{shapes}, k);
+    }
 
     b2AABB to_tree_box(const Box& b) const {
         b2AABB out;
@@ -372,6 +581,7 @@ CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robo
             m.pieces.push_back(std::move(piece));
         }
     }
+    m.build_grid();
     m.use_tree = m.pieces.size() > Impl::tree_threshold;
     if (m.use_tree) {
         const Bounds& b = workspace.bounds;
@@ -395,9 +605,15 @@ const std::vector<std::vector<Vec2>>& CollisionChecker::pieces() const { return 
 const std::vector<int>& CollisionChecker::piece_owner() const { return impl_->owners; }
 double CollisionChecker::tolerance() const { return impl_->tolerance; }
 
-bool CollisionChecker::collides_positions(const double* xy) const { return impl_->first_contact(xy).collides(); }
+bool CollisionChecker::collides_positions(const double* xy) const { return impl_->collides_fast(xy); }
 
-bool CollisionChecker::collides(const double* q) const { return check(q).collides(); }
+bool CollisionChecker::collides(const double* q) const {
+    const Robot& robot = impl_->robot;
+    if (!robot.within_limits(q)) return true;
+    Scratch<double, 258> xy(2 * (robot.dof() + 1));
+    forward_into(robot, q, xy.data());
+    return impl_->collides_fast(xy.data());
+}
 
 Contact CollisionChecker::check(const double* q) const {
     const Robot& robot = impl_->robot;
