@@ -17,6 +17,10 @@ on the same motions; the printed figures are medians over the repeats.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # numpy's BLAS threads would spin beside the timed loops
+
 import argparse
 import statistics
 import time
@@ -50,6 +54,20 @@ def median_seconds(fn, repeats: int) -> float:
     return statistics.median(times)
 
 
+def paired_medians(fns, repeats: int) -> list:
+    """Median seconds of each function, run in turn within every repeat, so that the load of a
+    shared machine falls on all of them alike."""
+    for fn in fns:
+        fn()  # warm-up
+    times = [[] for _ in fns]
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            times[i].append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times]
+
+
 def dls_step(s, q: np.ndarray, target: np.ndarray, damping: float = 1e-3) -> np.ndarray:
     p = s.forward(q)
     lengths = np.diff(p, axis=0)
@@ -64,10 +82,12 @@ def motions(s, n: int, rng, mutated: bool):
     (the GA checks the configuration before the motion)."""
     lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
     q0 = s.start
-    spacing = 0.5 * float(np.mean(s.links)) if hasattr(s, "links") else 0.5 * float(
-        np.mean(np.linalg.norm(np.diff(s.forward(s.start), axis=0), axis=1)))
+    spacing = 0.5 * float(np.mean(s.links))
     k = s.dof
     rates = 0.05 + (0.3 - 0.05) * np.arange(k) / max(1, k - 1)
+    links = np.linalg.norm(np.diff(s.forward(s.start), axis=0), axis=1)
+    rest = np.cumsum(links[::-1])[::-1]
+    min_steps = np.minimum(0.15, 0.02 * links.min() / rest)
     tip = s.forward(q0)[-1]
     out = []
     tries = 0
@@ -76,8 +96,11 @@ def motions(s, n: int, rng, mutated: bool):
         angle = rng.uniform(0, 2 * np.pi)
         q1 = dls_step(s, q0, tip + spacing * np.array([np.cos(angle), np.sin(angle)]))
         if mutated:
+            # GeneticSolver's mutation: sigma log-uniform between the step that moves the tip by
+            # one goal tolerance (2% of the shortest link) and 0.15 rad.
             mask = rng.random(k) < rates
-            q1 = q1 + mask * rng.normal(0.0, 0.15, k)
+            sigma = 0.15 * (min_steps / 0.15) ** rng.random(k)
+            q1 = q1 + mask * sigma * rng.normal(0.0, 1.0, k)
         q1 = np.clip(q1, lo, hi)
         if not s.collides(q1):
             out.append(q1)
@@ -104,8 +127,8 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
             new = s.collides_batch(Q)
             old = _core.collides_reference_batch(s, Q)
             same = bool(np.array_equal(new, old))
-            t_new = median_seconds(lambda: s.collides_batch(Q), repeats)
-            t_old = median_seconds(lambda: _core.collides_reference_batch(s, Q), repeats)
+            t_old, t_new = paired_medians([lambda: _core.collides_reference_batch(s, Q), lambda: s.collides_batch(Q)],
+                                          repeats)
             pairs = k * len(s.pieces)
             r_new, r_old = n / t_new, n / t_old
             rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces), colliding=float(new.mean()),
@@ -127,8 +150,8 @@ def motion_rows(links, obstacles, count, repeats):
                 q0, Q1 = motions(s, count, np.random.default_rng(1), mutated)
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
-                t_new = median_seconds(lambda: _core.check_motions_batch(s, q0, Q1), repeats)
-                t_old = median_seconds(lambda: _core.check_motions_batch(s, q0, Q1, reference=True), repeats)
+                t_old, t_new = paired_medians([lambda: _core.check_motions_batch(s, q0, Q1, reference=True),
+                                               lambda: _core.check_motions_batch(s, q0, Q1)], repeats)
                 n = len(Q1)
                 sharper = int(np.sum((st_new == 0) & (st_old != 0)))
                 worse = int(np.sum((st_new != 0) & (st_old == 0)))

@@ -656,6 +656,32 @@ double CollisionChecker::link_wall_distance(const double* xy, std::size_t link) 
     return impl_->link_wall_distance(link_shape(xy, link, impl_->half_width), link, true);
 }
 
+bool CollisionChecker::link_collides(const double* xy, std::size_t link) const {
+    const Impl& m = *impl_;
+    const LinkShape shape = link_shape(xy, link, m.half_width);
+    if (m.outside_bounds(shape)) return true;
+    // One link through the configuration check's broadphase.
+    struct One {
+        const LinkShape* s;
+        const Box& box(std::size_t) const { return s->box; }
+        const LinkShape& shape(std::size_t) const { return *s; }
+    };
+    const One one{&shape};
+    if (m.pieces.size() <= Impl::scan_threshold) {
+        for (std::size_t n = 0; n < m.pieces.size(); ++n)
+            if (m.piece_boxes[n].overlaps(shape.box) && link_hits_piece(shape, m.pieces[n])) return true;
+        return false;
+    }
+    return m.grid_obstacles(one, 1);
+}
+
+bool CollisionChecker::links_cross(const double* xy, std::size_t a, std::size_t b) const {
+    if (a > b) std::swap(a, b);  // the all-pairs scan's argument order
+    const LinkShape sa = link_shape(xy, a, impl_->half_width);
+    const LinkShape sb = link_shape(xy, b, impl_->half_width);
+    return sa.box.overlaps(sb.box) && links_overlap(sa, sb);
+}
+
 double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std::size_t b) const {
     const LinkShape sa = link_shape(xy, a, impl_->half_width);
     const LinkShape sb = link_shape(xy, b, impl_->half_width);

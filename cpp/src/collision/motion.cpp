@@ -61,33 +61,46 @@ double pair_lower_bound(const Robot& robot, const double* xy, std::size_t a, std
 
 /// Forward kinematics of one configuration, computed link by link only as far as asked: the
 /// motion check's constraints at one t rarely need the whole arm. Same operations in the same
-/// order as forward_into, so the positions are the same.
+/// order as forward_into, so the positions are the same. Beside the positions it keeps the
+/// joints' velocities along the motion, d/dt of joint m = sum_{l < m} i L_l dH_l e^{i H_l}
+/// (dH_l = dq_0 + ... + dq_l, the heading's rate), which cost two multiply-adds a link.
 struct LazyForward {
     const Robot* robot = nullptr;
     const double* q = nullptr;
+    const double* dq = nullptr;
     double* xy = nullptr;
+    double* vel = nullptr;
     std::size_t done = 0;  // links whose far joint is in xy
-    double x = 0.0, y = 0.0, heading = 0.0;
+    double x = 0.0, y = 0.0, heading = 0.0, rate = 0.0, vx = 0.0, vy = 0.0;
 
-    void reset(const Robot& r, const double* angles, double* out) {
+    void reset(const Robot& r, const double* angles, const double* change, double* out, double* velocities) {
         robot = &r;
         q = angles;
+        dq = change;
         xy = out;
+        vel = velocities;
         done = 0;
         x = r.base.x();
         y = r.base.y();
-        heading = 0.0;
+        heading = rate = vx = vy = 0.0;
         xy[0] = x;
         xy[1] = y;
+        vel[0] = vel[1] = 0.0;
     }
     /// Makes joints 0..link+1 (both ends of `link`) available.
     void upto(std::size_t link) {
         for (; done <= link; ++done) {
             heading += q[done];
-            x += robot->links[done] * std::cos(heading);
-            y += robot->links[done] * std::sin(heading);
+            rate += dq[done];
+            const double c = std::cos(heading), s = std::sin(heading), l = robot->links[done];
+            x += l * c;
+            y += l * s;
+            vx -= l * rate * s;
+            vy += l * rate * c;
             xy[2 * done + 2] = x;
             xy[2 * done + 3] = y;
+            vel[2 * done + 2] = vx;
+            vel[2 * done + 3] = vy;
         }
     }
 };
@@ -145,6 +158,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     s.xy.resize(2 * (k + 1));
     s.dq.resize(k);
     s.bound.resize(m);
+    s.vel.resize(2 * (k + 1));
+    s.sharp_acc.resize(k + 1);
+    s.sharp_margin.resize(k + 1);
+    s.rate_up.resize(k);
 
     const double half_width = 0.5 * robot.width;
     // R(i, j) = l_i + ... + l_j + w/2 = cum[j+1] - cum[i] + w/2: no point of link j is farther
@@ -175,6 +192,38 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         return std::max(0.0, cb * da - dc) + 1e-12 * (cb * s.prefix_a[b + 1] + s.prefix_c[b + 1]);
     };
     for (std::size_t j = 0; j < k; ++j) s.bound[j] = reach_sum(0, j);
+    // The sharper step of a link (issue 11): a point p of link j moves at velocity
+    // v_p(t) = sum_{l <= j} i L_l dH_l e^{i H_l(t)} (up to the fraction of link j it lies along),
+    // a vector sum whose terms largely cancel on a coordinated motion, and its acceleration is
+    // at most A_j = sum_{l <= j} L_l dH_l^2 at every t (plus w/2 dH_j^2 for a bar's edge, whose
+    // speed gains w/2 |dH_j|). So over [t, t + h] no point moves more than V h + A_j h^2 / 2,
+    // V = max(|v| at the link's two joints) + w/2 |dH_j|. sharp_margin covers the rounding of
+    // the velocity sums (1e-12 of the sum of the terms' sizes) and of dH itself.
+    {
+        double rate = 0.0, acc = 0.0, size = 0.0;
+        s.sharp_acc[0] = s.sharp_margin[0] = 0.0;
+        for (std::size_t l = 0; l < k; ++l) {
+            rate += s.dq[l];
+            const double up = std::fabs(rate) + 1e-14 * s.prefix_a[l + 1];  // |dH_l| from above
+            s.rate_up[l] = up;
+            acc += robot.links[l] * up * up;
+            size += robot.links[l] * up;
+            s.sharp_acc[l + 1] = acc * (1.0 + 1e-12);
+            s.sharp_margin[l + 1] = 1e-12 * size;
+        }
+    }
+    auto sharp_step = [&](std::size_t j, double d) {
+        const double* v = s.vel.data();
+        const double up = s.rate_up[j];
+        const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
+        const double V = std::max(v0, v1) * (1.0 + 1e-12) + half_width * up + s.sharp_margin[j + 1] + 1e-12 * half_width * up;
+        const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
+#ifdef HGA_DEBUG_MOTION
+        if (std::getenv("HGA_DEBUG_MOTION")) std::fprintf(stderr, "sharp %zu d=%g V=%g A=%g up=%g\n", j, d, V, A, up);
+#endif
+        if (A > 0.0) return 2.0 * d / (V + std::sqrt(V * V + 2.0 * A * d));
+        return V > 0.0 ? d / V : infinity;
+    };
 
     // The quadratic safe step (arms up to quadratic_links): tail(j, i) = sum_{i <= m <= j}
     // |dq_m| G(m, j), G(m, j) = sum_{m < l <= j} R(l, j) |dq_l| being the rate at which the
@@ -219,13 +268,19 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         const double B = s.bound[c];
         if (!(B > 0.0)) return infinity;
         const double linear = d / B;
-        if (linear >= 1.0 || !quadratic || !positions) return linear;
+        if (linear >= 1.0 || !positions) return linear;
+        double sharp = 0.0;
+        if (c < k) {
+            sharp = sharp_step(c, d);
+            if (sharp >= 1.0) return sharp;
+        }
+        if (!quadratic) return std::max(linear, sharp);
         const std::size_t first = c < k ? 0 : static_cast<std::size_t>(s.pair_a[c - k]) + 1;
         const std::size_t j = c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]);
         const double b = current_rate(first, j);
         const double a = 0.5 * tail_row(j)[first];
         const double h2 = a > 0.0 ? 2.0 * d / (b + std::sqrt(b * b + 4.0 * a * d)) : (b > 0.0 ? d / b : infinity);
-        return std::max(linear, h2);
+        return std::max({linear, h2, sharp});
     };
 
     const double tol = checker.tolerance();
@@ -269,7 +324,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // pairs are certified at once: their bounds grow with b, so the block's last bound bounds
     // all of them.
     std::copy(q0, q0 + k, s.q.begin());
-    fk.reset(robot, s.q.data(), s.xy.data());
+    fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
     const bool have_start = start && start->distance.size() == m && start->q.size() == k;
     std::size_t n_blocks = 0;
     if (have_start && robot.self_collision)
@@ -281,14 +336,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     auto& heap = s.heap;
     heap.clear();
     bool out_of_budget = false;
-    if (have_start && start->xy.size() == s.xy.size()) {
-        std::copy(start->xy.begin(), start->xy.end(), s.xy.begin());
-        fk.done = k;
-    }
     auto consider = [&](std::size_t c, double d) {
         if (!(d > tol)) return false;
         double h = safe_step(c, d, false);
-        if (h < 1.0 && quadratic) {
+        if (h < 1.0) {
             fk.upto(c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]));
             h = safe_step(c, d, true);
         }
@@ -341,12 +392,16 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // Step 2, fast rejection: a collision found at a sample is a real one, and most motions that
     // collide do so at one of a few samples. The samples follow the van der Corput sequence (1/2,
     // 1/4, 3/4, 1/8, ...) and end at t = 1: 2 for a motion whose tip moves at most one shortest
-    // link, more for longer sweeps, at most 16. Only motions that step 1 could not certify at
-    // once get here.
+    // link, more for longer sweeps, at most 16. Only the constraints step 1 left are tested at a
+    // sample, and only those whose first horizon is before it (the others are certified there):
+    // a link against the obstacles and walls, a pair against each other, with the configuration
+    // check's own tests.
     const double sweep = k ? s.bound[k - 1] : 0.0;  // the tip's bound is the largest
     constexpr std::size_t max_probes = 16;
     std::size_t probes = 2;
     while (probes < max_probes && static_cast<double>(probes) * 0.5 * robot.shortest_link() < sweep) probes *= 2;
+    std::size_t reach = 0;  // the farthest link any left constraint needs
+    for (const auto& e : heap) reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
     for (std::size_t n = 1; n <= probes; ++n) {
         double tp = 1.0;
         if (n < probes) {
@@ -356,9 +411,19 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 if (b & 1) tp += f;
         }
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + tp * s.dq[i];
-        forward_into(robot, s.q.data(), s.xy.data());
+        fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
+        fk.upto(reach);
         ++result.queries;
-        if (checker.collides_positions(s.xy.data())) {
+        bool hit = false;
+        for (const auto& e : heap) {
+            if (e.first >= tp) continue;
+            const std::size_t c = e.second;
+            hit = c < k ? checker.link_collides(s.xy.data(), c)
+                        : checker.links_cross(s.xy.data(), static_cast<std::size_t>(s.pair_a[c - k]),
+                                              static_cast<std::size_t>(s.pair_b[c - k]));
+            if (hit) break;
+        }
+        if (hit) {
             result.status = MotionStatus::contact;
             result.t = tp;
             result.contact = checker.check(s.q.data());
@@ -371,7 +436,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     while (!heap.empty()) {
         const double t = heap.front().first;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + t * s.dq[i];
-        fk.reset(robot, s.q.data(), s.xy.data());
+        fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
         while (!heap.empty() && heap.front().first <= t) {
             std::pop_heap(heap.begin(), heap.end(), later);
             const std::size_t c = heap.back().second;

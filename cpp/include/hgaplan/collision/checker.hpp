@@ -67,6 +67,12 @@ public:
     double link_wall_distance(const double* xy, std::size_t link) const;
     /// Distance between links a and b (positions xy); 0 when they touch.
     double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
+    /// Whether link `link` (positions xy) leaves the bounds or touches an obstacle: the
+    /// configuration check's tests for one link, with the same answers.
+    bool link_collides(const double* xy, std::size_t link) const;
+    /// Whether links a and b (positions xy) touch or cross: the self-collision test of the
+    /// configuration check for one pair (it does not look at adjacency).
+    bool links_cross(const double* xy, std::size_t a, std::size_t b) const;
 
     /// Number of convex pieces the obstacles were split into.
     std::size_t piece_count() const;
