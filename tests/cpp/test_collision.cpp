@@ -1,11 +1,14 @@
 // Collision and clearance: exact touching, walls, self-collision, bars, scale invariance.
 #include "hgaplan/collision/checker.hpp"
+#include "hgaplan/collision/reference.hpp"
+#include "hgaplan/genetic/random.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 using namespace hgaplan;
 
@@ -158,4 +161,71 @@ TEST_CASE("a base on a wall: clearance is 0, but the motion distance of link 1 l
     const double tilted[2] = {M_PI / 2, 0.0};
     forward_into(bar, tilted, xy);
     CHECK(bar_checker.link_clearance(xy, 0) == 0.0);
+}
+
+namespace {
+
+// A scatter of small convex obstacles (triangles to octagons) that keep clear of the base.
+Workspace scattered(std::uint64_t seed, std::size_t count, double half = 5.0) {
+    Workspace w;
+    w.bounds = {-half, -half, half, half};
+    Rng rng(seed);
+    while (w.obstacles.size() < count) {
+        const double cx = rng.uniform(-0.9 * half, 0.9 * half), cy = rng.uniform(-0.9 * half, 0.9 * half);
+        const double r = rng.uniform(0.05, 0.3);
+        if (std::hypot(cx, cy) < r + 0.3) continue;
+        const int n = 3 + static_cast<int>(rng.uniform() * 6);
+        Polygon p;
+        p.name = "O" + std::to_string(w.obstacles.size());
+        for (int i = 0; i < n; ++i) {
+            const double a = 6.283185307179586 * i / n;
+            p.vertices.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+        }
+        w.obstacles.push_back(std::move(p));
+    }
+    return w;
+}
+
+}  // namespace
+
+TEST_CASE("the grid and strip broadphases give the all-pairs answers (segments and bars, 3 to 120 links)") {
+    int total_hits = 0, total_self = 0, total = 0;
+    for (const std::size_t pieces : {std::size_t{3}, std::size_t{40}, std::size_t{300}}) {
+        const Workspace w = scattered(pieces, pieces);
+        for (const std::size_t k : {std::size_t{3}, std::size_t{6}, std::size_t{11}, std::size_t{12}, std::size_t{40},
+                                    std::size_t{120}}) {
+            for (const double width : {0.0, 0.02}) {
+                Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+                r.width = width;
+                r.self_collision = true;
+                const CollisionChecker checker(w, r);
+                Rng rng(k * 1000 + pieces);
+                std::vector<double> q(k), xy(2 * (k + 1));
+                int hits = 0, self = 0;
+                for (int n = 0; n < 1500; ++n) {
+                    // From gentle curves to tight folds, so that self-collision decides often.
+                    const double spread = n % 3 == 0 ? 0.05 : (n % 3 == 1 ? 0.5 : 2.5);
+                    for (std::size_t i = 0; i < k; ++i) q[i] = std::clamp(0.1 + spread * (2 * rng.uniform() - 1), -3.14, 3.14);
+                    const bool fast = checker.collides(q.data());
+                    REQUIRE(fast == collides_reference(checker, q.data()));
+                    forward_into(r, q.data(), xy.data());
+                    REQUIRE(checker.collides_positions(xy.data()) == collides_positions_reference(checker, xy.data()));
+                    hits += fast;
+                    self += checker.check(q.data()).kind == Contact::Kind::self;
+                    // The per-link and per-pair tests agree with the whole check.
+                    bool any = false;
+                    for (std::size_t i = 0; i < k && !any; ++i) any = checker.link_collides(xy.data(), i);
+                    for (std::size_t i = 0; i + 2 < k && !any; ++i)
+                        for (std::size_t j = i + 2; j < k && !any; ++j) any = checker.links_cross(xy.data(), j, i);
+                    REQUIRE(any == fast);
+                }
+                total_hits += hits;
+                total_self += self;
+                total += 1500;
+            }
+        }
+    }
+    // The sample is informative: many collisions, many of them self-collisions.
+    CHECK(total_hits > total / 4);
+    CHECK(total_self > 200);
 }

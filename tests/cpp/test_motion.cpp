@@ -156,3 +156,67 @@ TEST_CASE("certified answers agree with dense sampling on random motions (segmen
         CHECK(blocked <= sampled_hits + 30);
     }
 }
+
+TEST_CASE("a thin obstacle is caught on long arms (past the quadratic step's 128 links too)") {
+    for (const std::size_t k : {std::size_t{70}, std::size_t{150}}) {
+        Workspace ws = box(8.0);
+        const double length = 6.0 / static_cast<double>(k);
+        ws.obstacles.push_back(sliver(0.8, 4.0, 5.5, 2e-3));
+        const CollisionChecker checker(ws, make_arm(std::vector<double>(k, length)));
+        std::vector<double> q0(k, 0.0), q1(k, 0.0);
+        q0[0] = 0.2;
+        q1[0] = 1.2;
+        CHECK_FALSE(checker.collides(q0.data()));
+        CHECK_FALSE(checker.collides(q1.data()));
+        CHECK(check_motion(checker, q0.data(), q1.data()).status == MotionStatus::contact);
+        const MotionStart start = prepare_motion_start(checker, q0.data());
+        CHECK(check_motion(checker, q0.data(), q1.data(), {}, nullptr, &start).status == MotionStatus::contact);
+        // The sliver missed by a shorter sweep: certified free, with and without the start.
+        q1[0] = 0.6;
+        CHECK(check_motion(checker, q0.data(), q1.data()).free());
+        CHECK(check_motion(checker, q0.data(), q1.data(), {}, nullptr, &start).free());
+    }
+}
+
+TEST_CASE("a shared start (with its blocks of pairs) gives the answers of a fresh check; dense sampling agrees") {
+    Workspace ws = box(5.0);
+    Rng placement(7);
+    while (ws.obstacles.size() < 25) {
+        const double a = placement.uniform(0.0, 6.283185307179586), r = placement.uniform(1.2, 4.0);
+        Polygon p = sliver(a, r, r + placement.uniform(0.05, 0.6), placement.uniform(0.01, 0.2));
+        ws.obstacles.push_back(p);
+    }
+    for (const std::size_t k : {std::size_t{9}, std::size_t{40}}) {
+        const Robot robot = make_arm(std::vector<double>(k, 4.0 / static_cast<double>(k)));
+        const CollisionChecker checker(ws, robot);
+        Rng rng(k);
+        std::vector<double> q0(k), q1(k), q(k);
+        int tested = 0, free_motions = 0, sampled_hits = 0;
+        MotionScratch scratch;
+        while (tested < 150) {
+            for (std::size_t i = 0; i < k; ++i) q0[i] = rng.uniform(-3.0, 3.0) / static_cast<double>(k) + (i == 0 ? rng.uniform(-3.0, 3.0) : 0.0);
+            if (checker.collides(q0.data())) continue;
+            const MotionStart start = prepare_motion_start(checker, q0.data());
+            for (int m = 0; m < 5; ++m) {
+                const double scale = m < 2 ? 0.02 : (m < 4 ? 0.2 : 1.0);
+                for (std::size_t i = 0; i < k; ++i) q1[i] = q0[i] + scale * rng.uniform(-1.0, 1.0);
+                if (checker.collides(q1.data())) continue;
+                ++tested;
+                const MotionResult fresh = check_motion(checker, q0.data(), q1.data());
+                const MotionResult shared = check_motion(checker, q0.data(), q1.data(), {}, &scratch, &start);
+                CHECK(fresh.status == shared.status);
+                bool hit = false;
+                for (int s = 1; s < 1500 && !hit; ++s) {
+                    const double t = s / 1500.0;
+                    for (std::size_t i = 0; i < k; ++i) q[i] = q0[i] + t * (q1[i] - q0[i]);
+                    hit = checker.collides(q.data());
+                }
+                sampled_hits += hit;
+                free_motions += shared.free();
+                if (hit) CHECK_FALSE(shared.free());
+            }
+        }
+        CHECK(sampled_hits > 10);
+        CHECK(free_motions > 30);
+    }
+}

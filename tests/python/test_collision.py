@@ -2,10 +2,12 @@
 
 import numpy as np
 import pytest
-from reference import Reference, scaled
+import shapely
+from reference import Reference, forward, scaled
 from scenes import example, random_scene
 
 import hgaplan
+from hgaplan import _core
 
 SCENES = {
     "three-obstacles": example(),
@@ -97,3 +99,124 @@ def test_check_names_what_is_hit():
     assert s.check(folded).kind == "self"
     over = np.full(6, 3.5)
     assert s.check(over).kind == "limits"
+
+
+# --- Issue 11: the fast configuration check and the sharper motion certificate -------------
+
+@pytest.mark.parametrize("name", SCENES)
+def test_fast_configuration_check_gives_the_old_answers(name):
+    """collides_batch (grid, strips) against the pre-issue-11 all-pairs path, bit for bit, from
+    gentle perturbations to folded arms."""
+    s = hgaplan.load_scenario(SCENES[name])
+    rng = np.random.default_rng(11)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    for spread in (0.02, 0.2, 1.0, 3.0):
+        Q = np.clip(s.start + rng.normal(0, spread, size=(3000, s.dof)), lo, hi)
+        np.testing.assert_array_equal(s.collides_batch(Q), _core.collides_reference_batch(s, Q))
+
+
+def test_fast_configuration_check_on_long_folded_arms():
+    """The strips broadphase against all pairs where self-collision decides: 60 links, folded."""
+    s = hgaplan.load_scenario(random_scene(21, 60, 10))
+    rng = np.random.default_rng(12)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    for spread in (0.05, 0.3, 1.0):
+        Q = np.clip(s.start + rng.normal(0, spread, size=(2000, s.dof)), lo, hi)
+        hits = s.collides_batch(Q)
+        np.testing.assert_array_equal(hits, _core.collides_reference_batch(s, Q))
+    kinds = {s.check(q).kind for q in Q[:300]}
+    assert "self" in kinds
+
+
+def sampled_hits(ref, s, q0, q1, samples):
+    """Whether shapely sees a collision at any of `samples` evenly spaced configurations of the
+    motion: vectorised shapely for the walls and obstacles, and for a segment arm's
+    self-collision (is_simple: non-adjacent segments neither cross nor touch)."""
+    t = np.linspace(0.0, 1.0, samples)[:, None]
+    Q = q0 + t * (q1 - q0)
+    P = np.array([forward(ref.base, ref.links, q) for q in Q])  # (samples, k+1, 2)
+    xmin, ymin, xmax, ymax = ref.bounds
+    if ref.width > 0:
+        d = P[:, 1:] - P[:, :-1]
+        n = np.stack([-d[..., 1], d[..., 0]], -1) / np.linalg.norm(d, axis=-1, keepdims=True) * ref.width / 2
+        a, b = P[:, :-1], P[:, 1:]
+        rings = np.stack([a - n, b - n, b + n, a + n], axis=2)  # (samples, k, 4, 2)
+        geoms = shapely.polygons(rings.reshape(-1, 4, 2))
+        pts = rings.reshape(samples, -1, 2)
+    else:
+        geoms = shapely.linestrings(np.stack([P[:, :-1], P[:, 1:]], axis=2).reshape(-1, 2, 2))
+        pts = P
+    out = ((pts[..., 0] < xmin) | (pts[..., 0] > xmax) | (pts[..., 1] < ymin) | (pts[..., 1] > ymax)).any(axis=1)
+    if ref.obstacles is not None:
+        shapely.prepare(ref.obstacles)
+        out |= shapely.intersects(geoms, ref.obstacles).reshape(samples, -1).any(axis=1)
+    if ref.self_collision:
+        if ref.width > 0:
+            G = geoms.reshape(samples, -1)
+            k = G.shape[1]
+            for i in range(k):
+                for j in range(i + 2, k):
+                    out |= shapely.intersects(G[:, i], G[:, j])
+        else:
+            out |= ~shapely.is_simple(shapely.linestrings(P))
+    return out
+
+
+MOTION_SCENES = {
+    "three-obstacles": example(),
+    "twenty-links-thirty-obstacles": random_scene(5, 20, 30),
+    "bars-among-l-shapes": random_scene(8, 8, 60, width=0.15, nonconvex=True),
+    "fifty-links": random_scene(9, 50, 40),
+}
+
+
+@pytest.mark.parametrize("name", MOTION_SCENES)
+def test_motion_certificate_agrees_with_fine_sampled_shapely(name):
+    """Soundness: no motion that shapely sees collide at one of 1500 samples is certified free,
+    by the new check or the old. Where the sharper new certificate frees a motion the old one
+    rejected, shapely finds it free too. The new check rejects no more motions than the old one
+    (so it is at least as tight) and not many more than sampling does."""
+    s = hgaplan.load_scenario(MOTION_SCENES[name])
+    ref = Reference(s)
+    rng = np.random.default_rng(3)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    k = s.dof
+    counts = dict(motions=0, sampled=0, new_free=0, old_free=0, sharper=0)
+    while counts["motions"] < 120:
+        q0 = np.clip(s.start + rng.normal(0, 0.8 / np.sqrt(k), k), lo, hi)
+        q1 = np.clip(q0 + rng.normal(0, rng.choice([0.2, 1.0, 3.0]) / np.sqrt(k), k), lo, hi)
+        if s.collides(q0) or s.collides(q1):
+            continue
+        counts["motions"] += 1
+        new = _core.check_motion(s, q0, q1)
+        old = _core.check_motion(s, q0, q1, reference=True)
+        hit = bool(sampled_hits(ref, s, q0, q1, 1500).any())
+        counts["sampled"] += hit
+        counts["new_free"] += new["status"] == "free"
+        counts["old_free"] += old["status"] == "free"
+        if hit:
+            assert new["status"] != "free", (q0.tolist(), q1.tolist())
+            assert old["status"] != "free"
+        if new["status"] == "free" and old["status"] != "free":
+            counts["sharper"] += 1
+            assert not hit
+        if new["status"] == "contact" and new["kind"] != "limits":
+            # A contact is reported where the arm touches or comes within the tolerance.
+            q = q0 + new["t"] * (q1 - q0)
+            assert s.collides(q) or s.clearance(q) <= 1e-6 or new["kind"] == "self"
+    print(name, counts)
+    assert counts["sampled"] >= 5, counts  # the sample is informative
+    assert counts["new_free"] >= counts["old_free"], counts
+    assert counts["motions"] - counts["new_free"] <= counts["sampled"] + 12, counts
+
+
+def test_motion_batch_with_a_shared_start_matches_single_checks():
+    s = hgaplan.load_scenario(MOTION_SCENES["twenty-links-thirty-obstacles"])
+    rng = np.random.default_rng(5)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    q0 = s.start
+    Q1 = np.clip(q0 + rng.normal(0, 0.1, size=(200, s.dof)), lo, hi)
+    status, queries = _core.check_motions_batch(s, q0, Q1)
+    alone = np.array([{"free": 0, "contact": 1, "budget": 2}[_core.check_motion(s, q0, q1)["status"]] for q1 in Q1])
+    np.testing.assert_array_equal(status == 0, alone == 0)
+    assert (queries >= 0).all()
