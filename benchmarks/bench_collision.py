@@ -77,7 +77,7 @@ def dls_step(s, q: np.ndarray, target: np.ndarray, damping: float = 1e-3) -> np.
     return q + J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(2), e)
 
 
-def motions(s, n: int, rng, mutated: bool):
+def motions(s, n: int, rng, kind: str):
     """q0 (a valid pose near the start) and n one-IG-step targets, each valid as a configuration
     (the GA checks the configuration before the motion)."""
     lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
@@ -93,9 +93,14 @@ def motions(s, n: int, rng, mutated: bool):
     tries = 0
     while len(out) < n and tries < 200 * n:
         tries += 1
+        if kind == "random":
+            q1 = np.clip(q0 + rng.normal(0.0, 1.0 / np.sqrt(k), k), lo, hi)
+            if not s.collides(q1):
+                out.append(q1)
+            continue
         angle = rng.uniform(0, 2 * np.pi)
         q1 = dls_step(s, q0, tip + spacing * np.array([np.cos(angle), np.sin(angle)]))
-        if mutated:
+        if kind == "mutated":
             # GeneticSolver's mutation: sigma log-uniform between the step that moves the tip by
             # one goal tolerance (2% of the shortest link) and 0.15 rad.
             mask = rng.random(k) < rates
@@ -138,7 +143,7 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
     return rows
 
 
-def motion_rows(links, obstacles, count, repeats):
+def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "random")):
     print("\nCertified motion checks of one IG step, one thread (shared prepare_motion_start)")
     print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'new /s':>11}{'new/old':>9}"
           f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}{'new frees old rejects':>23}")
@@ -146,8 +151,8 @@ def motion_rows(links, obstacles, count, repeats):
     for k in links:
         for o in obstacles:
             s = scene(k, o)
-            for mutated in (False, True):
-                q0, Q1 = motions(s, count, np.random.default_rng(1), mutated)
+            for kind in kinds:
+                q0, Q1 = motions(s, count, np.random.default_rng(1), kind)
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
                 t_old, t_new = paired_medians([lambda: _core.check_motions_batch(s, q0, Q1, reference=True),
@@ -155,7 +160,7 @@ def motion_rows(links, obstacles, count, repeats):
                 n = len(Q1)
                 sharper = int(np.sum((st_new == 0) & (st_old != 0)))
                 worse = int(np.sum((st_new != 0) & (st_old == 0)))
-                row = dict(links=k, obstacles=len(s.obstacles), kind="mutated" if mutated else "step", motions=n,
+                row = dict(links=k, obstacles=len(s.obstacles), kind=kind, motions=n,
                            free=float(np.mean(st_new == 0)), old=n / t_old, new=n / t_new,
                            queries_old=float(q_old.mean()), queries_new=float(q_new.mean()),
                            us_per_query_old=1e6 * t_old / max(1, q_old.sum()),

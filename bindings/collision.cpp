@@ -74,7 +74,7 @@ reference=True runs the check as it was before issue 11.)pbdoc");
 
     m.def("check_motions_batch", [](const ScenarioHandle& h, const Eigen::Ref<const Eigen::VectorXd>& q0,
                                     const Eigen::Ref<const RowMatrix>& Q1, bool reference, bool shared_start,
-                                    std::size_t max_queries) {
+                                    std::size_t max_queries, std::size_t max_probes) {
         check_size(h, q0.size(), "q0");
         check_size(h, Q1.cols(), "Q1");
         const Eigen::VectorXd a = q0;
@@ -84,6 +84,7 @@ reference=True runs the check as it was before issue 11.)pbdoc");
             py::gil_scoped_release release;
             MotionCheckOptions options;
             options.max_queries = max_queries;
+            options.max_probes = max_probes;
             MotionScratch scratch;
             MotionStart start;
             if (shared_start && h.scenario.robot.within_limits(a.data())) start = prepare_motion_start(*h.checker, a.data());
@@ -97,7 +98,7 @@ reference=True runs the check as it was before issue 11.)pbdoc");
         }
         return py::make_tuple(status, queries);
     }, py::arg("scenario"), py::arg("q0"), py::arg("Q1"), py::arg("reference") = false, py::arg("shared_start") = true,
-       py::arg("max_queries") = 20000,
+       py::arg("max_queries") = 20000, py::arg("max_probes") = 2,
        R"pbdoc(check_motion from q0 to each row of Q1, as the GA does it (one prepare_motion_start for
 q0 when shared_start): (status, queries), status 0 free, 1 contact, 2 budget. GIL released.)pbdoc");
 

@@ -541,7 +541,7 @@ struct CollisionChecker::Impl {
         double best = link_wall_distance(s, link, moving_points_only);
         if (best <= 0.0) return 0.0;
         // Only pieces within the current best distance can improve it.
-        for_candidates(s.box.inflated(best), [&](std::size_t i) {
+        auto visit = [&](std::size_t i) {
             const Piece& p = pieces[i];
             if (p.box.distance(s.box) >= best) return true;
             if (link_hits_piece(s, p)) {
@@ -551,7 +551,22 @@ struct CollisionChecker::Impl {
             best = std::min(best, outline_distance(s.points.data(), s.count, p.vertices.data(),
                                                    static_cast<int>(p.vertices.size())));
             return true;
-        });
+        };
+        if (pieces.size() > scan_threshold) {
+            // The pieces in and around the link's cells first (issue 11): the walls are usually
+            // far, and a near piece shrinks the box of the full search below. The result is the
+            // same minimum whatever the order.
+            const int cx0 = std::max(0, cell_x(s.box.xmin) - 1), cx1 = std::min(grid_nx - 1, cell_x(s.box.xmax) + 1);
+            const int cy0 = std::max(0, cell_y(s.box.ymin) - 1), cy1 = std::min(grid_ny - 1, cell_y(s.box.ymax) + 1);
+            for (int cy = cy0; cy <= cy1; ++cy) {
+                for (int cx = cx0; cx <= cx1; ++cx) {
+                    const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
+                    for (int n = cell_start[c]; n < cell_start[c + 1]; ++n)
+                        if (!visit(static_cast<std::size_t>(cell_items[static_cast<std::size_t>(n)]))) return 0.0;
+                }
+            }
+        }
+        for_candidates(s.box.inflated(best), [&](std::size_t i) { return visit(i); });
         return best <= tolerance ? 0.0 : best;
     }
 };

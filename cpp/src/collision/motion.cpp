@@ -17,6 +17,7 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 constexpr std::size_t block = MotionStart::pair_block;
+constexpr std::size_t quad = MotionStart::pair_quad;
 /// Up to this many links the second, quadratic safe step is used (its table is k x k).
 constexpr std::size_t quadratic_links = 128;
 
@@ -128,6 +129,10 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
             for (std::size_t first = 0; first < n; first += block) {
                 const double* d = start.distance.data() + k + s.offset[a] + first;
                 start.pair_block_min.push_back(*std::min_element(d, d + std::min(block, n - first)));
+            }
+            for (std::size_t first = 0; first < n; first += quad) {
+                const double* d = start.distance.data() + k + s.offset[a] + first;
+                start.pair_quad_min.push_back(*std::min_element(d, d + std::min(quad, n - first)));
             }
         }
     }
@@ -329,7 +334,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     std::size_t n_blocks = 0;
     if (have_start && robot.self_collision)
         for (std::size_t a = 0; a < k; ++a) n_blocks += blocks_of_row(k, a);
-    const bool have_blocks = have_start && start->pair_block_min.size() == n_blocks;
+    std::size_t n_quads = 0;
+    if (have_start && robot.self_collision)
+        for (std::size_t a = 0; a < k; ++a) n_quads += k > a + 2 ? (k - a - 2 + quad - 1) / quad : 0;
+    const bool have_blocks = have_start && start->pair_block_min.size() == n_blocks && start->pair_quad_min.size() == n_quads;
     auto later = [](const std::pair<double, std::size_t>& x, const std::pair<double, std::size_t>& y) {
         return x.first > y.first || (x.first == y.first && x.second > y.second);
     };
@@ -355,31 +363,40 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         if (!consider(j, d)) return fail(0.0, j);
     }
     if (robot.self_collision && !out_of_budget) {
-        std::size_t block_index = 0;
+        std::size_t block_index = 0, quad_base = 0;
         for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
             const std::size_t row = k + s.offset[a];
-            for (std::size_t first = a + 2; first < k; first += block, ++block_index) {
+            for (std::size_t first = a + 2; first < k && !out_of_budget; first += block, ++block_index) {
                 const std::size_t last = std::min(k, first + block) - 1;
                 if (have_blocks && start->pair_block_min[block_index] >= reach_sum(a + 1, last) &&
                     start->pair_block_min[block_index] > tol) {
                     continue;  // the whole block is certified for t in [0, 1]
                 }
-                for (std::size_t b = first; b <= last; ++b) {
-                    const std::size_t c = row + (b - a - 2);
-                    s.bound[c] = reach_sum(a + 1, b);
-                    double d;
-                    if (have_start) {
-                        d = start->distance[c];
-                    } else {
-                        if (result.queries >= options.max_queries) {
-                            out_of_budget = true;
-                            break;
-                        }
-                        d = measure(c, 0.0);
+                for (std::size_t qfirst = first; qfirst <= last && !out_of_budget; qfirst += quad) {
+                    const std::size_t qlast = std::min(last, qfirst + quad - 1);
+                    if (have_blocks) {
+                        const double qmin = start->pair_quad_min[quad_base + (qfirst - a - 2) / quad];
+                        if (qmin >= reach_sum(a + 1, qlast) && qmin > tol) continue;  // likewise, 4 pairs
                     }
-                    if (!consider(c, d)) return fail(0.0, c);
+                    for (std::size_t b = qfirst; b <= qlast; ++b) {
+                        const std::size_t c = row + (b - a - 2);
+                        s.bound[c] = reach_sum(a + 1, b);
+                        double d;
+                        if (have_start) {
+                            d = start->distance[c];
+                            if (d >= s.bound[c] && d > tol) continue;  // certified for the whole motion
+                        } else {
+                            if (result.queries >= options.max_queries) {
+                                out_of_budget = true;
+                                break;
+                            }
+                            d = measure(c, 0.0);
+                        }
+                        if (!consider(c, d)) return fail(0.0, c);
+                    }
                 }
             }
+            quad_base += k > a + 2 ? (k - a - 2 + quad - 1) / quad : 0;
         }
     }
     if (out_of_budget) {
@@ -397,9 +414,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // a link against the obstacles and walls, a pair against each other, with the configuration
     // check's own tests.
     const double sweep = k ? s.bound[k - 1] : 0.0;  // the tip's bound is the largest
-    constexpr std::size_t max_probes = 16;
-    std::size_t probes = 2;
-    while (probes < max_probes && static_cast<double>(probes) * 0.5 * robot.shortest_link() < sweep) probes *= 2;
+    const std::size_t max_probes = options.max_probes;
+    std::size_t probes = std::min<std::size_t>(2, max_probes);
+    while (probes < max_probes && static_cast<double>(probes) * 0.5 * robot.shortest_link() < sweep)
+        probes = std::min(2 * probes, max_probes);
     std::size_t reach = 0;  // the farthest link any left constraint needs
     for (const auto& e : heap) reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
     for (std::size_t n = 1; n <= probes; ++n) {

@@ -36,6 +36,10 @@ struct MotionCheckOptions {
     /// Most distance queries (link clearances and link-pair distances) spent on one motion.
     /// Each query costs about what one collision test costs.
     std::size_t max_queries = 20000;
+    /// Most configurations tested before the certificate (fast rejection; see check_motion).
+    /// 0 skips them: the certificate alone finds every contact too. Measured on one-IG-step
+    /// motions (benchmarks/bench_collision.py), more than 2 no longer pay for themselves.
+    std::size_t max_probes = 2;
 };
 
 /// Outcome of check_motion.
@@ -75,6 +79,9 @@ struct MotionStart {
     /// `pair_block` consecutive far links b (b = a + 2, a + 3, ...): lets check_motion certify a
     /// whole block of pairs with one comparison. Left empty, each pair is compared alone.
     std::vector<double> pair_block_min;
+    /// The same over blocks of `pair_quad` far links, for the blocks that fail as a whole.
+    std::vector<double> pair_quad_min;
+    static constexpr std::size_t pair_quad = 4;
     /// q's joint positions (as from forward_into); may be left empty.
     std::vector<double> xy;
     static constexpr std::size_t pair_block = 16;
