@@ -152,30 +152,33 @@ bool links_overlap(const LinkShape& a, const LinkShape& b) {
     return true;
 }
 
-double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+/// The squared distance from p to segment ab.
+double point_segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
     const Vec2 d = b - a;
     const double len2 = d.squaredNorm();
     double t = len2 > 0 ? (p - a).dot(d) / len2 : 0.0;
     t = std::clamp(t, 0.0, 1.0);
-    return (p - (a + t * d)).norm();
+    return (p - (a + t * d)).squaredNorm();
 }
 
-double segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-    return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
-                     point_segment_distance(d, a, b)});
+double segment_distance2(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    return std::min({point_segment_distance2(a, c, d), point_segment_distance2(b, c, d), point_segment_distance2(c, a, b),
+                     point_segment_distance2(d, a, b)});
 }
 
-/// Distance between two disjoint convex outlines: the closest pair of edges.
+/// Distance between two disjoint convex outlines: the closest pair of edges. The square root is
+/// taken once, of the smallest square: sqrt is monotone and correctly rounded, so this is
+/// exactly the minimum of the edge pairs' distances.
 double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
     double best = std::numeric_limits<double>::infinity();
     const int ea = na == 2 ? 1 : na;
     const int eb = nb == 2 ? 1 : nb;
     for (int i = 0; i < ea; ++i) {
         for (int j = 0; j < eb; ++j) {
-            best = std::min(best, segment_distance(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]));
+            best = std::min(best, segment_distance2(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]));
         }
     }
-    return best;
+    return std::sqrt(best);
 }
 
 }  // namespace
