@@ -60,30 +60,46 @@ double pair_lower_bound(const Robot& robot, const double* xy, std::size_t a, std
     return std::hypot(ax - bx, ay - by) - 0.5 * (robot.links[a] + robot.links[b]) - robot.width;
 }
 
-/// Forward kinematics of one configuration, computed link by link only as far as asked: the
-/// motion check's constraints at one t rarely need the whole arm. Same operations in the same
-/// order as forward_into, so the positions are the same. Beside the positions it keeps the
-/// joints' velocities along the motion, d/dt of joint m = sum_{l < m} i L_l dH_l e^{i H_l}
-/// (dH_l = dq_0 + ... + dq_l, the heading's rate), which cost two multiply-adds a link.
-struct LazyForward {
+/// cos and sin of a small angle (|u| <= 0.8) by their Taylor series to u^18 and u^17: the
+/// remainders are below 1e-19, under the rounding of the sums.
+inline void small_sincos(double u, double& c, double& s) {
+    const double u2 = u * u;
+    double pc = 1.0 / 6402373705728000.0, ps = 1.0 / 355687428096000.0;  // 1/18!, 1/17!
+    constexpr double fc[] = {1.0 / 20922789888000.0, 1.0 / 87178291200.0, 1.0 / 479001600.0, 1.0 / 3628800.0,
+                             1.0 / 40320.0,          1.0 / 720.0,         1.0 / 24.0,        1.0 / 2.0};
+    constexpr double fs[] = {1.0 / 1307674368000.0, 1.0 / 6227020800.0, 1.0 / 39916800.0, 1.0 / 362880.0,
+                             1.0 / 5040.0,          1.0 / 120.0,        1.0 / 6.0,        1.0};
+    for (int i = 0; i < 8; ++i) {
+        pc = fc[i] - u2 * pc;
+        ps = fs[i] - u2 * ps;
+    }
+    c = 1.0 - u2 * pc;
+    s = u * ps;
+}
+
+/// The arm along the motion q(t) = q0 + t dq, link by link only as far as asked: the motion
+/// check's constraints at one t rarely need the whole arm. Link l's heading is H_l(t) =
+/// H_l(0) + t dH_l (dH_l = dq_0 + ... + dq_l), and its direction comes from q0's (cos, sin)
+/// H_l(0), computed once, turned by t dH_l, whose cos and sin are a short series while the
+/// turn is small: no libm call per link and step. (The positions then differ from
+/// forward_into's in the last bits, far below the checker's tolerance, which is what the
+/// certificate allows for.) Beside the positions it keeps the joints' velocities,
+/// d/dt of joint m = sum_{l < m} i L_l dH_l e^{i H_l}, two multiply-adds a link.
+struct ArmAlong {
     const Robot* robot = nullptr;
-    const double* q = nullptr;
-    const double* dq = nullptr;
+    const double *c0 = nullptr, *s0 = nullptr, *rate = nullptr;  // per link: cos, sin H_l(0); dH_l
     double* xy = nullptr;
     double* vel = nullptr;
+    double t = 0.0;
     std::size_t done = 0;  // links whose far joint is in xy
-    double x = 0.0, y = 0.0, heading = 0.0, rate = 0.0, vx = 0.0, vy = 0.0;
+    double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
 
-    void reset(const Robot& r, const double* angles, const double* change, double* out, double* velocities) {
-        robot = &r;
-        q = angles;
-        dq = change;
-        xy = out;
-        vel = velocities;
+    void reset(double at) {
+        t = at;
         done = 0;
-        x = r.base.x();
-        y = r.base.y();
-        heading = rate = vx = vy = 0.0;
+        x = robot->base.x();
+        y = robot->base.y();
+        vx = vy = 0.0;
         xy[0] = x;
         xy[1] = y;
         vel[0] = vel[1] = 0.0;
@@ -91,17 +107,30 @@ struct LazyForward {
     /// Makes joints 0..link+1 (both ends of `link`) available.
     void upto(std::size_t link) {
         for (; done <= link; ++done) {
-            heading += q[done];
-            rate += dq[done];
-            const double c = std::cos(heading), s = std::sin(heading), l = robot->links[done];
-            x += l * c;
-            y += l * s;
-            vx -= l * rate * s;
-            vy += l * rate * c;
-            xy[2 * done + 2] = x;
-            xy[2 * done + 3] = y;
-            vel[2 * done + 2] = vx;
-            vel[2 * done + 3] = vy;
+            const std::size_t l = done;
+            double c = c0[l], s = s0[l];
+            const double u = t * rate[l];
+            if (u != 0.0) {
+                double cu, su;
+                if (std::fabs(u) <= 0.8) {
+                    small_sincos(u, cu, su);
+                } else {
+                    cu = std::cos(u);
+                    su = std::sin(u);
+                }
+                const double cn = c * cu - s * su;
+                s = s * cu + c * su;
+                c = cn;
+            }
+            const double len = robot->links[l];
+            x += len * c;
+            y += len * s;
+            vx -= len * rate[l] * s;
+            vy += len * rate[l] * c;
+            xy[2 * l + 2] = x;
+            xy[2 * l + 3] = y;
+            vel[2 * l + 2] = vx;
+            vel[2 * l + 3] = vy;
         }
     }
 };
@@ -118,6 +147,14 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     std::vector<double>& xy = start.xy;
     xy.resize(2 * (k + 1));
     forward_into(robot, q0, xy.data());
+    start.heading_cos.resize(k);
+    start.heading_sin.resize(k);
+    double heading = 0.0;
+    for (std::size_t l = 0; l < k; ++l) {
+        heading += q0[l];
+        start.heading_cos[l] = std::cos(heading);
+        start.heading_sin[l] = std::sin(heading);
+    }
     start.distance.resize(k + s.pair_a.size());
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     for (std::size_t p = 0; p < s.pair_a.size(); ++p)
@@ -251,7 +288,31 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
         return row;
     };
-    LazyForward fk;
+    // q0's link directions: from the prepared start, or computed here as forward_into does.
+    ArmAlong fk;
+    s.heading_rate.resize(k);
+    {
+        double rate = 0.0;
+        for (std::size_t l = 0; l < k; ++l) s.heading_rate[l] = rate += s.dq[l];
+    }
+    const bool start_directions = start && start->q.size() == k && start->heading_cos.size() == k &&
+                                  start->heading_sin.size() == k && std::equal(q0, q0 + k, start->q.begin());
+    if (!start_directions) {
+        s.heading_cos.resize(k);
+        s.heading_sin.resize(k);
+        double heading = 0.0;
+        for (std::size_t l = 0; l < k; ++l) {
+            heading += q0[l];
+            s.heading_cos[l] = std::cos(heading);
+            s.heading_sin[l] = std::sin(heading);
+        }
+    }
+    fk.robot = &robot;
+    fk.c0 = start_directions ? start->heading_cos.data() : s.heading_cos.data();
+    fk.s0 = start_directions ? start->heading_sin.data() : s.heading_sin.data();
+    fk.rate = s.heading_rate.data();
+    fk.xy = s.xy.data();
+    fk.vel = s.vel.data();
     // sum_{first <= i <= j} |dq_i| r_ij(t), r_ij the current largest distance from joint i to
     // link j's ends, plus w/2 (positions at the current t, up to link j, in s.xy).
     auto current_rate = [&](std::size_t first, std::size_t j) {
@@ -329,7 +390,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // pairs are certified at once: their bounds grow with b, so the block's last bound bounds
     // all of them.
     std::copy(q0, q0 + k, s.q.begin());
-    fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
+    fk.reset(0.0);
     const bool have_start = start && start->distance.size() == m && start->q.size() == k;
     std::size_t n_blocks = 0;
     if (have_start && robot.self_collision)
@@ -429,23 +490,16 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 if (b & 1) tp += f;
         }
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + tp * s.dq[i];
-        fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
+        fk.reset(tp);
         fk.upto(reach);
         ++result.queries;
-        bool hit = false;
         for (const auto& e : heap) {
             if (e.first >= tp) continue;
             const std::size_t c = e.second;
-            hit = c < k ? checker.link_collides(s.xy.data(), c)
-                        : checker.links_cross(s.xy.data(), static_cast<std::size_t>(s.pair_a[c - k]),
-                                              static_cast<std::size_t>(s.pair_b[c - k]));
-            if (hit) break;
-        }
-        if (hit) {
-            result.status = MotionStatus::contact;
-            result.t = tp;
-            result.contact = checker.check(s.q.data());
-            return result;
+            const bool hit = c < k ? checker.link_collides(s.xy.data(), c)
+                                   : checker.links_cross(s.xy.data(), static_cast<std::size_t>(s.pair_a[c - k]),
+                                                         static_cast<std::size_t>(s.pair_b[c - k]));
+            if (hit) return fail(tp, c);  // fail() names the constraint if check() sees only a graze
         }
     }
 
@@ -454,7 +508,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     while (!heap.empty()) {
         const double t = heap.front().first;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + t * s.dq[i];
-        fk.reset(robot, s.q.data(), s.dq.data(), s.xy.data(), s.vel.data());
+        fk.reset(t);
         while (!heap.empty() && heap.front().first <= t) {
             std::pop_heap(heap.begin(), heap.end(), later);
             const std::size_t c = heap.back().second;

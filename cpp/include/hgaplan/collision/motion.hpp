@@ -64,7 +64,7 @@ struct MotionScratch {
     std::vector<std::pair<double, std::size_t>> heap;
     // Used by the fast check (issue 11): prefix sums of |dq|, bounds of the constraints that are
     // not certified at once, and which rows of `tail` are computed.
-    std::vector<double> prefix_a, prefix_c, vel, sharp_acc, sharp_margin, rate_up;
+    std::vector<double> prefix_a, prefix_c, vel, sharp_acc, sharp_margin, rate_up, heading_rate, heading_cos, heading_sin;
     std::vector<char> tail_done;
 };
 
@@ -84,6 +84,8 @@ struct MotionStart {
     static constexpr std::size_t pair_quad = 4;
     /// q's joint positions (as from forward_into); may be left empty.
     std::vector<double> xy;
+    /// cos and sin of q's link headings (the running sums of q); may be left empty.
+    std::vector<double> heading_cos, heading_sin;
     static constexpr std::size_t pair_block = 16;
 };
 
