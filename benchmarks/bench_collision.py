@@ -1,18 +1,28 @@
-"""Collision checks per second, one thread, old against new in the same run.
+"""Collision checks per second, old (before issue 11) against new in the same run.
 
-    python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300] [--quick]
+    python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300]
+        [--evaluations N] [--motions M] [--repeats R] [--skip-configurations] [--skip-motions]
 
 Configuration checks: hgaplan's checker as it is (``collides_batch``) against the checker as it
 was before issue 11 (``_core.collides_reference_batch``) on the same configurations (the report's
-scenes and perturbations of the start pose: a mix of valid and colliding), with the ns per
-link-piece pair next to a plain segment-crossing test, and the answers compared.
+scenes and perturbations of the start pose: a mix of valid and colliding). Beside them: the other
+early-out order (self-collision before obstacles, ``collides_order_batch``), 2 threads
+(``collides_batch_threads``), the ns per link-piece pair, a plain segment-crossing test, and
+whether all of them gave the same answers. There is no batch (SoA) path yet, so no scalar-vs-
+batch column.
 
-Certified motion checks of one IG step: from a valid pose q0 to q1 = q0 plus a damped-least-
-squares step that moves the tip by the planner's default IG spacing (half the mean link length)
-toward a random point ("step"), and the same plus the GA's default mutation (each joint with
-probability 0.05 at the base to 0.3 at the tip, by N(0, 0.15) rad; "mutated"). As the GA does,
-all motions of a batch share one prepare_motion_start(q0). Old (``reference=True``) and new run
-on the same motions; the printed figures are medians over the repeats.
+Certified motion checks, three families from a valid pose q0 near the start: "step", q1 = q0
+plus a damped-least-squares step that moves the tip by the planner's default IG spacing (half
+the mean link length) toward a random point; "mutated", the same plus GeneticSolver's mutation
+(each joint with probability 0.05 at the base to 0.3 at the tip, by N(0, sigma), sigma
+log-uniform between the step that moves the tip by one goal tolerance and 0.15 rad); "random",
+q1 = q0 + N(0, 1/sqrt(k)) per joint (long sweeps, many of them colliding). Every q1 is a valid
+configuration (the GA checks that first). As the GA does, the motions of a row share one
+prepare_motion_start(q0). Queries per motion count distance queries and probes; "sharper /
+looser" counts motions the new check frees and the old rejected, and the other way round.
+
+Each row's functions run in turn within every repeat and the figures are medians, so a shared
+machine's load falls on old and new alike: compare ratios within a run.
 """
 
 from __future__ import annotations
@@ -120,9 +130,9 @@ def plain_segment_ns(n: int = 2_000_000) -> float:
 
 
 def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
-    print(f"\nConfiguration checks, one thread (plain segment-crossing test: {seg_ns:.1f} ns)")
-    print(f"{'links':>5}{'obst':>6}{'pieces':>7}{'colliding':>10}{'old /s':>13}{'new /s':>13}{'new/old':>9}"
-          f"{'ns/pair old':>13}{'ns/pair new':>13}{'same':>6}")
+    print(f"\nConfiguration checks, one thread unless said (plain segment-crossing test: {seg_ns:.1f} ns)")
+    print(f"{'links':>5}{'obst':>6}{'pieces':>7}{'colliding':>10}{'old /s':>12}{'new /s':>12}{'new/old':>8}"
+          f"{'self 1st /s':>12}{'2 thr /s':>12}{'ns/pair old':>12}{'ns/pair new':>12}{'same':>5}")
     rows = []
     for k in links:
         for o in obstacles:
@@ -130,23 +140,26 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
             n = max(2000, evaluations * 6 // k)
             Q = configurations(s, n, np.random.default_rng(0))
             new = s.collides_batch(Q)
-            old = _core.collides_reference_batch(s, Q)
-            same = bool(np.array_equal(new, old))
-            t_old, t_new = paired_medians([lambda: _core.collides_reference_batch(s, Q), lambda: s.collides_batch(Q)],
-                                          repeats)
+            same = bool(np.array_equal(new, _core.collides_reference_batch(s, Q))
+                        and np.array_equal(new, _core.collides_order_batch(s, Q, True))
+                        and np.array_equal(new, _core.collides_batch_threads(s, Q, 2)))
+            t_old, t_new, t_self, t_two = paired_medians(
+                [lambda: _core.collides_reference_batch(s, Q), lambda: s.collides_batch(Q),
+                 lambda: _core.collides_order_batch(s, Q, True), lambda: _core.collides_batch_threads(s, Q, 2)], repeats)
             pairs = k * len(s.pieces)
             r_new, r_old = n / t_new, n / t_old
             rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces), colliding=float(new.mean()),
-                             old=r_old, new=r_new, same=same))
-            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>13,.0f}{r_new:>13,.0f}"
-                  f"{r_new / r_old:>8.1f}x{1e9 / (r_old * pairs):>13.2f}{1e9 / (r_new * pairs):>13.2f}{'yes' if same else 'NO':>6}")
+                             old=r_old, new=r_new, self_first=n / t_self, two_threads=n / t_two, same=same))
+            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>12,.0f}{r_new:>12,.0f}"
+                  f"{r_new / r_old:>7.1f}x{n / t_self:>12,.0f}{n / t_two:>12,.0f}{1e9 / (r_old * pairs):>12.2f}"
+                  f"{1e9 / (r_new * pairs):>12.2f}{'yes' if same else 'NO':>5}")
     return rows
 
 
 def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "random")):
     print("\nCertified motion checks of one IG step, one thread (shared prepare_motion_start)")
     print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'new /s':>11}{'new/old':>9}"
-          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}{'new frees old rejects':>23}")
+          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}  sharper / looser")
     rows = []
     for k in links:
         for o in obstacles:
@@ -169,7 +182,7 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
                 print(f"{k:>5}{len(s.obstacles):>6}{row['kind']:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
                       f"{row['new']:>11,.0f}{row['new'] / row['old']:>8.1f}x{row['queries_old']:>14.1f}"
                       f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}{row['us_per_query_new']:>10.3f}"
-                      f"{f'{sharper} (and {worse} the other way)':>23}")
+                      f"{sharper:>7} / {worse}")
     return rows
 
 

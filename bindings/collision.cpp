@@ -4,10 +4,15 @@
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/collision/reference.hpp"
 #include "hgaplan/errors.hpp"
+#include "hgaplan/kinematics/forward.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+
+#include <algorithm>
+#include <thread>
+#include <vector>
 
 namespace py = pybind11;
 
@@ -120,6 +125,45 @@ q0 when shared_start): (status, queries), status 0 free, 1 contact, 2 budget. GI
         return hits;
     }, py::arg("S"), R"pbdoc(The benchmark's yardstick: a plain segment-crossing test (four orientations)
 on each row (ax ay bx by cx cy dx dy) of S; returns how many cross.)pbdoc");
+
+    m.def("collides_order_batch", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q, bool self_first) {
+        check_size(h, Q.cols(), "Q");
+        Eigen::Matrix<bool, Eigen::Dynamic, 1> out(Q.rows());
+        py::gil_scoped_release release;
+        const Robot& robot = h.scenario.robot;
+        std::vector<double> xy(2 * (robot.dof() + 1));
+        for (Eigen::Index n = 0; n < Q.rows(); ++n) {
+            const double* q = Q.row(n).data();
+            if (!robot.within_limits(q)) {
+                out(n) = true;
+                continue;
+            }
+            forward_into(robot, q, xy.data());
+            out(n) = self_first ? collides_positions_self_first(*h.checker, xy.data()) : h.checker->collides_positions(xy.data());
+        }
+        return out;
+    }, py::arg("scenario"), py::arg("Q"), py::arg("self_first"),
+       R"pbdoc(collides() per row of Q with the obstacles before self-collision (self_first=False, the
+checker's order) or after: the early-out order benchmark. Same answers either way.)pbdoc");
+
+    m.def("collides_batch_threads", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q, unsigned threads) {
+        check_size(h, Q.cols(), "Q");
+        if (threads < 1) throw ScenarioError("threads: must be at least 1, got 0");
+        Eigen::Matrix<bool, Eigen::Dynamic, 1> out(Q.rows());
+        py::gil_scoped_release release;
+        // Contiguous slices, one per thread: each answer depends only on its row.
+        const Eigen::Index n = Q.rows(), per = (n + threads - 1) / threads;
+        std::vector<std::thread> pool;
+        for (unsigned w = 0; w < threads; ++w) {
+            const Eigen::Index begin = std::min<Eigen::Index>(n, w * per), end = std::min<Eigen::Index>(n, begin + per);
+            pool.emplace_back([&, begin, end] {
+                for (Eigen::Index r = begin; r < end; ++r) out(r) = h.checker->collides(Q.row(r).data());
+            });
+        }
+        for (std::thread& t : pool) t.join();
+        return out;
+    }, py::arg("scenario"), py::arg("Q"), py::arg("threads"),
+       R"pbdoc(collides() per row of Q on `threads` threads (the benchmark's 1 against 2 threads).)pbdoc");
 
     m.def("collides_reference_batch", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q) {
         check_size(h, Q.cols(), "Q");

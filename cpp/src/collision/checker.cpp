@@ -161,11 +161,6 @@ double point_segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
     return (p - (a + t * d)).squaredNorm();
 }
 
-double segment_distance2(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-    return std::min({point_segment_distance2(a, c, d), point_segment_distance2(b, c, d), point_segment_distance2(c, a, b),
-                     point_segment_distance2(d, a, b)});
-}
-
 /// Distance between two disjoint convex outlines: the closest pair of edges. The square root is
 /// taken once, of the smallest square: sqrt is monotone and correctly rounded, so this is
 /// exactly the minimum of the edge pairs' distances.
@@ -173,11 +168,12 @@ double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
     double best = std::numeric_limits<double>::infinity();
     const int ea = na == 2 ? 1 : na;
     const int eb = nb == 2 ? 1 : nb;
-    for (int i = 0; i < ea; ++i) {
-        for (int j = 0; j < eb; ++j) {
-            best = std::min(best, segment_distance2(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]));
-        }
-    }
+    // Every vertex of each outline against every edge of the other: the same distances as edge
+    // pair by edge pair, each computed once.
+    for (int j = 0; j < eb; ++j)
+        for (int v = 0; v < na; ++v) best = std::min(best, point_segment_distance2(a[v], b[j], b[(j + 1) % nb]));
+    for (int i = 0; i < ea; ++i)
+        for (int v = 0; v < nb; ++v) best = std::min(best, point_segment_distance2(b[v], a[i], a[(i + 1) % na]));
     return std::sqrt(best);
 }
 
@@ -338,7 +334,14 @@ struct CollisionChecker::Impl {
     };
 
     template <class Links>
-    bool obstacles_or_self(const Links& links, std::size_t k) const {
+    bool self_hit(const Links& links, std::size_t k) const {
+        if (!robot.self_collision || k < 3) return false;
+        return k >= strip_threshold ? self_strips(links, k) : self_all_pairs(links, k);
+    }
+
+    template <class Links>
+    bool obstacles_or_self(const Links& links, std::size_t k, bool self_first = false) const {
+        if (self_first && self_hit(links, k)) return true;
         if (pieces.size() <= scan_threshold) {
             // Few pieces: their boxes, one after the other, beat any index.
             const std::size_t np = pieces.size();
@@ -351,9 +354,7 @@ struct CollisionChecker::Impl {
         } else {
             if (grid_obstacles(links, k)) return true;
         }
-        if (robot.self_collision && k >= 3)
-            return k >= strip_threshold ? self_strips(links, k) : self_all_pairs(links, k);
-        return false;
+        return !self_first && self_hit(links, k);
     }
 
     template <class Links>
@@ -378,7 +379,7 @@ struct CollisionChecker::Impl {
 
     /// collides_positions: the same answer as first_contact(xy).collides(), with the grid for the
     /// obstacles and the strips for self-collision; walls, then obstacles, then self.
-    bool collides_fast(const double* xy) const {
+    bool collides_fast(const double* xy, bool self_first = false) const {
         const std::size_t k = robot.dof();
         const Bounds& b = workspace.bounds;
         if (half_width == 0.0) {
@@ -401,7 +402,7 @@ struct CollisionChecker::Impl {
                 y0[i] = std::min(xy[2 * i + 1], xy[2 * i + 3]);
                 y1[i] = std::max(xy[2 * i + 1], xy[2 * i + 3]);
             }
-            return obstacles_or_self(SegmentLinks{xy, x0, y0, x1, y1}, k);
+            return obstacles_or_self(SegmentLinks{xy, x0, y0, x1, y1}, k, self_first);
         }
         Scratch<LinkShape, 64> scratch(k);
         LinkShape* shapes = scratch.data();
@@ -409,7 +410,7 @@ struct CollisionChecker::Impl {
             shapes[i] = link_shape(xy, i, half_width);
             if (outside_bounds(shapes[i])) return true;
         }
-        return obstacles_or_self(ShapeLinks{shapes}, k);
+        return obstacles_or_self(ShapeLinks{shapes}, k, self_first);
     }
 
     b2AABB to_tree_box(const Box& b) const {
@@ -544,7 +545,14 @@ struct CollisionChecker::Impl {
         double best = link_wall_distance(s, link, moving_points_only);
         if (best <= 0.0) return 0.0;
         // Only pieces within the current best distance can improve it.
+        // A piece met again (it spans several cells, or the full search finds it again) is not
+        // measured twice: up to 16 are remembered.
+        std::array<std::size_t, 16> seen;
+        std::size_t n_seen = 0;
         auto visit = [&](std::size_t i) {
+            for (std::size_t n = 0; n < n_seen; ++n)
+                if (seen[n] == i) return true;
+            if (n_seen < seen.size()) seen[n_seen++] = i;
             const Piece& p = pieces[i];
             if (p.box.distance(s.box) >= best) return true;
             if (link_hits_piece(s, p)) {
@@ -555,19 +563,46 @@ struct CollisionChecker::Impl {
                                                    static_cast<int>(p.vertices.size())));
             return true;
         };
+        // Nearest box first (issue 11): the walls are usually far, and the exact distance to the
+        // nearest piece lets the box test skip most others (the exact distances are the costly
+        // part). The pieces in and around the link's grid cells are looked at first; the full
+        // search follows. The result is the same minimum whatever the order.
+        auto nearest_first = [&](auto&& each_candidate) {
+            double nearest = std::numeric_limits<double>::infinity();
+            std::size_t which = pieces.size();
+            each_candidate([&](std::size_t i) {
+                const double d = pieces[i].box.distance(s.box);
+                if (d < nearest) {
+                    nearest = d;
+                    which = i;
+                }
+            });
+            return which;
+        };
         if (pieces.size() > scan_threshold) {
-            // The pieces in and around the link's cells first (issue 11): the walls are usually
-            // far, and a near piece shrinks the box of the full search below. The result is the
-            // same minimum whatever the order.
             const int cx0 = std::max(0, cell_x(s.box.xmin) - 1), cx1 = std::min(grid_nx - 1, cell_x(s.box.xmax) + 1);
             const int cy0 = std::max(0, cell_y(s.box.ymin) - 1), cy1 = std::min(grid_ny - 1, cell_y(s.box.ymax) + 1);
-            for (int cy = cy0; cy <= cy1; ++cy) {
-                for (int cx = cx0; cx <= cx1; ++cx) {
-                    const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
-                    for (int n = cell_start[c]; n < cell_start[c + 1]; ++n)
-                        if (!visit(static_cast<std::size_t>(cell_items[static_cast<std::size_t>(n)]))) return 0.0;
+            auto around = [&](auto&& f) {
+                for (int cy = cy0; cy <= cy1; ++cy) {
+                    for (int cx = cx0; cx <= cx1; ++cx) {
+                        const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
+                        for (int n = cell_start[c]; n < cell_start[c + 1]; ++n)
+                            f(static_cast<std::size_t>(cell_items[static_cast<std::size_t>(n)]));
+                    }
                 }
-            }
+            };
+            const std::size_t first = nearest_first(around);
+            if (first < pieces.size() && !visit(first)) return 0.0;
+            bool stopped = false;
+            around([&](std::size_t i) {
+                if (!stopped && !visit(i)) stopped = true;
+            });
+            if (stopped) return 0.0;
+        } else {
+            const std::size_t first = nearest_first([&](auto&& f) {
+                for (std::size_t i = 0; i < pieces.size(); ++i) f(i);
+            });
+            if (first < pieces.size() && !visit(first)) return 0.0;
         }
         for_candidates(s.box.inflated(best), [&](std::size_t i) { return visit(i); });
         return best <= tolerance ? 0.0 : best;
@@ -710,6 +745,10 @@ double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std
 
 bool collides_positions_reference(const CollisionChecker& checker, const double* xy) {
     return checker.impl_->first_contact_reference(xy).collides();
+}
+
+bool collides_positions_self_first(const CollisionChecker& checker, const double* xy) {
+    return checker.impl_->collides_fast(xy, true);
 }
 
 bool collides_reference(const CollisionChecker& checker, const double* q) {

@@ -84,6 +84,7 @@ public:
 
 private:
     friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
+    friend bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -11,6 +11,10 @@ namespace hgaplan {
 /// obstacles (broadphase per link), then every non-adjacent pair (box test, then exact).
 bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
 
+/// collides_positions with the self-collision test before the obstacles (walls still first):
+/// the other early-out order, for the benchmark that chose the order. Same answers.
+bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
+
 /// The previous CollisionChecker::collides (limits, forward kinematics, then as above).
 bool collides_reference(const CollisionChecker& checker, const double* q);
 
