@@ -177,6 +177,33 @@ double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
     return std::sqrt(best);
 }
 
+// The distance helpers as they were before issue 11 (the reference checks use them).
+double point_segment_distance_reference(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double len2 = d.squaredNorm();
+    double t = len2 > 0 ? (p - a).dot(d) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return (p - (a + t * d)).norm();
+}
+
+double segment_distance_reference(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    return std::min({point_segment_distance_reference(a, c, d), point_segment_distance_reference(b, c, d), point_segment_distance_reference(c, a, b),
+                     point_segment_distance_reference(d, a, b)});
+}
+
+/// Distance between two disjoint convex outlines: the closest pair of edges.
+double outline_distance_reference(const Vec2* a, int na, const Vec2* b, int nb) {
+    double best = std::numeric_limits<double>::infinity();
+    const int ea = na == 2 ? 1 : na;
+    const int eb = nb == 2 ? 1 : nb;
+    for (int i = 0; i < ea; ++i) {
+        for (int j = 0; j < eb; ++j) {
+            best = std::min(best, segment_distance_reference(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]));
+        }
+    }
+    return best;
+}
+
 }  // namespace
 
 struct CollisionChecker::Impl {
@@ -607,6 +634,25 @@ struct CollisionChecker::Impl {
         for_candidates(s.box.inflated(best), [&](std::size_t i) { return visit(i); });
         return best <= tolerance ? 0.0 : best;
     }
+    /// The pre-issue-11 link_clearance (reference.hpp).
+    double link_clearance_reference(const double* xy, std::size_t link, bool moving_points_only) const {
+        const LinkShape s = link_shape(xy, link, half_width);
+        double best = link_wall_distance(s, link, moving_points_only);
+        if (best <= 0.0) return 0.0;
+        // Only pieces within the current best distance can improve it.
+        for_candidates(s.box.inflated(best), [&](std::size_t i) {
+            const Piece& p = pieces[i];
+            if (p.box.distance(s.box) >= best) return true;
+            if (link_hits_piece(s, p)) {
+                best = 0.0;
+                return false;
+            }
+            best = std::min(best, outline_distance_reference(s.points.data(), s.count, p.vertices.data(),
+                                                   static_cast<int>(p.vertices.size())));
+            return true;
+        });
+        return best <= tolerance ? 0.0 : best;
+    }
 };
 
 CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robot) : impl_(std::make_unique<Impl>()) {
@@ -745,6 +791,18 @@ double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std
 
 bool collides_positions_reference(const CollisionChecker& checker, const double* xy) {
     return checker.impl_->first_contact_reference(xy).collides();
+}
+
+double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link) {
+    return checker.impl_->link_clearance_reference(xy, link, true);
+}
+
+double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a, std::size_t b) {
+    const LinkShape sa = link_shape(xy, a, checker.impl_->half_width);
+    const LinkShape sb = link_shape(xy, b, checker.impl_->half_width);
+    if (links_overlap(sa, sb)) return 0.0;
+    const double d = outline_distance_reference(sa.points.data(), sa.count, sb.points.data(), sb.count);
+    return d <= checker.impl_->tolerance ? 0.0 : d;
 }
 
 bool collides_positions_self_first(const CollisionChecker& checker, const double* xy) {

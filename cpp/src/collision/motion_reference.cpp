@@ -192,12 +192,12 @@ MotionResult check_motion_reference(const CollisionChecker& checker, const doubl
     // bound when that already certifies the rest of the motion.
     auto measure = [&](std::size_t c, double t_now) {
         ++result.queries;
-        if (c < k) return checker.link_clearance(s.xy.data(), c);
+        if (c < k) return link_clearance_reference(checker, s.xy.data(), c);
         const auto a = static_cast<std::size_t>(s.pair_a[c - k]);
         const auto b = static_cast<std::size_t>(s.pair_b[c - k]);
         const double lower = pair_lower_bound(robot, s.xy.data(), a, b);
         if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
-        return checker.link_pair_distance(s.xy.data(), a, b);
+        return link_pair_distance_reference(checker, s.xy.data(), a, b);
     };
     auto fail = [&](double t, std::size_t c) {
         result.status = MotionStatus::contact;

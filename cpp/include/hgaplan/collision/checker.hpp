@@ -85,6 +85,9 @@ public:
 private:
     friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
     friend bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
+    friend double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
+    friend double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a,
+                                               std::size_t b);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

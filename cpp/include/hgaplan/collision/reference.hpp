@@ -18,6 +18,11 @@ bool collides_positions_self_first(const CollisionChecker& checker, const double
 /// The previous CollisionChecker::collides (limits, forward kinematics, then as above).
 bool collides_reference(const CollisionChecker& checker, const double* q);
 
+/// The previous CollisionChecker::link_clearance and link_pair_distance (the same values; they
+/// visited pieces in tree order and took square roots per edge pair).
+double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
+double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a, std::size_t b);
+
 /// The previous check_motion (same certificate family, all constraints listed per motion).
 MotionResult check_motion_reference(const CollisionChecker& checker, const double* q0, const double* q1,
                                     const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr,
