@@ -101,7 +101,7 @@ def motions(s, n: int, rng, kind: str):
     tip = s.forward(q0)[-1]
     out = []
     tries = 0
-    while len(out) < n and tries < 200 * n:
+    while len(out) < n and tries < 50 * n:
         tries += 1
         if kind == "random":
             q1 = np.clip(q0 + rng.normal(0.0, 1.0 / np.sqrt(k), k), lo, hi)
@@ -119,7 +119,7 @@ def motions(s, n: int, rng, kind: str):
         q1 = np.clip(q1, lo, hi)
         if not s.collides(q1):
             out.append(q1)
-    return q0, np.array(out)
+    return q0, np.array(out).reshape(-1, k)
 
 
 def plain_segment_ns(n: int = 2_000_000) -> float:
@@ -166,6 +166,9 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
             s = scene(k, o)
             for kind in kinds:
                 q0, Q1 = motions(s, count, np.random.default_rng(1), kind)
+                if len(Q1) < 10:
+                    print(f"{k:>5}{len(s.obstacles):>6}{kind:>9}  (fewer than 10 valid targets found: skipped)")
+                    continue
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
                 t_old, t_new = paired_medians([lambda: _core.check_motions_batch(s, q0, Q1, reference=True),

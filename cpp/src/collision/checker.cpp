@@ -625,6 +625,14 @@ struct CollisionChecker::Impl {
                 if (!stopped && !visit(i)) stopped = true;
             });
             if (stopped) return 0.0;
+            // Every piece nearer than `best` has a box that meets the link's box grown by best;
+            // when that box's cells (the same monotone formula the pieces were filed with) are
+            // among those just visited, the full search has nothing left to find.
+            // (best is padded against the rounding of the box gaps.)
+            const double r = best * (1.0 + 1e-9);
+            if (cell_x(s.box.xmin - r) >= cx0 && cell_x(s.box.xmax + r) <= cx1 && cell_y(s.box.ymin - r) >= cy0 &&
+                cell_y(s.box.ymax + r) <= cy1)
+                return best <= tolerance ? 0.0 : best;
         } else {
             const std::size_t first = nearest_first([&](auto&& f) {
                 for (std::size_t i = 0; i < pieces.size(); ++i) f(i);

@@ -6,10 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <utility>
-#ifdef HGA_DEBUG_MOTION
-#include <cstdio>
-#include <cstdlib>
-#endif
 
 namespace hgaplan {
 
@@ -260,9 +256,6 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
         const double V = std::max(v0, v1) * (1.0 + 1e-12) + half_width * up + s.sharp_margin[j + 1] + 1e-12 * half_width * up;
         const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
-#ifdef HGA_DEBUG_MOTION
-        if (std::getenv("HGA_DEBUG_MOTION")) std::fprintf(stderr, "sharp %zu d=%g V=%g A=%g up=%g\n", j, d, V, A, up);
-#endif
         if (A > 0.0) return 2.0 * d / (V + std::sqrt(V * V + 2.0 * A * d));
         return V > 0.0 ? d / V : infinity;
     };
@@ -519,9 +512,6 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 return result;
             }
             const double d = measure(c, t);
-#ifdef HGA_DEBUG_MOTION
-            if (std::getenv("HGA_DEBUG_MOTION")) std::fprintf(stderr, "pop %zu %s %g d=%g B=%g\n", c, c < k ? "link" : "pair", t, d, s.bound[c]);
-#endif
             if (!(d > tol)) return fail(t, c);
             // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
             // the constraint is measured again and the budget ends it).

@@ -3,8 +3,11 @@
 /// Collision and clearance queries of an arm in a workspace.
 ///
 /// Obstacles are split into convex pieces of at most 8 vertices (CGAL's convex partition); a
-/// broadphase (Box2D's b2DynamicTree, or a plain AABB scan for few pieces) keeps the cost in
-/// proportion to the pieces near the arm. The narrow phase is a separating-axis test in double
+/// broadphase keeps the cost in proportion to the pieces near the arm: for configuration checks a
+/// uniform grid over the pieces' boxes (a plain box scan for up to 8 pieces) and, on arms of 12
+/// or more links, strips of link boxes for self-collision; for distances Box2D's b2DynamicTree.
+/// check() keeps the all-pairs order (walls, obstacles, self) so its first contact is unchanged;
+/// collides() gives the same answers through the broadphases. The narrow phase is a separating-axis test in double
 /// precision on the pieces' own vertices: Box2D 2.4 works in float and adds a 0.01 skin to
 /// polygons, which would make answers depend on the scene's scale. Touching counts as collision.
 #include "hgaplan/geometry/workspace.hpp"

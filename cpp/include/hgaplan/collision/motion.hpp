@@ -9,15 +9,25 @@
 /// the link's points, so if it is c at time t, link j cannot touch anything before t + c / B_j.
 /// Links a < b (non-adjacent) are treated alike in link a's frame, where only joints a+1..b move
 /// link b: B_ab = sum_{i=a+1..b} R_ib |dq_i|. Each of these constraints keeps its own horizon and
-/// is re-measured only when the motion reaches it. Up to 64 links a second, often longer, safe
-/// step uses the current distances r_ij(t) from joint i to link j, which grow at most at rate
-/// G_ij = sum_{i<m<=j} R_mj |dq_m|: over a step h no point moves more than
-/// sum_i |dq_i| (r_ij h + G_ij h^2 / 2); the larger safe step is taken. So a thin obstacle cannot
-/// slip between two
-/// samples: the certificate covers every t in [0, 1], up to floating-point rounding of the
-/// distances (below the checker's tolerance, which is why a clearance at or below it counts as
-/// contact). Before the certificate, a few configurations of the motion (2 to 16, more for long
-/// sweeps) are tested for collision: a hit there is a real contact, found cheaply.
+/// is re-measured only when the motion reaches it. Two more safe steps are taken when longer:
+/// - (up to 128 links) from the current distances r_ij(t) from joint i to link j, which grow at
+///   most at rate G_ij = sum_{i<m<=j} R_mj |dq_m|: over a step h no point moves more than
+///   sum_i |dq_i| (r_ij h + G_ij h^2 / 2);
+/// - (links against obstacles and walls) from the link's actual velocity along the motion, the
+///   vector sum v(t) = sum_{l<=j} i L_l dH_l e^{i H_l(t)} (dH_l = dq_0 + ... + dq_l) at its two
+///   joints, and its acceleration, at most A_j = sum_{l<=j} L_l dH_l^2 at every t: over h no
+///   point moves more than |v| h + A_j h^2 / 2. On a coordinated motion (a damped-least-squares
+///   step) the terms of v cancel and this step is several times the others.
+/// So a thin obstacle cannot slip between two samples: the certificate covers every t in [0, 1],
+/// up to floating-point rounding of the distances and positions (below the checker's tolerance,
+/// which is why a clearance at or below it counts as contact).
+///
+/// Cost (issue 11): the bounds are O(1) per constraint from prefix sums; a constraint whose
+/// distance at t = 0 is at least its bound is certified at once, and with a prepared start whole
+/// blocks of 16 and 4 link pairs are so certified with one comparison; a motion with no
+/// constraint left is free without any query. Otherwise a few configurations (2 by default) are
+/// tested first, on the constraints left only (a hit is a real contact, found cheaply), and the
+/// arm along the motion is computed from q0's link directions, link by link as far as needed.
 #include "hgaplan/collision/checker.hpp"
 
 #include <cstddef>
