@@ -145,13 +145,15 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
                         and np.array_equal(new, _core.collides_batch_threads(s, Q, 2)))
             t_old, t_new, t_self, t_two = paired_medians(
                 [lambda: _core.collides_reference_batch(s, Q), lambda: s.collides_batch(Q),
-                 lambda: _core.collides_order_batch(s, Q, True), lambda: _core.collides_batch_threads(s, Q, 2)], repeats)
+                 lambda: _core.collides_order_batch(s, Q, True),
+                 lambda: _core.collides_batch_threads(s, Q, 2)], repeats)
             pairs = k * len(s.pieces)
             r_new, r_old = n / t_new, n / t_old
-            rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces), colliding=float(new.mean()),
-                             old=r_old, new=r_new, self_first=n / t_self, two_threads=n / t_two, same=same))
-            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>12,.0f}{r_new:>12,.0f}"
-                  f"{r_new / r_old:>7.1f}x{n / t_self:>12,.0f}{n / t_two:>12,.0f}{1e9 / (r_old * pairs):>12.2f}"
+            rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces),
+                             colliding=float(new.mean()), old=r_old, new=r_new, self_first=n / t_self, two_threads=n / t_two, same=same))
+            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>12,.0f}"
+                  f"{r_new:>12,.0f}{r_new / r_old:>7.1f}x{n / t_self:>12,.0f}{n / t_two:>12,.0f}"
+                  f"{1e9 / (r_old * pairs):>12.2f}"
                   f"{1e9 / (r_new * pairs):>12.2f}{'yes' if same else 'NO':>5}")
     return rows
 
@@ -167,7 +169,7 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
             for kind in kinds:
                 q0, Q1 = motions(s, count, np.random.default_rng(1), kind)
                 if len(Q1) < 10:
-                    print(f"{k:>5}{len(s.obstacles):>6}{kind:>9}  (fewer than 10 valid targets found: skipped)")
+                    print(f"{k:>5}{len(s.obstacles):>6}{kind:>9}  (fewer than 10 valid targets: skipped)")
                     continue
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
@@ -182,9 +184,11 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
                            us_per_query_old=1e6 * t_old / max(1, q_old.sum()),
                            us_per_query_new=1e6 * t_new / max(1, q_new.sum()), sharper=sharper, worse=worse)
                 rows.append(row)
+                per_query_new = f"{row['us_per_query_new']:.3f}" if row["queries_new"] >= 0.5 else "-"
                 print(f"{k:>5}{len(s.obstacles):>6}{row['kind']:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
                       f"{row['new']:>11,.0f}{row['new'] / row['old']:>8.1f}x{row['queries_old']:>14.1f}"
-                      f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}{row['us_per_query_new']:>10.3f}"
+                      f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}"
+                      f"{per_query_new:>10}"
                       f"{sharper:>7} / {worse}")
     return rows
 
@@ -193,7 +197,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--links", type=int, nargs="+", default=[6, 20, 50, 100])
     parser.add_argument("--obstacles", type=int, nargs="+", default=[3, 30, 300])
-    parser.add_argument("--evaluations", type=int, default=100_000, help="configurations at 6 links (fewer for longer arms)")
+    parser.add_argument("--evaluations", type=int, default=100_000,
+                        help="configurations at 6 links (fewer for longer arms)")
     parser.add_argument("--motions", type=int, default=300, help="motions per row")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--skip-configurations", action="store_true")

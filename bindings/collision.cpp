@@ -92,7 +92,8 @@ reference=True runs the check as it was before issue 11.)pbdoc");
             options.max_probes = max_probes;
             MotionScratch scratch;
             MotionStart start;
-            if (shared_start && h.scenario.robot.within_limits(a.data())) start = prepare_motion_start(*h.checker, a.data());
+            if (shared_start && h.scenario.robot.within_limits(a.data()))
+                start = prepare_motion_start(*h.checker, a.data());
             const MotionFn fn = motion_fn(reference);
             for (Eigen::Index n = 0; n < Q1.rows(); ++n) {
                 const MotionResult r = fn(*h.checker, a.data(), Q1.row(n).data(), options, &scratch,
@@ -139,14 +140,16 @@ on each row (ax ay bx by cx cy dx dy) of S; returns how many cross.)pbdoc");
                 continue;
             }
             forward_into(robot, q, xy.data());
-            out(n) = self_first ? collides_positions_self_first(*h.checker, xy.data()) : h.checker->collides_positions(xy.data());
+            out(n) = self_first ? collides_positions_self_first(*h.checker, xy.data())
+                                : h.checker->collides_positions(xy.data());
         }
         return out;
     }, py::arg("scenario"), py::arg("Q"), py::arg("self_first"),
        R"pbdoc(collides() per row of Q with the obstacles before self-collision (self_first=False, the
 checker's order) or after: the early-out order benchmark. Same answers either way.)pbdoc");
 
-    m.def("collides_batch_threads", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q, unsigned threads) {
+    m.def("collides_batch_threads", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q,
+                                       unsigned threads) {
         check_size(h, Q.cols(), "Q");
         if (threads < 1) throw ScenarioError("threads: must be at least 1, got 0");
         Eigen::Matrix<bool, Eigen::Dynamic, 1> out(Q.rows());

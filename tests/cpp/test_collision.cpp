@@ -205,7 +205,8 @@ TEST_CASE("the grid and strip broadphases give the all-pairs answers (segments a
                 for (int n = 0; n < 1500; ++n) {
                     // From gentle curves to tight folds, so that self-collision decides often.
                     const double spread = n % 3 == 0 ? 0.05 : (n % 3 == 1 ? 0.5 : 2.5);
-                    for (std::size_t i = 0; i < k; ++i) q[i] = std::clamp(0.1 + spread * (2 * rng.uniform() - 1), -3.14, 3.14);
+                    for (std::size_t i = 0; i < k; ++i)
+                        q[i] = std::clamp(0.1 + spread * (2 * rng.uniform() - 1), -3.14, 3.14);
                     const bool fast = checker.collides(q.data());
                     REQUIRE(fast == collides_reference(checker, q.data()));
                     forward_into(r, q.data(), xy.data());

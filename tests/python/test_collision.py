@@ -146,7 +146,8 @@ def sampled_hits(ref, s, q0, q1, samples):
     else:
         geoms = shapely.linestrings(np.stack([P[:, :-1], P[:, 1:]], axis=2).reshape(-1, 2, 2))
         pts = P
-    out = ((pts[..., 0] < xmin) | (pts[..., 0] > xmax) | (pts[..., 1] < ymin) | (pts[..., 1] > ymax)).any(axis=1)
+    x, y = pts[..., 0], pts[..., 1]
+    out = ((x < xmin) | (x > xmax) | (y < ymin) | (y > ymax)).any(axis=1)
     if ref.obstacles is not None:
         shapely.prepare(ref.obstacles)
         out |= shapely.intersects(geoms, ref.obstacles).reshape(samples, -1).any(axis=1)
@@ -217,6 +218,7 @@ def test_motion_batch_with_a_shared_start_matches_single_checks():
     q0 = s.start
     Q1 = np.clip(q0 + rng.normal(0, 0.1, size=(200, s.dof)), lo, hi)
     status, queries = _core.check_motions_batch(s, q0, Q1)
-    alone = np.array([{"free": 0, "contact": 1, "budget": 2}[_core.check_motion(s, q0, q1)["status"]] for q1 in Q1])
+    code = {"free": 0, "contact": 1, "budget": 2}
+    alone = np.array([code[_core.check_motion(s, q0, q1)["status"]] for q1 in Q1])
     np.testing.assert_array_equal(status == 0, alone == 0)
     assert (queries >= 0).all()

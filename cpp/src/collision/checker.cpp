@@ -240,8 +240,15 @@ struct CollisionChecker::Impl {
     static constexpr std::size_t scan_threshold = 8;
     std::vector<Box> piece_boxes;
 
-    int cell_x(double x) const { return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1); }
-    int cell_y(double y) const { return std::clamp(static_cast<int>(std::floor((y - grid_y0) * grid_inv)), 0, grid_ny - 1); }
+    int cell_x(double x) const {
+        return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1);
+    }
+    int cell_y(double y) const {
+        return std::clamp(static_cast<int>(std::floor((y - grid_y0) * grid_inv)), 0, grid_ny - 1);
+    }
+    std::size_t cell_index(int cx, int cy) const {
+        return static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
+    }
 
     void build_grid() {
         piece_boxes.clear();
@@ -269,8 +276,7 @@ struct CollisionChecker::Impl {
             const Box& pb = pieces[i].box;
             for (int cy = cell_y(pb.ymin); cy <= cell_y(pb.ymax); ++cy)
                 for (int cx = cell_x(pb.xmin); cx <= cell_x(pb.xmax); ++cx)
-                    lists[static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx)]
-                        .push_back(static_cast<int>(i));
+                    lists[cell_index(cx, cy)].push_back(static_cast<int>(i));
         }
         cell_start.assign(cells + 1, 0);
         cell_items.clear();
@@ -338,8 +344,9 @@ struct CollisionChecker::Impl {
                     if ((i > j ? i - j : j - i) < 2 || !bi.overlaps(links.box(j))) continue;
                     // links_overlap in the all-pairs scan's argument order: near touching, its
                     // rounding depends on which link comes first.
-                    if (i < j ? links_overlap(links.shape(i), links.shape(j)) : links_overlap(links.shape(j), links.shape(i)))
-                        return true;
+                    const bool cross = i < j ? links_overlap(links.shape(i), links.shape(j))
+                                             : links_overlap(links.shape(j), links.shape(i));
+                    if (cross) return true;
                 }
             }
         }
@@ -612,7 +619,7 @@ struct CollisionChecker::Impl {
             auto around = [&](auto&& f) {
                 for (int cy = cy0; cy <= cy1; ++cy) {
                     for (int cx = cx0; cx <= cx1; ++cx) {
-                        const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
+                        const std::size_t c = cell_index(cx, cy);
                         for (int n = cell_start[c]; n < cell_start[c + 1]; ++n)
                             f(static_cast<std::size_t>(cell_items[static_cast<std::size_t>(n)]));
                     }

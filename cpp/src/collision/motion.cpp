@@ -254,7 +254,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         const double* v = s.vel.data();
         const double up = s.rate_up[j];
         const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
-        const double V = std::max(v0, v1) * (1.0 + 1e-12) + half_width * up + s.sharp_margin[j + 1] + 1e-12 * half_width * up;
+        const double V =
+            std::max(v0, v1) * (1.0 + 1e-12) + half_width * up * (1.0 + 1e-12) + s.sharp_margin[j + 1];
         const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
         if (A > 0.0) return 2.0 * d / (V + std::sqrt(V * V + 2.0 * A * d));
         return V > 0.0 ? d / V : infinity;
@@ -391,7 +392,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     std::size_t n_quads = 0;
     if (have_start && robot.self_collision)
         for (std::size_t a = 0; a < k; ++a) n_quads += k > a + 2 ? (k - a - 2 + quad - 1) / quad : 0;
-    const bool have_blocks = have_start && start->pair_block_min.size() == n_blocks && start->pair_quad_min.size() == n_quads;
+    const bool have_blocks =
+        have_start && start->pair_block_min.size() == n_blocks && start->pair_quad_min.size() == n_quads;
     auto later = [](const std::pair<double, std::size_t>& x, const std::pair<double, std::size_t>& y) {
         return x.first > y.first || (x.first == y.first && x.second > y.second);
     };
@@ -473,7 +475,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     while (probes < max_probes && static_cast<double>(probes) * 0.5 * robot.shortest_link() < sweep)
         probes = std::min(2 * probes, max_probes);
     std::size_t reach = 0;  // the farthest link any left constraint needs
-    for (const auto& e : heap) reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
+    for (const auto& e : heap)
+        reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
     for (std::size_t n = 1; n <= probes; ++n) {
         double tp = 1.0;
         if (n < probes) {

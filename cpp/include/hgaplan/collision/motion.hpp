@@ -74,7 +74,8 @@ struct MotionScratch {
     std::vector<std::pair<double, std::size_t>> heap;
     // Used by the fast check (issue 11): prefix sums of |dq|, bounds of the constraints that are
     // not certified at once, and which rows of `tail` are computed.
-    std::vector<double> prefix_a, prefix_c, vel, sharp_acc, sharp_margin, rate_up, heading_rate, heading_cos, heading_sin;
+    std::vector<double> prefix_a, prefix_c, vel, sharp_acc, sharp_margin, rate_up;
+    std::vector<double> heading_rate, heading_cos, heading_sin;
     std::vector<char> tail_done;
 };
 
