@@ -222,3 +222,14 @@ def test_motion_batch_with_a_shared_start_matches_single_checks():
     alone = np.array([code[_core.check_motion(s, q0, q1)["status"]] for q1 in Q1])
     np.testing.assert_array_equal(status == 0, alone == 0)
     assert (queries >= 0).all()
+
+
+def test_configuration_answers_do_not_depend_on_the_thread_count():
+    s = hgaplan.load_scenario(random_scene(6, 40, 60, nonconvex=True))
+    rng = np.random.default_rng(8)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    Q = np.clip(s.start + rng.normal(0, 0.3, size=(5000, s.dof)), lo, hi)
+    one = s.collides_batch(Q)
+    assert 0.05 < one.mean() < 0.95
+    for threads in (1, 2, 3, 8):
+        np.testing.assert_array_equal(_core.collides_batch_threads(s, Q, threads), one)
