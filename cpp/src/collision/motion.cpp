@@ -418,7 +418,61 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         const double d = have_start ? start->distance[j] : measure(j, 0.0);
         if (!consider(j, d)) return fail(0.0, j);
     }
-    if (robot.self_collision && !out_of_budget) {
+    if (robot.self_collision && !out_of_budget && !have_blocks) {
+        // No prepared start: q0's link boxes, and boxes of fixed blocks of 16 links. A block whose
+        // box is at least the pair bound away from link a's box (the bound grows with b, so the
+        // block's last one bounds all) is certified without measuring its pairs.
+        fk.upto(k - 1);
+        const std::size_t n_groups = (k + block - 1) / block;
+        s.link_box.resize(4 * k);
+        s.group_box.assign(4 * n_groups, 0.0);
+        const double* p = s.xy.data();
+        for (std::size_t l = 0; l < k; ++l) {
+            double* bx = s.link_box.data() + 4 * l;
+            bx[0] = std::min(p[2 * l], p[2 * l + 2]) - half_width;
+            bx[1] = std::min(p[2 * l + 1], p[2 * l + 3]) - half_width;
+            bx[2] = std::max(p[2 * l], p[2 * l + 2]) + half_width;
+            bx[3] = std::max(p[2 * l + 1], p[2 * l + 3]) + half_width;
+            double* gb = s.group_box.data() + 4 * (l / block);
+            if (l % block == 0) {
+                std::copy(bx, bx + 4, gb);
+            } else {
+                gb[0] = std::min(gb[0], bx[0]);
+                gb[1] = std::min(gb[1], bx[1]);
+                gb[2] = std::max(gb[2], bx[2]);
+                gb[3] = std::max(gb[3], bx[3]);
+            }
+        }
+        auto box_gap = [](const double* u, const double* v) {
+            const double dx = std::max({0.0, v[0] - u[2], u[0] - v[2]});
+            const double dy = std::max({0.0, v[1] - u[3], u[1] - v[3]});
+            return std::hypot(dx, dy);
+        };
+        for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
+            const std::size_t row = k + s.offset[a];
+            const double* ba = s.link_box.data() + 4 * a;
+            for (std::size_t b = a + 2; b < k;) {
+                if (b % block == 0) {
+                    const std::size_t last = std::min(k, b + block) - 1;
+                    const double gap = box_gap(ba, s.group_box.data() + 4 * (b / block));
+                    if (gap > tol && gap >= reach_sum(a + 1, last)) {
+                        b = last + 1;
+                        continue;
+                    }
+                }
+                const std::size_t c = row + (b - a - 2);
+                s.bound[c] = reach_sum(a + 1, b);
+                if (!have_start && result.queries >= options.max_queries) {
+                    out_of_budget = true;
+                    break;
+                }
+                const double d = have_start ? start->distance[c] : measure(c, 0.0);
+                if (!consider(c, d)) return fail(0.0, c);
+                ++b;
+            }
+        }
+    }
+    if (robot.self_collision && !out_of_budget && have_blocks) {
         std::size_t block_index = 0, quad_base = 0;
         for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
             const std::size_t row = k + s.offset[a];

@@ -75,7 +75,7 @@ struct MotionScratch {
     // Used by the fast check (issue 11): prefix sums of |dq|, bounds of the constraints that are
     // not certified at once, and which rows of `tail` are computed.
     std::vector<double> prefix_a, prefix_c, vel, sharp_acc, sharp_margin, rate_up;
-    std::vector<double> heading_rate, heading_cos, heading_sin;
+    std::vector<double> heading_rate, heading_cos, heading_sin, link_box, group_box;
     std::vector<char> tail_done;
 };
 
