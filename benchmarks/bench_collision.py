@@ -18,8 +18,9 @@ the mean link length) toward a random point; "mutated", the same plus GeneticSol
 log-uniform between the step that moves the tip by one goal tolerance and 0.15 rad); "random",
 q1 = q0 + N(0, 1/sqrt(k)) per joint (long sweeps, many of them colliding). Every q1 is a valid
 configuration (the GA checks that first). As the GA does, the motions of a row share one
-prepare_motion_start(q0). Queries per motion count distance queries and probes; "sharper /
-looser" counts motions the new check frees and the old rejected, and the other way round.
+prepare_motion_start(q0); "no start" is the new check without it (as OMPL's motion validator and
+the planner's re-check call it). Queries per motion count distance queries and probes; "sharper
+/ looser" counts motions the new check frees and the old rejected, and the other way round.
 
 Each row's functions run in turn within every repeat and the figures are medians, so a shared
 machine's load falls on old and new alike: compare ratios within a run.
@@ -161,7 +162,7 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
 def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "random")):
     print("\nCertified motion checks of one IG step, one thread (shared prepare_motion_start)")
     print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'new /s':>11}{'new/old':>9}"
-          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}  sharper / looser")
+          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}{'no start':>11}  sharper / looser")
     rows = []
     for k in links:
         for o in obstacles:
@@ -173,13 +174,15 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
                     continue
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
-                t_old, t_new = paired_medians([lambda: _core.check_motions_batch(s, q0, Q1, reference=True),
-                                               lambda: _core.check_motions_batch(s, q0, Q1)], repeats)
+                t_old, t_new, t_alone = paired_medians(
+                    [lambda: _core.check_motions_batch(s, q0, Q1, reference=True),
+                     lambda: _core.check_motions_batch(s, q0, Q1),
+                     lambda: _core.check_motions_batch(s, q0, Q1, shared_start=False)], repeats)
                 n = len(Q1)
                 sharper = int(np.sum((st_new == 0) & (st_old != 0)))
                 worse = int(np.sum((st_new != 0) & (st_old == 0)))
                 row = dict(links=k, obstacles=len(s.obstacles), kind=kind, motions=n,
-                           free=float(np.mean(st_new == 0)), old=n / t_old, new=n / t_new,
+                           free=float(np.mean(st_new == 0)), old=n / t_old, new=n / t_new, no_start=n / t_alone,
                            queries_old=float(q_old.mean()), queries_new=float(q_new.mean()),
                            us_per_query_old=1e6 * t_old / max(1, q_old.sum()),
                            us_per_query_new=1e6 * t_new / max(1, q_new.sum()), sharper=sharper, worse=worse)
@@ -188,7 +191,7 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
                 print(f"{k:>5}{len(s.obstacles):>6}{row['kind']:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
                       f"{row['new']:>11,.0f}{row['new'] / row['old']:>8.1f}x{row['queries_old']:>14.1f}"
                       f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}"
-                      f"{per_query_new:>10}"
+                      f"{per_query_new:>10}{row['no_start']:>11,.0f}"
                       f"{sharper:>7} / {worse}")
     return rows
 
