@@ -380,4 +380,33 @@ def plan_global_path(bounds: collections.abc.Sequence[typing.SupportsFloat | typ
     """
     The global planner on raw geometry (see decompose()).
     """
+def check_motion(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], max_queries: typing.SupportsInt = 20000, reference: bool = False) -> dict:
+    """
+    The certified straight joint-space motion check from q0 to q1: a dict with status
+    ("free", "contact" or "budget"), t, queries, and the contact's kind, link and other.
+    reference=True runs the check as it was before issue 11.
+    """
+def check_motions_batch(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], Q1: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], reference: bool = False, shared_start: bool = True, max_queries: typing.SupportsInt = 20000, max_probes: typing.SupportsInt = 2) -> tuple:
+    """
+    check_motion from q0 to each row of Q1, as the GA does it (one prepare_motion_start for
+    q0 when shared_start): (status, queries), status 0 free, 1 contact, 2 budget. GIL released.
+    """
+def collides_batch_threads(scenario: Scenario, Q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], threads: typing.SupportsInt) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
+    """
+    collides() per row of Q on `threads` threads (the benchmark's 1 against 2 threads).
+    """
+def collides_order_batch(scenario: Scenario, Q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], self_first: bool) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
+    """
+    collides() per row of Q with the obstacles before self-collision (self_first=False, the
+    checker's order) or after: the early-out order benchmark. Same answers either way.
+    """
+def collides_reference_batch(scenario: Scenario, Q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
+    """
+    The configuration check as it was before issue 11, per row of Q: the benchmark's "old".
+    """
+def plain_segment_tests(S: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> int:
+    """
+    The benchmark's yardstick: a plain segment-crossing test (four orientations)
+    on each row (ax ay bx by cx cy dx dy) of S; returns how many cross.
+    """
 __version__: str = '0.1.0'
