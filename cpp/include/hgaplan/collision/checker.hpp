@@ -3,8 +3,11 @@
 /// Collision and clearance queries of an arm in a workspace.
 ///
 /// Obstacles are split into convex pieces of at most 8 vertices (CGAL's convex partition); a
-/// broadphase (Box2D's b2DynamicTree, or a plain AABB scan for few pieces) keeps the cost in
-/// proportion to the pieces near the arm. The narrow phase is a separating-axis test in double
+/// broadphase keeps the cost in proportion to the pieces near the arm: for configuration checks a
+/// uniform grid over the pieces' boxes (a plain box scan for up to 8 pieces) and, on arms of 12
+/// or more links, strips of link boxes for self-collision; for distances Box2D's b2DynamicTree.
+/// check() keeps the all-pairs order (walls, obstacles, self) so its first contact is unchanged;
+/// collides() gives the same answers through the broadphases. The narrow phase is a separating-axis test in double
 /// precision on the pieces' own vertices: Box2D 2.4 works in float and adds a 0.01 skin to
 /// polygons, which would make answers depend on the scene's scale. Touching counts as collision.
 #include "hgaplan/geometry/workspace.hpp"
@@ -67,6 +70,12 @@ public:
     double link_wall_distance(const double* xy, std::size_t link) const;
     /// Distance between links a and b (positions xy); 0 when they touch.
     double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
+    /// Whether link `link` (positions xy) leaves the bounds or touches an obstacle: the
+    /// configuration check's tests for one link, with the same answers.
+    bool link_collides(const double* xy, std::size_t link) const;
+    /// Whether links a and b (positions xy) touch or cross: the self-collision test of the
+    /// configuration check for one pair (it does not look at adjacency).
+    bool links_cross(const double* xy, std::size_t a, std::size_t b) const;
 
     /// Number of convex pieces the obstacles were split into.
     std::size_t piece_count() const;
@@ -77,6 +86,11 @@ public:
     double tolerance() const;
 
 private:
+    friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
+    friend bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
+    friend double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
+    friend double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a,
+                                               std::size_t b);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
