@@ -45,7 +45,7 @@ def test_time_limit_is_kept_and_reported(limit):
     start = time.perf_counter()
     # An unreachable tolerance: without the limit this plan would run 600 generations per IG.
     # (Only for the paper's random seeding: a chromosome moved by approach_target can get there.)
-    plan = hgaplan.plan(s, time_limit=limit, goal_tolerance=1e-12, threads=1, seed_from_start=False,
+    plan = hgaplan.plan(s, time_limit=limit, goal_tolerance=1e-300, threads=1, seed_from_start=False,
                         shift_inherited=False, body_guidance=False)
     elapsed = time.perf_counter() - start
     assert not plan.success and "time limit" in plan.reason, plan.reason

@@ -355,14 +355,14 @@ def test_trajectory_picture_and_gif(tmp_path):
 
 
 def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
-    # narrow_passage at seed 1: the single greedy pass (the paper's) leaves IG 15 unreached, its
-    # best chain posture has no valid motion on; re-solving the previous IG from a fresh
-    # population finds one that has (three backtracking steps, measured). Without body guidance:
-    # with it the single pass gets through (it is the greedy tip-only chain that needs this).
-    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"), body_guidance=False)
-    single = hgaplan.plan(s, seed=1, backtracks=0)
+    # u_obstacle at seed 7: the single greedy pass (the paper's) leaves IG 13 unreached, its best
+    # chain posture has no valid motion on; re-solving the previous IG from a fresh population
+    # finds one that has (three backtracking steps, measured). Without body guidance: with it the
+    # single pass gets through (it is the greedy tip-only chain that needs this).
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False)
+    single = hgaplan.plan(s, seed=7, backtracks=0)
     assert not single.success and single.metrics["backtracks"] == 0
-    plan = hgaplan.plan(s, seed=1)
+    plan = hgaplan.plan(s, seed=7)
     assert plan.success, plan.reason
     assert 1 <= plan.metrics["backtracks"] <= plan.options["backtracks"]
     # Undone attempts still count: the work is all in per_goal and the totals.
@@ -371,17 +371,17 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
     assert len(plan.configurations) == len(plan.intermediate_goals) + 1
     assert recheck(s, plan) == (0, 0)
     # Deterministic for any thread count, backtracking included.
-    np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=1, threads=2).configurations)
+    np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=7, threads=2).configurations)
 
 
 def test_a_backtracking_cascade_that_runs_out_puts_the_chain_back():
-    # narrow_passage at seed 1 needs three steps (above); with a budget of one or two the cascade
+    # u_obstacle at seed 7 needs three steps (above); with a budget of one or two the cascade
     # runs out, and the plan is the single pass's, configuration for configuration, with the
     # cascade's work counted on top. Without body guidance, as above.
-    s = hgaplan.load_scenario(hgaplan.example_path("narrow_passage"), body_guidance=False)
-    single = hgaplan.plan(s, seed=1, backtracks=0)
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False)
+    single = hgaplan.plan(s, seed=7, backtracks=0)
     for budget in (1, 2):
-        plan = hgaplan.plan(s, seed=1, backtracks=budget)
+        plan = hgaplan.plan(s, seed=7, backtracks=budget)
         assert plan.metrics["backtracks"] == budget
         assert not plan.success and plan.reason == single.reason
         np.testing.assert_array_equal(plan.configurations, single.configurations)
