@@ -285,8 +285,8 @@ whether the route is the body-aware one, "unreachable": empty, or why an IG cann
         fit_backbone(h.scenario.robot, to_points(backbone), q.data());
         return q;
     }, py::arg("scenario"), py::arg("backbone"), R"pbdoc(A posture of the scenario's arm along a backbone
-polyline (base first): the joints at proportional arc lengths, zig-zagging where the backbone is
-shorter than the arm; relative joint angles.)pbdoc");
+polyline (base first), follow-the-leader from the tip, the slack as an arc near the base (see
+fit_backbone in backbone.hpp); relative joint angles.)pbdoc");
 }
 
 }  // namespace hgaplan::python

@@ -410,3 +410,31 @@ def plain_segment_tests(S: typing.Annotated[numpy.typing.NDArray[numpy.float64],
     on each row (ax ay bx by cx cy dx dy) of S; returns how many cross.
     """
 __version__: str = '0.1.0'
+def channel_of_polyline(decomposition: Decomposition, points: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"]) -> tuple[int, list[int], list[int]] | None:
+    """
+    The homotopy class of a polyline in free space: (first_region, links, regions), the free links
+    it crosses in order with back-and-forth crossings cancelled and the region entered after each.
+    None when a point is not in free space.
+    """
+def taut_path(decomposition: Decomposition, first_region: typing.SupportsInt, links: collections.abc.Sequence[typing.SupportsInt], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The shortest path from start (in first_region) to goal in the class that crosses `links` in
+    order, each crossed margin * its length from its ends; (n, 2) array.
+    """
+def find_body_route(decomposition: Decomposition, base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], first_region: typing.SupportsInt, links: collections.abc.Sequence[typing.SupportsInt], tip: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], reach: typing.SupportsFloat | typing.SupportsIndex, max_states: typing.SupportsInt = 20000) -> Route | None:
+    """
+    A tip route from `tip` to `goal` that a body of length `reach` fixed at `base`, starting in the
+    class (first_region, links), can follow; None when none is found.
+    """
+def body_global_path(scenario: Scenario, kind: str | None = None, spacing: typing.SupportsFloat | typing.SupportsIndex | None = None) -> tuple[GlobalPath, dict]:
+    """
+    The body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one
+    (m, 2) array per IG, "needed_reach": per IG the geodesic length its body's class needs,
+    "body_route": whether the route is the body-aware one, "unreachable": empty, or why an IG
+    cannot be reached}).
+    """
+def fit_backbone(scenario: Scenario, backbone: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"]) -> list[float]:
+    """
+    A posture of the scenario's arm along a backbone polyline (base first), follow-the-leader from
+    the tip, the slack as an arc near the base; relative joint angles.
+    """
