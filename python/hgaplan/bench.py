@@ -887,6 +887,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     notes = Path(args.notes).read_text() if args.notes else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if suites == ["general"]:
+        return _run_general(args, out)
     if args.report_from:
         docs = [json.loads(Path(p).read_text()) for p in args.report_from]
         merged = {**docs[0], "collision": [c for d in docs for c in d["collision"]], "runs": [r for d in docs for r in d["runs"]],
@@ -902,8 +904,6 @@ def main(argv: Optional[list[str]] = None) -> int:
     if find_tool("hga_plan", args.bin_dir) is None:
         print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
         return 2
-    if suites == ["general"]:
-        return _run_general(args, out)
     have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
     if not have_ompl:
         why = "--no-ompl" if args.no_ompl else "hga_ompl not built (CMake did not find OMPL)"
@@ -935,8 +935,74 @@ def main(argv: Optional[list[str]] = None) -> int:
     return 0
 
 
+def _general_pictures(runs: list[dict], directory: Path) -> dict:
+    """One picture of a successful and one of a failed hga run per class (re-planned in process
+    on the class's instance, same seed and limit), as PNGs in directory/general/;
+    {class: [(what, relative path), ...]}."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import load_scenario, plan
+    from .plotting import plan_figure
+    from .scenes import SUITE_CLASSES
+
+    folder = directory / "general"
+    folder.mkdir(parents=True, exist_ok=True)
+    pictures: dict[str, list] = {}
+    for cls in dict.fromkeys(r["family"] for r in runs):
+        for outcome in (True, False):
+            picked = next((r for r in runs if r["family"] == cls and r.get("label", r["planner"]) == "hga"
+                           and bool(r.get("success")) == outcome), None)
+            if picked is None or cls not in SUITE_CLASSES:
+                continue
+            scenario = load_scenario(SUITE_CLASSES[cls](int(picked["size"])))
+            result = plan(scenario, seed=picked["seed"], time_limit=picked["time_limit"], threads=1)
+            fig = plan_figure(scenario, result, every=max(1, len(result.configurations) // 12))
+            name = f"{cls}-{'success' if outcome else 'failure'}.png"
+            fig.savefig(folder / name, dpi=70)
+            plt.close(fig)
+            pictures.setdefault(cls, []).append(("success" if outcome else f"failure: {result.reason}",
+                                                 f"general/{name}"))
+    return pictures
+
+
+def _general_document(doc: dict, report: Path, pictures: bool = True) -> Path:
+    """Writes the general suite's report from its runs document (general.json)."""
+    runs, s = doc["runs"], doc["settings"]
+    info = doc["machine"]
+    lines = ["# The general scene suite", "",
+             f"`python -m hgaplan bench --suite general` ({len(runs)} runs in {doc['elapsed_seconds']:.0f} s, "
+             f"{doc['runner']}; {info.get('cpu', '')}, {info.get('os', '')}, load average at the start "
+             f"{_fmt((info.get('load_average') or [math.nan])[0], 2)}, commit {info.get('commit') or '?'}). Scenes: "
+             f"`hgaplan.scenes.SUITE_CLASSES`, {s['instances']} instance(s) a class, {s['seeds']} seed(s) a "
+             f"planner, {s['limit']:g} s a run; every planner uses hgaplan's collision checker and certified "
+             "motion check.", ""] + general_report(runs, s["limit"])
+    found = _general_pictures(runs, report.parent) if pictures else {}
+    if found:
+        lines += ["", "## Typical hga plans", "",
+                  "For each class, hga's first successful and first failed run of the table, planned again in "
+                  "process with the same seed and limit (a run stopped by the time limit can end at another IG).", ""]
+        for cls, items in found.items():
+            lines.append(f"**{cls}**: " + " ".join(f"![{what}]({path})" for what, path in items))
+            lines.append("")
+    report.write_text("\n".join(lines) + "\n")
+    return report
+
+
 def _run_general(args, out: Path) -> int:
-    """bench --suite general: the scene suite against OMPL, its report as OUT/general.md."""
+    """bench --suite general: the scene suite against OMPL, its report as OUT/general.md (or
+    --report); with --report-from GENERAL_JSON, the report of an earlier run."""
+    report = Path(args.report) if args.report else out / "general.md"
+    if args.report_from:
+        doc = json.loads(Path(args.report_from[0]).read_text())
+        _general_document(doc, report)
+        print(f"hgaplan bench: report {report} from {args.report_from[0]}", file=sys.stderr)
+        return 0
+    if find_tool("hga_plan", args.bin_dir) is None:
+        print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
+        return 2
     have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
     limit = args.time_limit if args.time_limit is not None else (2.0 if args.quick else 10.0)
     seeds = args.seeds or (1 if args.quick else 3)
@@ -951,16 +1017,10 @@ def _run_general(args, out: Path) -> int:
     elapsed = time.perf_counter() - t0
     for r in runs:
         r.pop("configurations", None)
-    (out / "general.json").write_text(json.dumps({"machine": machine_info(), "runner": desc, "elapsed_seconds": elapsed,
-                                                  "runs": runs}, indent=1, default=float))
-    info = machine_info()
-    lines = ["# The general scene suite", "",
-             f"`python -m hgaplan bench --suite general` ({len(runs)} runs in {elapsed:.0f} s, {desc}; "
-             f"{info.get('cpu', '')}). Scenes: `hgaplan.scenes.SUITE_CLASSES`, {instances} instance(s) a class, "
-             f"{seeds} seed(s) a planner, {limit:g} s a run; every planner uses hgaplan's collision checker and "
-             "certified motion check.", ""] + general_report(runs, limit)
-    report = Path(args.report) if args.report else out / "general.md"
-    report.write_text("\n".join(lines) + "\n")
+    doc = {"machine": machine_info(), "runner": desc, "elapsed_seconds": elapsed, "runs": runs,
+           "settings": {"instances": instances, "seeds": seeds, "limit": limit, "planners": planners}}
+    (out / "general.json").write_text(json.dumps(doc, indent=1, default=float))
+    _general_document(doc, report, pictures=not args.quick)
     print(f"hgaplan bench: {len(runs)} general-suite runs in {elapsed:.0f} s; report {report}", file=sys.stderr)
     return 0
 
