@@ -901,10 +901,9 @@ def main(argv: Optional[list[str]] = None) -> int:
                               merged["runner"], merged["ompl"], merged["quick"], merged["elapsed_seconds"], args.report, notes)
         print(f"hgaplan bench: report {report} from {len(docs)} files", file=sys.stderr)
         return 0
-    if find_tool("hga_plan", args.bin_dir) is None:
-        print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
+    have_ompl = _tools(args)
+    if have_ompl is None:
         return 2
-    have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
     if not have_ompl:
         why = "--no-ompl" if args.no_ompl else "hga_ompl not built (CMake did not find OMPL)"
         print(f"hgaplan bench: {why}: running our planners only", file=sys.stderr)
@@ -933,6 +932,15 @@ def main(argv: Optional[list[str]] = None) -> int:
     print(f"hgaplan bench: {len(runs)} planning runs, {len(collision)} collision cases in {elapsed:.0f} s; "
           f"report {report}", file=sys.stderr)
     return 0
+
+
+def _tools(args) -> Optional[bool]:
+    """Whether OMPL's peer is to run (hga_ompl found and not --no-ompl); None, after saying so,
+    when hga_plan itself is missing."""
+    if find_tool("hga_plan", args.bin_dir) is None:
+        print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
+        return None
+    return not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
 
 
 def _general_pictures(runs: list[dict], directory: Path) -> dict:
@@ -1000,10 +1008,9 @@ def _run_general(args, out: Path) -> int:
         _general_document(doc, report)
         print(f"hgaplan bench: report {report} from {args.report_from[0]}", file=sys.stderr)
         return 0
-    if find_tool("hga_plan", args.bin_dir) is None:
-        print("hgaplan bench: hga_plan not found (install the package or pass --bin-dir)", file=sys.stderr)
+    have_ompl = _tools(args)
+    if have_ompl is None:
         return 2
-    have_ompl = not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
     limit = args.time_limit if args.time_limit is not None else (2.0 if args.quick else 10.0)
     seeds = args.seeds or (1 if args.quick else 3)
     instances = 1 if args.quick else args.instances
