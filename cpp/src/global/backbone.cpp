@@ -37,8 +37,6 @@ std::vector<std::vector<int>> links_of_regions(const Decomposition& d) {
     return out;
 }
 
-Vec2 midpoint(const Decomposition& d, int link) { return 0.5 * (d.free_links[link].a + d.free_links[link].b); }
-
 }  // namespace
 
 void Channel::cross(const Decomposition& d, int link) {
