@@ -943,10 +943,10 @@ def _tools(args) -> Optional[bool]:
     return not args.no_ompl and find_tool("hga_ompl", args.bin_dir) is not None
 
 
-def _general_pictures(runs: list[dict], directory: Path) -> dict:
+def _general_pictures(runs: list[dict], folder: Path) -> dict:
     """One picture of a successful and one of a failed hga run per class (re-planned in process
-    on the class's instance, same seed and limit), as PNGs in directory/general/;
-    {class: [(what, relative path), ...]}."""
+    on the class's instance, same seed and limit), as PNGs in `folder`;
+    {class: [(what, path relative to folder's parent), ...]}."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -956,7 +956,6 @@ def _general_pictures(runs: list[dict], directory: Path) -> dict:
     from .plotting import plan_figure
     from .scenes import SUITE_CLASSES
 
-    folder = directory / "general"
     folder.mkdir(parents=True, exist_ok=True)
     pictures: dict[str, list] = {}
     for cls in dict.fromkeys(r["family"] for r in runs):
@@ -972,7 +971,7 @@ def _general_pictures(runs: list[dict], directory: Path) -> dict:
             fig.savefig(folder / name, dpi=70)
             plt.close(fig)
             pictures.setdefault(cls, []).append(("success" if outcome else f"failure: {result.reason}",
-                                                 f"general/{name}"))
+                                                 f"{folder.name}/{name}"))
     return pictures
 
 
@@ -987,7 +986,7 @@ def _general_document(doc: dict, report: Path, pictures: bool = True) -> Path:
              f"`hgaplan.scenes.SUITE_CLASSES`, {s['instances']} instance(s) a class, {s['seeds']} seed(s) a "
              f"planner, {s['limit']:g} s a run; every planner uses hgaplan's collision checker and certified "
              "motion check.", ""] + general_report(runs, s["limit"])
-    found = _general_pictures(runs, report.parent) if pictures else {}
+    found = _general_pictures(runs, report.parent / report.stem) if pictures else {}  # pictures beside it
     if found:
         lines += ["", "## Typical hga plans", "",
                   "For each class, hga's first successful and first failed run of the table, planned again in "
