@@ -493,6 +493,7 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
     // start's tip or the goal is nearer): a route through the base would have the whole arm
     // fold up and unfold again, which a long arm cannot do among obstacles.
     std::optional<Route> route;
+    bool round_disc = false;  // the route was found on the decomposition with the disc
     const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
     if (core >= 0.5 * robot.mean_link()) {
         Workspace cored = workspace;
@@ -500,13 +501,15 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
         try {
             const Decomposition around = decompose(cored);
             route = find_body_route(around, d, base, *body, tip, goal, reach);
+            round_disc = route.has_value();
         } catch (const std::exception&) {
             route.reset();  // a degenerate clipped disc: route without it
         }
     }
     if (!route) route = find_body_route(d, base, *body, tip, goal, reach);
     if (route) {
-        if (kind == RouteKind::optimised && !route->links.empty() && !(core >= 0.5 * robot.mean_link())) {
+        // Its links are those of d only when found without the disc.
+        if (kind == RouteKind::optimised && !route->links.empty() && !round_disc) {
             std::vector<std::pair<Vec2, Vec2>> portals;
             for (std::size_t i = 0; i < route->links.size(); ++i)
                 portals.push_back(detail::portal(d, route->links[i], route->regions[i], kDefaultRouteMargin));

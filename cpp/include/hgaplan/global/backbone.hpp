@@ -121,8 +121,9 @@ struct BodyGuide {
 /// searched first on the free space less a disc about the base (a quarter of the reach, less
 /// where the start's tip or the goal is nearer), so that the tip goes round the base instead of
 /// folding the arm up through it; without that disc when it finds none. Its crossings are
-/// optimised (kind optimised) only when no disc was used. Leaves `global` as it is when the start's body is not in free space or no body route is
-/// found (the guide then still checks the tip route's IGs).
+/// optimised (kind optimised) only when it was found without the disc. Leaves `global` as it
+/// is when the start's body is not in free space or no body route is found (the guide then
+/// still checks the tip route's IGs).
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                      const std::vector<Vec2>& joints, RouteKind kind, double spacing);
 
