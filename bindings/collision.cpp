@@ -37,17 +37,6 @@ const char* status_name(MotionStatus s) {
     return "budget";
 }
 
-const char* contact_kind(Contact::Kind kind) {
-    switch (kind) {
-        case Contact::Kind::none: return "none";
-        case Contact::Kind::wall: return "wall";
-        case Contact::Kind::obstacle: return "obstacle";
-        case Contact::Kind::self: return "self";
-        case Contact::Kind::limits: return "limits";
-    }
-    return "none";
-}
-
 using MotionFn = MotionResult (*)(const CollisionChecker&, const double*, const double*, const MotionCheckOptions&,
                                   MotionScratch*, const MotionStart*);
 
@@ -68,7 +57,7 @@ void init_collision(py::module_& m) {
         out["status"] = status_name(r.status);
         out["t"] = r.t;
         out["queries"] = r.queries;
-        out["kind"] = contact_kind(r.contact.kind);
+        out["kind"] = kind_name(r.contact.kind);
         out["link"] = r.contact.link;
         out["other"] = r.contact.other;
         return out;

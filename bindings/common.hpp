@@ -17,6 +17,9 @@ struct ScenarioHandle {
     std::shared_ptr<const CollisionChecker> checker;
 };
 
+/// "none", "wall", "obstacle", "self" or "limits": how Python names a contact's kind.
+const char* kind_name(Contact::Kind kind);
+
 void init_scenario(pybind11::module_& m);
 void init_global(pybind11::module_& m);
 void init_planner(pybind11::module_& m);

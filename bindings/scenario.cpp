@@ -15,6 +15,18 @@
 namespace py = pybind11;
 
 namespace hgaplan::python {
+
+const char* kind_name(Contact::Kind kind) {
+    switch (kind) {
+        case Contact::Kind::none: return "none";
+        case Contact::Kind::wall: return "wall";
+        case Contact::Kind::obstacle: return "obstacle";
+        case Contact::Kind::self: return "self";
+        case Contact::Kind::limits: return "limits";
+    }
+    return "none";
+}
+
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -32,17 +44,6 @@ void check_batch(const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q) 
         throw ScenarioError("Q: has " + std::to_string(Q.cols()) + " columns, the robot has " +
                             std::to_string(h.scenario.robot.dof()) + " joints");
     }
-}
-
-const char* kind_name(Contact::Kind kind) {
-    switch (kind) {
-        case Contact::Kind::none: return "none";
-        case Contact::Kind::wall: return "wall";
-        case Contact::Kind::obstacle: return "obstacle";
-        case Contact::Kind::self: return "self";
-        case Contact::Kind::limits: return "limits";
-    }
-    return "none";
 }
 
 struct PyContact {

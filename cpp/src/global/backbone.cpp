@@ -26,17 +26,6 @@ bool segments_meet(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
     return ((d1 <= 0 && d2 >= 0) || (d1 >= 0 && d2 <= 0)) && ((d3 <= 0 && d4 >= 0) || (d3 >= 0 && d4 <= 0));
 }
 
-std::vector<std::vector<int>> links_of_regions(const Decomposition& d) {
-    std::vector<std::vector<int>> out(d.regions.size());
-    for (std::size_t l = 0; l < d.edges.size(); ++l) {
-        const RegionEdge& e = d.edges[l];
-        if (e.region_a < 0 || e.region_b < 0 || e.region_a == e.region_b) continue;
-        out[e.region_a].push_back(static_cast<int>(l));
-        out[e.region_b].push_back(static_cast<int>(l));
-    }
-    return out;
-}
-
 }  // namespace
 
 void Channel::cross(const Decomposition& d, int link) {
@@ -117,7 +106,7 @@ std::optional<Channel> channel_of_polyline(const Decomposition& d, const std::ve
     Channel c;
     c.first_region = d.locate(points[0]);
     if (c.first_region < 0) return std::nullopt;
-    const std::vector<std::vector<int>> region_links = links_of_regions(d);
+    const std::vector<std::vector<int>> region_links = detail::links_of_regions(d);
     for (std::size_t i = 1; i < points.size(); ++i)
         if (!extend_channel(d, region_links, c, points[i - 1], points[i])) return std::nullopt;
     return c;
@@ -148,7 +137,7 @@ std::vector<Channel> channels_along(const Decomposition& d, const Channel& body,
                                     const std::vector<Vec2>& goals) {
     // IG j sits at arc length (j + 1) L / n of the route (see intermediate_goals): walk the
     // route's vertices and the IGs in order of arc length, extending the body's channel.
-    const std::vector<std::vector<int>> region_links = links_of_regions(d);
+    const std::vector<std::vector<int>> region_links = detail::links_of_regions(d);
     const double length = path_length(route.points);
     const std::size_t n = goals.size();
     std::vector<Channel> out;
@@ -186,8 +175,8 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
     const int goal_region = route_d.locate(goal);
     const int tip_region = route_d.locate(tip);
     if (goal_region < 0 || tip_region < 0 || body.first_region < 0) return std::nullopt;
-    const std::vector<std::vector<int>> route_links = links_of_regions(route_d);
-    const std::vector<std::vector<int>> body_links = links_of_regions(body_d);
+    const std::vector<std::vector<int>> route_links = detail::links_of_regions(route_d);
+    const std::vector<std::vector<int>> body_links = detail::links_of_regions(body_d);
     struct State {
         Channel channel;  // of the body, in body_d
         int region;       // of the tip, in route_d
@@ -509,18 +498,7 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
     if (!route) route = find_body_route(d, base, *body, tip, goal, reach);
     if (route) {
         // Its links are those of d only when found without the disc.
-        if (kind == RouteKind::optimised && !route->links.empty() && !round_disc) {
-            std::vector<std::pair<Vec2, Vec2>> portals;
-            for (std::size_t i = 0; i < route->links.size(); ++i)
-                portals.push_back(detail::portal(d, route->links[i], route->regions[i], kDefaultRouteMargin));
-            std::vector<Vec2> points{tip};
-            for (const Vec2& p : detail::optimal_crossings(tip, goal, portals)) points.push_back(p);
-            points.push_back(goal);
-            if (path_length(points) <= route->length) {
-                route->points = std::move(points);
-                route->length = path_length(route->points);
-            }
-        }
+        if (kind == RouteKind::optimised && !round_disc) detail::optimise_crossings(d, *route, kDefaultRouteMargin);
         // Links and regions of the decomposition the plan reports (the route may have been
         // found on the cored one): the crossings of its polyline, back-and-forth cancelled.
         if (const std::optional<Channel> crossed = channel_of_polyline(d, route->points)) {

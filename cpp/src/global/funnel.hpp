@@ -16,4 +16,11 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
 /// in by `margin` of the link's length.
 std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, double margin);
 
+/// For each region, the links that bound it and lead to another region.
+std::vector<std::vector<int>> links_of_regions(const Decomposition& d);
+
+/// Moves route's crossings (its links seen from its regions, margin of each link's length from
+/// its ends) to where the polyline is shortest; keeps the route when that is not shorter.
+void optimise_crossings(const Decomposition& d, Route& route, double margin);
+
 }  // namespace hgaplan::detail

@@ -3,6 +3,7 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "funnel.hpp"
+#include "hgaplan/global/backbone.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,26 +21,14 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-double polyline_length(const std::vector<Vec2>& pts) {
-    double s = 0.0;
-    for (std::size_t i = 1; i < pts.size(); ++i) s += (pts[i] - pts[i - 1]).norm();
-    return s;
-}
-
 /// The link sequence of the shortest start -> midpoints -> goal path (Dijkstra). A state is a
 /// link together with the region entered by crossing it: 2 * link + (entered region_b).
 std::optional<std::vector<int>> shortest_link_sequence(const Decomposition& d, int start_region, int goal_region,
                                                        const Vec2& start, const Vec2& goal) {
     const std::size_t m = d.edges.size();
-    std::vector<std::vector<int>> region_links(d.regions.size());
+    const std::vector<std::vector<int>> region_links = detail::links_of_regions(d);
     std::vector<Vec2> mid(m);
-    for (std::size_t l = 0; l < m; ++l) {
-        const RegionEdge& e = d.edges[l];
-        mid[l] = 0.5 * (d.free_links[l].a + d.free_links[l].b);
-        if (e.region_a < 0 || e.region_b < 0 || e.region_a == e.region_b) continue;
-        region_links[e.region_a].push_back(static_cast<int>(l));
-        region_links[e.region_b].push_back(static_cast<int>(l));
-    }
+    for (std::size_t l = 0; l < m; ++l) mid[l] = 0.5 * (d.free_links[l].a + d.free_links[l].b);
     auto region_of = [&](int state) {
         const RegionEdge& e = d.edges[state / 2];
         return (state & 1) ? e.region_b : e.region_a;
@@ -230,6 +219,36 @@ std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, 
     return {left + margin * (right - left), right + margin * (left - right)};
 }
 
+std::vector<std::vector<int>> links_of_regions(const Decomposition& d) {
+    std::vector<std::vector<int>> out(d.regions.size());
+    for (std::size_t l = 0; l < d.edges.size(); ++l) {
+        const RegionEdge& e = d.edges[l];
+        if (e.region_a < 0 || e.region_b < 0 || e.region_a == e.region_b) continue;
+        out[e.region_a].push_back(static_cast<int>(l));
+        out[e.region_b].push_back(static_cast<int>(l));
+    }
+    return out;
+}
+
+void optimise_crossings(const Decomposition& d, Route& route, double margin) {
+    if (route.points.size() < 2 || route.links.empty()) return;
+    // Portals as seen when leaving region regions[i] across links[i].
+    std::vector<std::pair<Vec2, Vec2>> portals;
+    portals.reserve(route.links.size());
+    for (std::size_t i = 0; i < route.links.size(); ++i) portals.push_back(portal(d, route.links[i], route.regions[i], margin));
+    const Vec2 start = route.points.front(), goal = route.points.back();
+    std::vector<Vec2> pts;
+    pts.reserve(route.links.size() + 2);
+    pts.push_back(start);
+    for (const Vec2& p : optimal_crossings(start, goal, portals)) pts.push_back(p);
+    pts.push_back(goal);
+    const double len = path_length(pts);
+    if (len <= route.length) {  // the current crossings are feasible, so this holds up to rounding
+        route.points = std::move(pts);
+        route.length = len;
+    }
+}
+
 }  // namespace detail
 
 std::optional<Route> find_route(const Decomposition& decomposition, const Vec2& start, const Vec2& goal,
@@ -265,24 +284,10 @@ std::optional<Route> find_route(const Decomposition& d, const Vec2& start, const
         route.points.push_back(0.5 * (d.free_links[link].a + d.free_links[link].b));
     }
     route.points.push_back(goal);
-    route.length = polyline_length(route.points);
+    route.length = path_length(route.points);
     if (kind == RouteKind::midpoint) return route;
 
-    // Portals as seen when leaving region regions[i] across links[i].
-    std::vector<std::pair<Vec2, Vec2>> portals;
-    portals.reserve(route.links.size());
-    for (std::size_t i = 0; i < route.links.size(); ++i) portals.push_back(detail::portal(d, route.links[i], route.regions[i], margin));
-    std::vector<Vec2> crossings = detail::optimal_crossings(start, goal, portals);
-    std::vector<Vec2> pts;
-    pts.reserve(crossings.size() + 2);
-    pts.push_back(start);
-    pts.insert(pts.end(), crossings.begin(), crossings.end());
-    pts.push_back(goal);
-    const double len = polyline_length(pts);
-    if (len <= route.length) {  // the midpoints are feasible, so this holds up to rounding
-        route.points = std::move(pts);
-        route.length = len;
-    }
+    detail::optimise_crossings(d, route, margin);
     return route;
 }
 
