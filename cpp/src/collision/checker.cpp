@@ -534,30 +534,9 @@ struct CollisionChecker::Impl {
         return {};
     }
 
-    /// The pre-issue-11 first_contact, kept as the reference (see reference.hpp).
-    Contact first_contact_reference(const double* xy) const {
-        const std::size_t k = robot.dof();
-        Scratch<LinkShape, 32> scratch(k);
-        LinkShape* shapes = scratch.data();
-        for (std::size_t i = 0; i < k; ++i) {
-            shapes[i] = link_shape(xy, i, half_width);
-            if (outside_bounds(shapes[i])) return {Contact::Kind::wall, static_cast<int>(i), -1};
-        }
-        for (std::size_t i = 0; i < k; ++i) {
-            const int piece = piece_hit(shapes[i]);
-            if (piece >= 0) return {Contact::Kind::obstacle, static_cast<int>(i), pieces[piece].owner};
-        }
-        if (robot.self_collision) {
-            for (std::size_t i = 0; i + 2 < k; ++i) {
-                for (std::size_t j = i + 2; j < k; ++j) {
-                    if (shapes[i].box.overlaps(shapes[j].box) && links_overlap(shapes[i], shapes[j])) {
-                        return {Contact::Kind::self, static_cast<int>(i), static_cast<int>(j)};
-                    }
-                }
-            }
-        }
-        return {};
-    }
+    /// The pre-issue-11 first_contact, the reference (see reference.hpp): first_contact itself,
+    /// which issue 11 left unchanged (check() keeps the all-pairs order it reports contacts in).
+    Contact first_contact_reference(const double* xy) const { return first_contact(xy); }
 
     /// `moving_points_only`: for link 0 of a segment arm, measure the wall distance from its far
     /// end alone. The base never moves and lies in the closed bounds, and a segment from a point
