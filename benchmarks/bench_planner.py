@@ -57,7 +57,8 @@ def run(scenario, **options):
 # they count one GA run per IG; success is shown with the defaults (backtracking on) as well.
 VARIANTS = {
     "hga": dict(mode="hga"),
-    "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False, body_guidance=False),  # the paper's Step 0
+    "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False, body_guidance=False,
+                      goal_postures=0),  # the paper's Step 0
     "conventional": dict(mode="conventional"),
 }
 
@@ -75,7 +76,7 @@ def modes(examples, seeds):
         s = hgaplan.load_scenario(hgaplan.example_path(name))
         summary = {}
         for mode, variant in VARIANTS.items():
-            rows = [run(s, seed=seed, threads=1, backtracks=0, **variant) for seed in seeds]
+            rows = [run(s, seed=seed, threads=1, backtracks=0, goal_postures=0, **variant) for seed in seeds]
             m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
             ok = sum(r["success"] for r in rows)
             # The same with the default backtracking budget: success only.

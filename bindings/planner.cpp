@@ -7,6 +7,7 @@
 
 #include "hgaplan/errors.hpp"
 #include "hgaplan/planner/planner.hpp"
+#include "hgaplan/planner/trajectory.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -129,9 +130,24 @@ Plan run(Planner& planner, const Scenario& scenario, const py::object& progress)
 }  // namespace
 
 void init_planner(py::module_& m) {
+    py::enum_<PlanStatus>(m, "PlanStatus", R"pbdoc(How a plan ended (Plan.status; "status" in the plan's JSON).
+Branch on this, not on the text of Plan.reason.)pbdoc")
+        .value("success", PlanStatus::success)
+        .value("invalid_start", PlanStatus::invalid_start, "the start touches an obstacle, a wall or itself")
+        .value("no_route", PlanStatus::no_route, "the goal's free region is not connected to the start's")
+        .value("unreachable", PlanStatus::unreachable, "an IG is out of reach for the arm's body")
+        .value("no_valid_configuration", PlanStatus::no_valid_configuration,
+               "an IG had no valid configuration: the chain of motions broke there")
+        .value("goals_not_reached", PlanStatus::goals_not_reached, "some IGs were left outside the tolerance")
+        .value("no_goal_posture", PlanStatus::no_goal_posture,
+               "the chain failed and no valid posture on the goal was found to plan back from")
+        .value("time_limit", PlanStatus::time_limit, "the time limit stopped planning or the re-check")
+        .value("invalid_on_recheck", PlanStatus::invalid_on_recheck,
+               "configurations or motions fail the independent re-check");
     py::class_<Plan>(m, "Plan", R"pbdoc(The result of a plan. success means every intermediate goal
 was reached and every configuration and motion is valid on re-check; otherwise reason says why.)pbdoc")
         .def_readonly("success", &Plan::success)
+        .def_readonly("status", &Plan::status, "How the plan ended: a PlanStatus.")
         .def_readonly("reason", &Plan::reason)
         .def_property_readonly("configurations", [](const Plan& p) { return RowMatrix(p.configurations); },
                                "(n+1, k) array: the start, then one configuration per IG, radians.")
@@ -202,6 +218,39 @@ serialised; use one per thread to plan in parallel.)pbdoc")
 ("global_done", "goal_started", "generation" at most every 20 ms, "goal_finished", "verified"),
 goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, elapsed
 (seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc");
+
+    m.def("measure_trajectory", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& configurations) {
+        if (configurations.cols() != static_cast<Eigen::Index>(h.scenario.robot.dof()))
+            throw ScenarioError("configurations: expected rows of " + std::to_string(h.scenario.robot.dof()) +
+                                " joint angles, got " + std::to_string(configurations.cols()));
+        std::vector<std::vector<double>> configs;
+        for (Eigen::Index r = 0; r < configurations.rows(); ++r) {
+            std::vector<double> row(static_cast<std::size_t>(configurations.cols()));
+            for (Eigen::Index c = 0; c < configurations.cols(); ++c) row[static_cast<std::size_t>(c)] = configurations(r, c);
+            configs.push_back(std::move(row));
+        }
+        PlanMetrics m;
+        {
+            py::gil_scoped_release release;
+            measure_trajectory(*h.checker, configs, m);
+        }
+        py::dict d;
+        d["link_variation"] = vector(m.link_variation);
+        d["average_variation"] = m.average_variation;
+        d["joint_variation"] = vector(m.joint_variation);
+        d["total_joint_change"] = m.total_joint_change;
+        d["max_joint_change"] = m.max_joint_change;
+        d["end_effector_path_length"] = m.end_effector_path_length;
+        d["min_clearance"] = m.min_clearance;
+        d["invalid_configurations"] = m.invalid_configurations;
+        d["invalid_motions"] = m.invalid_motions;
+        d["waypoints"] = configs.size();
+        return d;
+    }, py::arg("scenario"), py::arg("configurations"),
+       R"pbdoc(The planner's re-check and quality metrics of a trajectory ((n, k) configurations joined by
+straight joint-space motions, each certified by check_motion): the trajectory keys of Plan.metrics
+(link_variation ... invalid_motions) and waypoints. The same C++ code measures hga's plans and
+hga_ompl's paths.)pbdoc");
 
     m.def("_plan", [](const ScenarioHandle& h, const std::optional<std::string>& options_json, const py::object& progress) {
               Scenario scenario = h.scenario;

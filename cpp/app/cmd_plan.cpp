@@ -56,6 +56,7 @@ planner options (see the scenario format for ranges and defaults):
   --shift-inherited true|false  hga: add inherited chromosomes moved toward the new IG (Jacobian)
   --approach-rate X         probability that an offspring is moved toward the IG (Jacobian)
   --backtracks N            re-solves of a previous IG allowed when an IG is not reached (0 = none)
+  --goal-postures N         hga: goal postures to plan back from when the chain fails (0 = none)
   --collision-check motion|configuration
   --ig-spacing X            spacing of the IGs along the route
   --route midpoint|optimised
@@ -88,6 +89,7 @@ const std::map<std::string, std::pair<std::string, ValueKind>>& option_flags() {
         {"--shift-inherited", {"shift_inherited", ValueKind::boolean}},
         {"--approach-rate", {"approach_rate", ValueKind::number}},
         {"--backtracks", {"backtracks", ValueKind::number}},
+        {"--goal-postures", {"goal_postures", ValueKind::number}},
         {"--collision-check", {"collision_check", ValueKind::text}},
         {"--ig-spacing", {"ig_spacing", ValueKind::number}},
         {"--route", {"route", ValueKind::text}},

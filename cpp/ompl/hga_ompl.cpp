@@ -14,6 +14,7 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/planner/planner.hpp"
+#include "hgaplan/planner/trajectory.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -319,60 +320,19 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The metrics of hgaplan's Plan (the same definitions as the planner's re-check), computed here
-// from the waypoints; the benchmark recomputes the geometric ones for both sides in one function.
+// The metrics of hgaplan's Plan, by the planner's own re-check (measure_trajectory).
 json metrics(const hgaplan::CollisionChecker& checker, const std::vector<std::vector<double>>& configs) {
-    const hgaplan::Robot& robot = checker.robot();
-    const std::size_t k = robot.dof();
-    std::size_t invalid_configurations = 0, invalid_motions = 0;
-    double min_clearance = std::numeric_limits<double>::infinity();
-    for (const auto& q : configs) {
-        if (checker.collides(q.data())) {
-            ++invalid_configurations;
-            min_clearance = 0.0;
-        } else {
-            min_clearance = std::min(min_clearance, checker.clearance(q.data()));
-        }
-    }
-    if (configs.empty()) min_clearance = 0.0;
-    std::vector<double> link_variation(configs.size() > 1 ? k : 0, 0.0), joint_variation(link_variation);
-    double total = 0.0, largest = 0.0, path = 0.0;
-    hgaplan::MotionScratch scratch;
-    for (std::size_t r = 1; r < configs.size(); ++r) {
-        const auto& a = configs[r - 1];
-        const auto& b = configs[r];
-        if (!hgaplan::check_motion(checker, a.data(), b.data(), hgaplan::MotionCheckOptions{}, &scratch).free())
-            ++invalid_motions;
-        double theta_a = 0.0, theta_b = 0.0;
-        for (std::size_t i = 0; i < k; ++i) {
-            const double dq = std::fabs(b[i] - a[i]);
-            theta_a += a[i];
-            theta_b += b[i];
-            link_variation[i] += std::fabs(theta_b - theta_a);
-            joint_variation[i] += dq;
-            total += dq;
-            largest = std::max(largest, dq);
-        }
-        path += (hgaplan::end_effector(robot, b.data()) - hgaplan::end_effector(robot, a.data())).norm();
-    }
-    double average = 0.0;
-    if (configs.size() > 1) {
-        const double motions = static_cast<double>(configs.size() - 1);
-        for (std::size_t i = 0; i < k; ++i) {
-            link_variation[i] /= motions;
-            joint_variation[i] /= motions;
-            average += link_variation[i] / static_cast<double>(k);
-        }
-    }
-    return {{"link_variation", link_variation},
-            {"average_variation", number(average)},
-            {"joint_variation", joint_variation},
-            {"total_joint_change", number(total)},
-            {"max_joint_change", number(largest)},
-            {"end_effector_path_length", number(path)},
-            {"min_clearance", number(min_clearance)},
-            {"invalid_configurations", invalid_configurations},
-            {"invalid_motions", invalid_motions},
+    hgaplan::PlanMetrics m;
+    hgaplan::measure_trajectory(checker, configs, m);
+    return {{"link_variation", m.link_variation},
+            {"average_variation", number(m.average_variation)},
+            {"joint_variation", m.joint_variation},
+            {"total_joint_change", number(m.total_joint_change)},
+            {"max_joint_change", number(m.max_joint_change)},
+            {"end_effector_path_length", number(m.end_effector_path_length)},
+            {"min_clearance", number(m.min_clearance)},
+            {"invalid_configurations", m.invalid_configurations},
+            {"invalid_motions", m.invalid_motions},
             {"waypoints", configs.size()}};
 }
 

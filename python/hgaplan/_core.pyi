@@ -7,8 +7,9 @@ from __future__ import annotations
 import collections.abc
 import numpy
 import numpy.typing
+import enum
 import typing
-__all__: list[str] = ['Contact', 'Decomposition', 'GlobalPath', 'Plan', 'Planner', 'Route', 'Scenario', 'ScenarioError', 'box2d_reference_collides_batch', 'decompose', 'decompose_with_stats', 'find_route', 'intermediate_goals', 'load_scenario_file', 'parse_scenario', 'plan_global_path']
+__all__: list[str] = ['Contact', 'Decomposition', 'GlobalPath', 'Plan', 'PlanStatus', 'Planner', 'Route', 'Scenario', 'ScenarioError', 'box2d_reference_collides_batch', 'decompose', 'decompose_with_stats', 'find_route', 'intermediate_goals', 'load_scenario_file', 'parse_scenario', 'plan_global_path']
 class ScenarioError(ValueError):
     pass
 class Contact:
@@ -224,6 +225,20 @@ class GlobalPath:
         """
         -1 when the start is not in free space.
         """
+class PlanStatus(enum.Enum):
+    """
+    How a plan ended (Plan.status; "status" in the plan's JSON).
+    Branch on this, not on the text of Plan.reason.
+    """
+    success = 0
+    invalid_start = 1
+    no_route = 2
+    unreachable = 3
+    no_valid_configuration = 4
+    goals_not_reached = 5
+    no_goal_posture = 6
+    time_limit = 7
+    invalid_on_recheck = 8
 class Plan:
     """
     The result of a plan. success means every intermediate goal
@@ -282,6 +297,11 @@ class Plan:
     @property
     def reason(self) -> str:
         ...
+    @property
+    def status(self) -> PlanStatus:
+        """
+        How the plan ended: a PlanStatus.
+        """
     @property
     def route(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """

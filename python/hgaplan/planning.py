@@ -33,7 +33,7 @@ def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, 
     released while C++ plans, so other Python threads run meanwhile; Ctrl-C stops the plan
     within a few milliseconds and raises KeyboardInterrupt.
 
-    Returns a Plan: ``success``, ``reason``, ``configurations`` ((n+1, k) array, the start
+    Returns a Plan: ``success``, ``status`` (a PlanStatus), ``reason``, ``configurations`` ((n+1, k) array, the start
     first), ``intermediate_goals``, ``route``, ``free_links``, ``per_goal``, ``metrics``,
     ``timings``, ``options`` and ``to_json()`` (the document ``hga_plan plan`` writes).
     A planning failure is a Plan with success False; bad input raises ScenarioError.

@@ -141,6 +141,7 @@ TEST_CASE("no route is a planning failure with a reason") {
     const Plan plan = hgaplan::plan(s);
     CHECK_FALSE(plan.success);
     CHECK(plan.reason.find("no route") != std::string::npos);
+    CHECK(plan.status == PlanStatus::no_route);
     CHECK(plan.configurations.rows() == 1);
     CHECK(plan.per_goal.empty());
 }
@@ -154,6 +155,7 @@ TEST_CASE("time limit, cancellation and progress") {
     const Plan limited = hgaplan::plan(s);
     CHECK_FALSE(limited.success);
     CHECK(limited.reason.find("time limit") != std::string::npos);
+    CHECK(limited.status == PlanStatus::time_limit);
     CHECK(std::size_t(limited.configurations.rows()) == limited.per_goal.size() + 1);
     s.options.time_limit.reset();
 
@@ -206,6 +208,7 @@ TEST_CASE("configuration mode plans and still reports the motions re-checked") {
     if (plan.metrics.invalid_motions > 0) {
         CHECK_FALSE(plan.success);
         CHECK(plan.reason.find("motions") != std::string::npos);
+        CHECK(plan.status == PlanStatus::invalid_on_recheck);
     } else {
         CHECK(plan.success);
     }
@@ -226,9 +229,10 @@ TEST_CASE("the JSON document has exactly the documented top-level keys") {
     const nlohmann::json doc = nlohmann::json::parse(plan.to_json());
     std::set<std::string> keys;
     for (auto it = doc.begin(); it != doc.end(); ++it) keys.insert(it.key());
-    CHECK(keys == std::set<std::string>{"success", "reason", "configurations", "intermediate_goals", "route",
+    CHECK(keys == std::set<std::string>{"success", "status", "reason", "configurations", "intermediate_goals", "route",
                                         "free_links", "per_goal", "metrics", "timings", "options"});
     CHECK(doc["success"].get<bool>() == plan.success);
+    CHECK(doc["status"].get<std::string>() == status_name(plan.status));
     CHECK(doc["configurations"].size() == std::size_t(plan.configurations.rows()));
     CHECK(doc["configurations"][0].size() == 3);
     CHECK(doc["configurations"][1][2].get<double>() == plan.configurations(1, 2));  // full precision
@@ -252,6 +256,7 @@ TEST_CASE("a start at zero clearance fails at once, naming the contact") {
     const Plan plan = hgaplan::plan(s);
     CHECK_FALSE(plan.success);
     CHECK(plan.reason.rfind("start: link 3 touches a wall (zero clearance)", 0) == 0);
+    CHECK(plan.status == PlanStatus::invalid_start);
     CHECK(plan.per_goal.empty());
     // The paper's configuration check does not stop there.
     s.options.collision_check = CollisionCheck::configuration;

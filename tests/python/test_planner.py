@@ -358,8 +358,9 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
     # u_obstacle at seed 7: the single greedy pass (the paper's) leaves IG 13 unreached, its best
     # chain posture has no valid motion on; re-solving the previous IG from a fresh population
     # finds one that has (three backtracking steps, measured). Without body guidance: with it the
-    # single pass gets through (it is the greedy tip-only chain that needs this).
-    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False)
+    # single pass gets through (it is the greedy tip-only chain that needs this). Without goal
+    # postures, which would rescue the single pass by planning back from the goal.
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0)
     single = hgaplan.plan(s, seed=7, backtracks=0)
     assert not single.success and single.metrics["backtracks"] == 0
     plan = hgaplan.plan(s, seed=7)
@@ -377,8 +378,8 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
 def test_a_backtracking_cascade_that_runs_out_puts_the_chain_back():
     # u_obstacle at seed 7 needs three steps (above); with a budget of one or two the cascade
     # runs out, and the plan is the single pass's, configuration for configuration, with the
-    # cascade's work counted on top. Without body guidance, as above.
-    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False)
+    # cascade's work counted on top. Without body guidance or goal postures, as above.
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0)
     single = hgaplan.plan(s, seed=7, backtracks=0)
     for budget in (1, 2):
         plan = hgaplan.plan(s, seed=7, backtracks=budget)

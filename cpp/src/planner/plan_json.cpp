@@ -32,9 +32,25 @@ json numbers(const std::vector<double>& vs) {
 
 }  // namespace
 
+const char* status_name(PlanStatus status) {
+    switch (status) {
+        case PlanStatus::success: return "success";
+        case PlanStatus::invalid_start: return "invalid_start";
+        case PlanStatus::no_route: return "no_route";
+        case PlanStatus::unreachable: return "unreachable";
+        case PlanStatus::no_valid_configuration: return "no_valid_configuration";
+        case PlanStatus::goals_not_reached: return "goals_not_reached";
+        case PlanStatus::no_goal_posture: return "no_goal_posture";
+        case PlanStatus::time_limit: return "time_limit";
+        case PlanStatus::invalid_on_recheck: return "invalid_on_recheck";
+    }
+    return "unknown";
+}
+
 std::string Plan::to_json(int indent) const {
     json doc = json::object();
     doc["success"] = success;
+    doc["status"] = status_name(status);
     doc["reason"] = reason;
     json configs = json::array();
     for (Eigen::Index r = 0; r < configurations.rows(); ++r) {

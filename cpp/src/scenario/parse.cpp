@@ -214,7 +214,7 @@ void read_options(PlannerOptions& o, const json& v, const std::string& where) {
                                             "inherit_fraction", "mutation_rate_base", "mutation_rate_tip",
                                             "mutation_step",  "crossover_rate",     "punishment",
                                             "goal_tolerance", "seed",               "threads",
-                                            "smoothness_weight", "collision_check", "ig_spacing", "seed_from_start", "shift_inherited", "body_guidance", "approach_rate", "backtracks",
+                                            "smoothness_weight", "collision_check", "ig_spacing", "seed_from_start", "shift_inherited", "body_guidance", "approach_rate", "backtracks", "goal_postures",
                                             "route",          "time_limit"};
     expect_object(v, where, keys);
     const std::string p = where + ".";
@@ -240,6 +240,7 @@ void read_options(PlannerOptions& o, const json& v, const std::string& where) {
         else if (key == "shift_inherited") o.shift_inherited = boolean(x, at);
         else if (key == "approach_rate") o.approach_rate = number(x, at);
         else if (key == "backtracks") o.backtracks = whole_number(x, at, 100000);
+        else if (key == "goal_postures") o.goal_postures = whole_number(x, at, 1000);
         else if (key == "collision_check") o.collision_check = parse_check(text(x, at), at);
         else if (key == "ig_spacing") o.ig_spacing = optional_number(x, at);
         else if (key == "route") o.route = parse_route(text(x, at), at);
@@ -268,6 +269,7 @@ json options_json(const PlannerOptions& o) {
                 {"shift_inherited", o.shift_inherited},
                 {"approach_rate", o.approach_rate},
                 {"backtracks", o.backtracks},
+                {"goal_postures", o.goal_postures},
                 {"collision_check", to_string(o.collision_check)},
                 {"ig_spacing", optional_json(o.ig_spacing)},
                 {"route", to_string(o.route)},

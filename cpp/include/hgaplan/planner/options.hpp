@@ -90,6 +90,12 @@ struct PlannerOptions {
     /// greedy chain of answers can walk into a posture from which the next IG has no valid
     /// motion; this lets it out. Our extension.
     std::size_t backtracks = 8;
+    /// (goal_postures) hga only: when the chain from the start fails, up to this many valid
+    /// postures on the goal are searched for (a GA on the goal alone), and from each a chain is
+    /// planned back along the IGs until one certified motion joins it to the chain from the
+    /// start, as RRTConnect joins its two trees (see hgaplan/planner/chain.hpp). 0 .. 1000;
+    /// 0 = the paper's single chain. Our extension.
+    std::size_t goal_postures = 4;
     /// (collision_check) See CollisionCheck.
     CollisionCheck collision_check = CollisionCheck::motion;
     /// (ig_spacing) Spacing of the intermediate goals along the route, workspace units, > 0;

@@ -71,19 +71,40 @@ struct PlanTimings {
     double total_seconds = 0.0;
 };
 
+/// How a plan ended, next to its human reason (OMPL's PlannerStatus is the model). Callers
+/// branch on this, never on the reason's text.
+enum class PlanStatus {
+    success,                 ///< every IG reached, every configuration and motion valid on re-check
+    invalid_start,           ///< the start touches an obstacle, a wall or itself: no certified motion leaves it
+    no_route,                ///< the goal's free region is not connected to the start's
+    unreachable,             ///< an IG is out of reach for the arm's body (body guidance)
+    no_valid_configuration,  ///< an IG had no valid configuration at all: the chain of motions broke there
+    goals_not_reached,       ///< some IGs were left outside the tolerance (valid, but not on them)
+    no_goal_posture,         ///< and planning back from the goal found no valid posture on it
+    time_limit,              ///< the time limit stopped planning, or the re-check, first
+    invalid_on_recheck,      ///< planned, but configurations or motions fail the independent re-check
+};
+
+/// The status's name as written in JSON and by Python's PlanStatus: "success", "invalid_start", ...
+const char* status_name(PlanStatus status);
+
 struct Plan {
-    /// Every IG reached and every configuration and motion valid.
+    /// Every IG reached and every configuration and motion valid (status == PlanStatus::success).
     bool success = false;
+    /// How the plan ended; the reason gives the detail.
+    PlanStatus status = PlanStatus::success;
     /// Why not, on failure (empty on success).
     std::string reason;
     /// Row 0 the start, then one row per IG planned (fewer than IGs + 1 when the plan stopped
-    /// early): k relative joint angles, radians.
+    /// early): k relative joint angles, radians. Row i > 0 has its end effector on
+    /// intermediate_goals[i - 1].
     ConfigurationBatch configurations;
     /// The end-effector route polyline (start point, crossings, goal).
     std::vector<Vec2> route;
     /// The MAKLINK free links of the decomposition.
     std::vector<FreeLink> free_links;
-    /// IG_1..IG_n; IG_n is the goal.
+    /// IG_1..IG_n; IG_n is the goal. When the chain from the start met one planned back from a
+    /// goal posture (PlannerOptions::goal_postures), the IGs of both parts, in the order planned.
     std::vector<Vec2> intermediate_goals;
     /// One per IG planned.
     std::vector<GoalStats> per_goal;
@@ -92,7 +113,7 @@ struct Plan {
     /// The options as used: goal_tolerance and ig_spacing resolved, the seed included.
     PlannerOptions options;
 
-    /// The result document: top-level keys success, reason, configurations, intermediate_goals,
+    /// The result document: top-level keys success, status, reason, configurations, intermediate_goals,
     /// route, free_links, per_goal, metrics, timings, options. `indent` < 0: one line.
     std::string to_json(int indent = 2) const;
 };

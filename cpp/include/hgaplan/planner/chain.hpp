@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The local stage of the planner: the chain of GA answers along the intermediate goals, with
+/// backtracking, and (our extension, PlannerOptions::goal_postures) a second chain planned back
+/// from goal postures that meets the first.
+///
+/// The paper's chain is greedy: IG_i is solved from the answer for IG_{i-1}. When a goal near
+/// full reach is only reachable in postures the chain does not arrive in (the elbow on the other
+/// side of an obstacle), no re-solve near the end can help. A valid posture on the goal is often
+/// easy to find on its own, and from it the route can be walked backwards like the forward chain
+/// (the motions are reversible). Every answer of the backward chain is tried against the nearby
+/// answers of the forward one with the certified motion check: as in RRTConnect, the two meet
+/// where one direct motion joins them.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/genetic/genetic.hpp"
+#include "hgaplan/genetic/thread_pool.hpp"
+#include "hgaplan/planner/options.hpp"
+#include "hgaplan/planner/plan.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hgaplan {
+
+/// What a chain run reports to its caller.
+struct ChainHooks {
+    /// Asked before each IG's run and before every generation: false stops the chain (the time
+    /// limit). It may throw (cancellation); the exception leaves ChainPlanner::run.
+    std::function<bool()> keep_going;
+    /// An IG's run starts (best = null), before a generation, or ends (reached set).
+    enum class Event { goal_started, generation, goal_finished };
+    std::function<void(Event event, std::size_t goal, std::size_t generation, const Evaluation* best, bool reached)>
+        report;
+};
+
+/// The chain a run ended with. Row 0 is the start; row r > 0 has the end effector on
+/// goals[goal_of_row[r - 1]] and per_goal[r - 1] says how it was found.
+struct ChainResult {
+    std::vector<std::vector<double>> configs;
+    std::vector<std::size_t> goal_of_row;
+    std::vector<GoalStats> per_goal;
+    /// success when every row reached its IG and the last is on the goal; otherwise why not
+    /// (no_valid_configuration, goals_not_reached, time_limit, no_goal_posture).
+    PlanStatus status = PlanStatus::success;
+    std::string reason;
+    /// Backtracking steps taken.
+    std::size_t backtracks = 0;
+    /// Goal postures found and tried, and whether a backward chain met the forward one (the
+    /// configs then hold the forward chain up to the meeting row, then the backward chain).
+    std::size_t goal_postures = 0;
+    bool met = false;
+};
+
+/// Runs the local stage for one plan. Not thread-safe; it uses the pool for evaluation.
+class ChainPlanner {
+public:
+    /// `options` resolved (resolve_options); checker and pool outlive the chain planner.
+    ChainPlanner(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool);
+
+    /// Plans from `start` through goals (IG_1..IG_n, the goal last). backbones: empty, or one
+    /// per IG (body guidance, GoalQuery::backbone). Deterministic for any thread count.
+    ChainResult run(const std::vector<double>& start, const std::vector<Vec2>& goals,
+                    const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks);
+
+private:
+    const CollisionChecker& checker_;
+    PlannerOptions options_;
+    ThreadPool& pool_;
+};
+
+}  // namespace hgaplan

@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// The independent re-check and quality metrics of a trajectory: one definition, used by the
+/// planner for its plans, by hga_ompl for OMPL's paths and (bound as measure_trajectory) by the
+/// Python benchmarks, so every planner is measured by the same code.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/planner/plan.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <vector>
+
+namespace hgaplan {
+
+/// Re-checks `configs` (rows of k joint angles) and fills the trajectory fields of `metrics`:
+/// link_variation, average_variation, joint_variation, total_joint_change, max_joint_change,
+/// end_effector_path_length, min_clearance, invalid_configurations and invalid_motions (motions
+/// by check_motion with the full MotionCheckOptions budget). The other fields are left as they
+/// are. Motions not yet checked at `deadline` count as invalid; returns how many those are.
+std::size_t measure_trajectory(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs,
+                               PlanMetrics& metrics,
+                               std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+
+}  // namespace hgaplan

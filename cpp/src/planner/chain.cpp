@@ -1,0 +1,436 @@
+#include "hgaplan/planner/chain.hpp"
+
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+namespace hgaplan {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Work = std::pair<std::size_t, std::size_t>;  // generations, evaluations
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(double v, int precision = 4) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    return s.str();
+}
+
+Work work_of(const std::vector<GoalStats>& goals) {
+    Work w{0, 0};
+    for (const GoalStats& g : goals) {
+        w.first += g.generations;
+        w.second += g.evaluations;
+    }
+    return w;
+}
+
+GoalStats stats_of(const GoalResult& r, Work undone, Clock::time_point ti) {
+    GoalStats stats;
+    stats.generations = r.generations + undone.first;
+    stats.evaluations = r.evaluations + undone.second;
+    stats.best_fitness = r.best_evaluation.fitness;
+    stats.distance = r.best_evaluation.distance;
+    stats.valid = r.best_evaluation.valid;
+    stats.reached = r.reached;
+    stats.seconds = seconds_since(ti);
+    return stats;
+}
+
+// Random streams of the backward search, apart from every forward attempt (backtracking counts
+// those from 0 and is capped at 100000 steps).
+constexpr std::size_t goal_posture_attempt = std::size_t{1} << 20;
+
+// The forward chain: the paper's greedy pass along the IGs, with backtracking
+// (PlannerOptions::backtracks).
+class ForwardChain {
+public:
+    ForwardChain(GeneticSolver& solver, const PlannerOptions& options, const std::vector<Vec2>& goals,
+                 const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks, ChainResult& out)
+        : solver_(solver), options_(options), goals_(goals), backbones_(backbones), hooks_(hooks), out_(out),
+          attempts_(goals.size(), 0), spent_(goals.size(), {0, 0}) {}
+
+    // Fills out_ (configs from row 0, which must hold the start): status success or why not.
+    void run();
+
+private:
+    // Appends IG i's answer; false when the chain of motions is broken there.
+    bool commit(std::size_t i, const GoalStats& stats, const std::vector<double>& best);
+    // Puts the checkpoint back; `extra` is work of the cascade not yet in per_goal or spent.
+    // Returns the IG to go on with.
+    std::size_t put_back(Work extra);
+    GoalStats take_stats(const GoalResult& r, std::size_t i, Clock::time_point ti) {
+        const GoalStats s = stats_of(r, spent_[i], ti);
+        spent_[i] = {0, 0};
+        return s;
+    }
+
+    GeneticSolver& solver_;
+    const PlannerOptions& options_;
+    const std::vector<Vec2>& goals_;
+    const std::vector<std::vector<Vec2>>& backbones_;
+    const ChainHooks& hooks_;
+    ChainResult& out_;
+    bool all_reached_ = true;
+    // attempts_[i] numbers the runs of IG i, spent_[i] holds the generations and evaluations of
+    // its runs that were undone, so per_goal counts all work.
+    std::vector<std::size_t> attempts_;
+    std::vector<Work> spent_;
+    // Backtracking is tentative: the chain before the first step of a cascade is kept as a
+    // checkpoint. The cascade steps back one IG per unreached re-solve while budget is left; it
+    // ends when the chain gets past the IG that failed, or, when the budget runs out first, by
+    // putting the checkpoint back (with the failed IG's best answer as it was, all work of the
+    // cascade counted on it). So backtracking never leaves a plan worse than the single pass; it
+    // can only cost time.
+    struct Checkpoint {
+        std::size_t failed = 0;
+        GoalStats failed_stats;
+        std::vector<double> failed_best;
+        std::vector<GoalStats> per_goal;
+        std::vector<std::vector<double>> configs;
+        GeneticSolver::Snapshot population;  // after the failed IG's run
+    };
+    std::optional<Checkpoint> checkpoint_;
+};
+
+bool ForwardChain::commit(std::size_t i, const GoalStats& stats, const std::vector<double>& best) {
+    out_.per_goal.push_back(stats);
+    out_.configs.push_back(best);
+    out_.goal_of_row.push_back(i);
+    if (stats.reached) return true;
+    all_reached_ = false;
+    // Without a valid configuration the chain of motions is broken: stop. With one (valid but
+    // not within tolerance) go on, as the paper's conventional GA did, and report the failure
+    // at the end.
+    if (stats.valid) return true;
+    out_.status = PlanStatus::no_valid_configuration;
+    out_.reason = "IG " + std::to_string(i + 1) + " of " + std::to_string(goals_.size()) +
+                  " not reached: no valid configuration found in " + std::to_string(stats.generations) +
+                  " generations";
+    return false;
+}
+
+std::size_t ForwardChain::put_back(Work extra) {
+    Checkpoint& c = *checkpoint_;
+    Work total = work_of(out_.per_goal);
+    for (Work& w : spent_) {
+        total.first += w.first;
+        total.second += w.second;
+        w = {0, 0};
+    }
+    const Work kept = work_of(c.per_goal);
+    c.failed_stats.generations = total.first + extra.first - kept.first;
+    c.failed_stats.evaluations = total.second + extra.second - kept.second;
+    out_.per_goal = std::move(c.per_goal);
+    out_.configs = std::move(c.configs);
+    out_.goal_of_row.resize(out_.per_goal.size());
+    solver_.restore(c.population);
+    const std::size_t failed = c.failed;
+    const bool go_on = commit(failed, c.failed_stats, c.failed_best);
+    checkpoint_.reset();
+    return go_on ? failed + 1 : failed;
+}
+
+void ForwardChain::run() {
+    const std::size_t n = goals_.size();
+    std::size_t backtracks_left = options_.backtracks;
+    bool fresh = false;
+    bool timed_out = false;
+    for (std::size_t i = 0; i < n && out_.reason.empty();) {
+        if (!hooks_.keep_going()) {
+            timed_out = true;
+        } else {
+            if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, i, 0, nullptr, false);
+            const Clock::time_point ti = Clock::now();
+            GoalQuery query;
+            query.target = goals_[i];
+            query.previous = out_.configs.back().data();
+            query.index = i;
+            query.attempt = attempts_[i];
+            query.fresh = fresh;
+            if (i < backbones_.size()) query.backbone = &backbones_[i];
+            fresh = false;
+            auto hook = [&](std::size_t generation, const Evaluation& best) {
+                if (!hooks_.keep_going()) return false;
+                if (hooks_.report) hooks_.report(ChainHooks::Event::generation, i, generation, &best, false);
+                return true;
+            };
+            GoalResult r = solver_.solve(query, hook);
+            if (r.stopped) {
+                timed_out = true;
+            } else {
+                if (hooks_.report)
+                    hooks_.report(ChainHooks::Event::goal_finished, i, r.generations, &r.best_evaluation, r.reached);
+                if (r.reached) {
+                    commit(i, take_stats(r, i, ti), r.best);
+                    ++i;
+                    if (checkpoint_ && i > checkpoint_->failed) checkpoint_.reset();  // past it
+                    continue;
+                }
+                if (backtracks_left > 0) {
+                    // Drop the previous IG's answer and solve that IG again from a fresh
+                    // population; at IG 1 retry IG 1 itself from one.
+                    --backtracks_left;
+                    ++out_.backtracks;
+                    if (!checkpoint_) {
+                        checkpoint_ = Checkpoint{i, take_stats(r, i, ti), r.best, out_.per_goal, out_.configs,
+                                                 solver_.snapshot()};
+                        spent_[i] = {checkpoint_->failed_stats.generations, checkpoint_->failed_stats.evaluations};
+                    } else {
+                        spent_[i].first += r.generations;
+                        spent_[i].second += r.evaluations;
+                    }
+                    ++attempts_[i];
+                    if (i > 0) {
+                        --i;
+                        spent_[i].first += out_.per_goal.back().generations;
+                        spent_[i].second += out_.per_goal.back().evaluations;
+                        out_.per_goal.pop_back();
+                        out_.configs.pop_back();
+                        out_.goal_of_row.pop_back();
+                        ++attempts_[i];
+                    }
+                    fresh = true;
+                    continue;
+                }
+                if (checkpoint_) {
+                    i = put_back({r.generations, r.evaluations});
+                    continue;
+                }
+                if (commit(i, take_stats(r, i, ti), r.best)) ++i;
+            }
+        }
+        if (timed_out) {
+            all_reached_ = false;
+            if (checkpoint_) {
+                // Out of time in a backtracking cascade: keep the chain as it was before it.
+                const std::size_t failed = checkpoint_->failed;
+                put_back({0, 0});
+                i = failed;
+            }
+            out_.status = PlanStatus::time_limit;
+            out_.reason = "time limit of " + fmt(options_.time_limit.value_or(0.0)) + " s reached at IG " +
+                          std::to_string(i + 1) + " of " + std::to_string(n);
+        }
+    }
+    if (out_.reason.empty() && !all_reached_) {
+        std::size_t missed = 0, first = 0;
+        for (std::size_t r = out_.per_goal.size(); r-- > 0;) {
+            if (!out_.per_goal[r].reached) {
+                ++missed;
+                first = r;
+            }
+        }
+        out_.status = PlanStatus::goals_not_reached;
+        out_.reason = std::to_string(missed) + " of " + std::to_string(n) + " IGs not reached within " +
+                      std::to_string(options_.max_generations) + " generations (first: IG " +
+                      std::to_string(out_.goal_of_row[first] + 1) + ", distance " +
+                      fmt(out_.per_goal[first].distance) + ")";
+    }
+}
+
+// The backward search: goal postures, and from each a chain back along the IGs that tries to
+// meet the forward chain's reached prefix.
+class BackwardSearch {
+public:
+    BackwardSearch(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool,
+                   const std::vector<Vec2>& goals, const std::vector<std::vector<Vec2>>& backbones,
+                   const ChainHooks& hooks)
+        : checker_(checker), options_(options), pool_(pool), goals_(goals), backbones_(backbones), hooks_(hooks) {}
+
+    // Tries to join the reached prefix of `forward` to a backward chain; on success replaces its
+    // rows and sets met, otherwise leaves its rows and adds the search's work to its last row.
+    // Returns whether the time limit stopped it; `note` says how it failed.
+    bool run(ChainResult& forward, std::string& note);
+
+private:
+    // The first prefix row (searching from the one on IG m + 2 down to the one on IG m - 2)
+    // that one certified motion joins to q, or none.
+    std::optional<std::size_t> meeting_row(const ChainResult& forward, std::size_t prefix, std::size_t m,
+                                           const std::vector<double>& q) const;
+    bool joined(const std::vector<double>& a, const std::vector<double>& b) const {
+        if (options_.collision_check == CollisionCheck::configuration) return true;
+        // The full budget of the final re-check: a joint accepted here must pass it.
+        return check_motion(checker_, a.data(), b.data(), MotionCheckOptions{}, &scratch_).free();
+    }
+
+    const CollisionChecker& checker_;
+    const PlannerOptions& options_;
+    ThreadPool& pool_;
+    const std::vector<Vec2>& goals_;
+    const std::vector<std::vector<Vec2>>& backbones_;
+    const ChainHooks& hooks_;
+    mutable MotionScratch scratch_;
+};
+
+std::optional<std::size_t> BackwardSearch::meeting_row(const ChainResult& forward, std::size_t prefix,
+                                                       std::size_t m, const std::vector<double>& q) const {
+    // Row r >= 1 is on IG goal_of_row[r - 1] = r - 1 within the reached prefix; row 0 is the start.
+    const std::size_t hi = std::min(prefix, m + 3);
+    const std::size_t lo = m >= 1 ? m - 1 : 0;
+    for (std::size_t r = hi + 1; r-- > lo;) {
+        if (joined(forward.configs[r], q)) return r;
+    }
+    return std::nullopt;
+}
+
+bool BackwardSearch::run(ChainResult& forward, std::string& note) {
+    const std::size_t n = goals_.size();
+    // The reached prefix: rows 0..prefix, row r on IG r - 1 (the forward chain's rows are in IG order).
+    std::size_t prefix = 0;
+    while (prefix < forward.per_goal.size() && forward.per_goal[prefix].reached) ++prefix;
+
+    PlannerOptions posture_options = options_;
+    // A goal posture is any valid configuration on the goal: the motion to it is planned later.
+    posture_options.collision_check = CollisionCheck::configuration;
+    GeneticSolver posture_solver(checker_, posture_options, pool_);
+    GeneticSolver back_solver(checker_, options_, pool_);
+    Work extra{0, 0};  // work of attempts that did not meet, counted on the last row
+    std::size_t postures = 0, lowest = n - 1;  // the lowest IG a backward chain reached
+    bool stopped = false;
+    auto hook_for = [&](std::size_t goal) {
+        return [&, goal](std::size_t generation, const Evaluation& best) {
+            if (!hooks_.keep_going()) return false;
+            if (hooks_.report) hooks_.report(ChainHooks::Event::generation, goal, generation, &best, false);
+            return true;
+        };
+    };
+    for (std::size_t a = 0; a < options_.goal_postures && !stopped; ++a) {
+        if (!hooks_.keep_going()) {
+            stopped = true;
+            break;
+        }
+        const Clock::time_point tg = Clock::now();
+        GoalQuery query;
+        query.target = goals_[n - 1];
+        query.previous = forward.configs[prefix].data();
+        query.index = n - 1;
+        query.attempt = goal_posture_attempt + 2 * a;
+        query.fresh = true;
+        if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
+        if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
+        GoalResult g = posture_solver.solve(query, hook_for(n - 1));
+        if (g.stopped) {
+            stopped = true;
+            extra.first += g.generations;
+            extra.second += g.evaluations;
+            break;
+        }
+        if (!g.reached) {
+            extra.first += g.generations;
+            extra.second += g.evaluations;
+            continue;
+        }
+        ++postures;
+        // Walk back from the posture: rows of the backward chain, goal first.
+        std::vector<std::vector<double>> back{g.best};
+        std::vector<std::size_t> back_goal{n - 1};
+        std::vector<GoalStats> back_stats{stats_of(g, {0, 0}, tg)};
+        back_solver.restore(posture_solver.snapshot());
+        std::optional<std::size_t> row = meeting_row(forward, prefix, n - 1, g.best);
+        for (std::size_t m = n - 1; !row && m-- > 0;) {
+            if (!hooks_.keep_going()) {
+                stopped = true;
+                break;
+            }
+            const Clock::time_point ti = Clock::now();
+            GoalQuery step;
+            step.target = goals_[m];
+            step.previous = back.back().data();
+            step.index = m;
+            step.attempt = goal_posture_attempt + 2 * a + 1;
+            if (m < backbones_.size()) step.backbone = &backbones_[m];
+            if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, m, 0, nullptr, false);
+            GoalResult r = back_solver.solve(step, hook_for(m));
+            if (hooks_.report && !r.stopped)
+                hooks_.report(ChainHooks::Event::goal_finished, m, r.generations, &r.best_evaluation, r.reached);
+            if (r.stopped || !r.reached) {
+                stopped = r.stopped;
+                extra.first += r.generations;
+                extra.second += r.evaluations;
+                break;
+            }
+            back.push_back(r.best);
+            back_goal.push_back(m);
+            back_stats.push_back(stats_of(r, {0, 0}, ti));
+            lowest = std::min(lowest, m);
+            row = meeting_row(forward, prefix, m, r.best);
+        }
+        if (row) {
+            // Forward rows 0..row, then the backward chain from the meeting posture to the goal.
+            forward.configs.resize(*row + 1);
+            forward.per_goal.resize(*row);
+            forward.goal_of_row.resize(*row);
+            for (std::size_t b = back.size(); b-- > 0;) {
+                forward.configs.push_back(std::move(back[b]));
+                forward.goal_of_row.push_back(back_goal[b]);
+                forward.per_goal.push_back(back_stats[b]);
+            }
+            forward.per_goal.back().generations += extra.first;
+            forward.per_goal.back().evaluations += extra.second;
+            forward.goal_postures = postures;
+            forward.met = true;
+            return false;
+        }
+        const Work w = work_of(back_stats);
+        extra.first += w.first;
+        extra.second += w.second;
+    }
+    // Not met: the forward chain stays as it was, with the backward search's work on its last
+    // row (none when it broke at IG 1: the start has no row of its own).
+    if (!forward.per_goal.empty()) {
+        forward.per_goal.back().generations += extra.first;
+        forward.per_goal.back().evaluations += extra.second;
+    }
+    forward.goal_postures = postures;
+    if (postures == 0) {
+        note = std::to_string(options_.goal_postures) + " searches found no valid posture on the goal";
+    } else {
+        note = std::to_string(postures) + " goal postures tried; the chains back from them got down to IG " +
+               std::to_string(lowest + 1) + " without meeting the chain from the start (reached up to IG " +
+               std::to_string(prefix) + ")";
+    }
+    return stopped;
+}
+
+}  // namespace
+
+ChainPlanner::ChainPlanner(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool)
+    : checker_(checker), options_(options), pool_(pool) {}
+
+ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vector<Vec2>& goals,
+                              const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks) {
+    ChainResult out;
+    out.configs.push_back(start);
+    GeneticSolver solver(checker_, options_, pool_);
+    ForwardChain(solver, options_, goals, backbones, hooks, out).run();
+    const bool retry = out.status == PlanStatus::goals_not_reached || out.status == PlanStatus::no_valid_configuration;
+    if (!retry || options_.goal_postures == 0 || options_.mode != GaMode::hga || goals.empty()) return out;
+
+    const std::string forward_reason = out.reason;
+    std::string note;
+    const bool stopped = BackwardSearch(checker_, options_, pool_, goals, backbones, hooks).run(out, note);
+    if (out.met) {
+        out.status = PlanStatus::success;
+        out.reason.clear();
+    } else if (stopped) {
+        out.status = PlanStatus::time_limit;
+        out.reason = forward_reason + "; time limit of " + fmt(options_.time_limit.value_or(0.0)) +
+                     " s reached while planning back from the goal";
+    } else {
+        if (out.goal_postures == 0) out.status = PlanStatus::no_goal_posture;
+        out.reason = forward_reason + "; " + note;
+    }
+    return out;
+}
+
+}  // namespace hgaplan
