@@ -127,10 +127,18 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
             body += distance_to_polyline(Vec2(xy[2 * j], xy[2 * j + 1]), *query.backbone);
         e.body = k_ > 1 ? body / static_cast<double>(k_ - 1) : 0.0;
     }
-    // The body term stays below one goal tolerance, so it orders chromosomes on the IG (whose
-    // distances differ by less) without ever outweighing a tolerance of distance to it.
-    const double extra =
-        options_.smoothness_weight * change + tolerance_ * e.body / (e.body + checker_.robot().mean_link());
+    if (query.posture) {
+        double off = 0.0;
+        for (std::size_t i = 0; i < k_; ++i) off += std::fabs(q[i] - query.posture[i]);
+        e.posture = off / static_cast<double>(k_);
+    }
+    // The body and posture terms stay below one goal tolerance together, so they order
+    // chromosomes on the IG (whose distances differ by less) without ever outweighing a tolerance
+    // of distance to it.
+    const double share = query.backbone && query.posture ? 0.5 : 1.0;
+    double extra = options_.smoothness_weight * change;
+    if (query.backbone) extra += share * tolerance_ * e.body / (e.body + checker_.robot().mean_link());
+    if (query.posture) extra += share * tolerance_ * e.posture / (e.posture + 0.1);
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
     if (e.valid && options_.collision_check == CollisionCheck::motion) {
         // A chromosome that could not survive selection even if valid is not worth the motion
@@ -218,15 +226,16 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
     static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep, Slack::zigzag};
     constexpr std::size_t fits = std::size(slacks);
-    const std::size_t guided = (options_.mode == GaMode::hga && query.backbone)
-                                   ? std::min<std::size_t>(fits * std::size(guided_shares), n - seeded - shifted)
-                                   : 0;
+    // A posture to move toward (GoalQuery::posture) is one more fit, blended the same way.
     std::vector<double> fitted;
-    if (guided > 0) {
+    if (options_.mode == GaMode::hga && query.backbone) {
         fitted.resize(fits * k_);
         for (std::size_t f = 0; f < fits; ++f)
             fit_backbone(checker_.robot(), *query.backbone, fitted.data() + f * k_, query.previous, slacks[f]);
     }
+    if (options_.mode == GaMode::hga && query.posture) fitted.insert(fitted.begin(), query.posture, query.posture + k_);
+    const std::size_t guided =
+        std::min<std::size_t>((fitted.size() / std::max<std::size_t>(k_, 1)) * std::size(guided_shares), n - seeded - shifted);
     ApproachOptions approach;
     approach.tolerance = 0.25 * tolerance_;
     // Slot i < seeded as Step 0 makes it: kept from the last generation (already in genes_), or
@@ -247,7 +256,7 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     // With body guidance the seeded part (kept, shifted and fitted chromosomes) is scored first;
     // when one of them already reaches the IG the random part is drawn but not scored (it ranks
     // last): on a long arm its chains are never valid, and scoring them was most of the cost.
-    const std::size_t lazy_from = query.backbone ? seeded + shifted + guided : n;
+    const std::size_t lazy_from = (query.backbone || query.posture) ? seeded + shifted + guided : n;
     bool evaluate_all = true;
     auto initial = [&](std::size_t begin, std::size_t end) {
         MotionScratch scratch;

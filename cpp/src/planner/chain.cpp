@@ -292,6 +292,9 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
     PlannerOptions posture_options = options_;
     // A goal posture is any valid configuration on the goal: the motion to it is planned later.
     posture_options.collision_check = CollisionCheck::configuration;
+    // Near full reach few postures touch the goal: moving offspring onto it (approach_target)
+    // finds them where selection alone does not.
+    posture_options.approach_rate = std::max(posture_options.approach_rate, 0.5);
     GeneticSolver posture_solver(checker_, posture_options, pool_);
     GeneticSolver back_solver(checker_, options_, pool_);
     Work extra{0, 0};  // work of attempts that did not meet, counted on the last row
@@ -314,9 +317,14 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
         query.target = goals_[n - 1];
         query.previous = forward.configs[prefix].data();
         query.index = n - 1;
-        query.attempt = goal_posture_attempt + 2 * a;
+        query.attempt = goal_posture_attempt + 3 * a;
         query.fresh = true;
         if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
+        // Every other search is drawn toward a posture of the forward chain (its last reached
+        // row, then rows further back): a goal posture in the chain's own class is one the
+        // chains can meet from. The others are free, for a posture of another class.
+        const std::size_t pull = 4 * (a / 2);
+        if (a % 2 == 0 && pull <= prefix) query.posture = forward.configs[prefix - pull].data();
         if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
         GoalResult g = posture_solver.solve(query, hook_for(n - 1));
         if (g.stopped) {
@@ -347,8 +355,11 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
             step.target = goals_[m];
             step.previous = back.back().data();
             step.index = m;
-            step.attempt = goal_posture_attempt + 2 * a + 1;
+            step.attempt = goal_posture_attempt + 3 * a + 1;
             if (m < backbones_.size()) step.backbone = &backbones_[m];
+            // Over the forward chain's reached part, drawn toward its posture on the same IG
+            // (RRTConnect's connect step: grow toward the other tree).
+            if (m + 1 <= prefix) step.posture = forward.configs[m + 1].data();
             if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, m, 0, nullptr, false);
             GoalResult r = back_solver.solve(step, hook_for(m));
             if (hooks_.report && !r.stopped)
@@ -364,6 +375,61 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
             back_stats.push_back(stats_of(r, {0, 0}, ti));
             lowest = std::min(lowest, m);
             row = meeting_row(forward, prefix, m, r.best);
+        }
+        if (!row && !stopped && lowest <= prefix) {
+            // The chains overlap but no single motion joins them (the postures differ along the
+            // whole overlap): walk the forward chain on from the row before the overlap, each
+            // step drawn toward the backward chain's posture on that IG, until one joins.
+            const std::size_t start_row = lowest;  // on IG lowest - 1 (row 0: the start)
+            std::vector<std::vector<double>> walk;
+            std::vector<GoalStats> walk_stats;
+            GeneticSolver morph_solver(checker_, options_, pool_);
+            for (std::size_t m = lowest; m < n && !row; ++m) {
+                if (!hooks_.keep_going()) {
+                    stopped = true;
+                    break;
+                }
+                // back[b] is on IG n - 1 - b.
+                const std::vector<double>& toward = back[n - 1 - m];
+                const Clock::time_point ti = Clock::now();
+                GoalQuery step;
+                step.target = goals_[m];
+                step.previous = walk.empty() ? forward.configs[start_row].data() : walk.back().data();
+                step.index = m;
+                step.attempt = goal_posture_attempt + 3 * a + 2;
+                step.posture = toward.data();
+                if (m < backbones_.size()) step.backbone = &backbones_[m];
+                GoalResult r = morph_solver.solve(step, hook_for(m));
+                if (r.stopped || !r.reached) {
+                    stopped = r.stopped;
+                    extra.first += r.generations;
+                    extra.second += r.evaluations;
+                    break;
+                }
+                walk.push_back(r.best);
+                walk_stats.push_back(stats_of(r, {0, 0}, ti));
+                if (joined(walk.back(), toward)) {
+                    // Forward rows 0..start_row, the walk on IGs lowest..m, then the backward
+                    // chain from its posture on IG m (a second row on that IG) to the goal.
+                    forward.configs.resize(start_row + 1);
+                    forward.per_goal.resize(start_row);
+                    forward.goal_of_row.resize(start_row);
+                    for (std::size_t w = 0; w < walk.size(); ++w) {
+                        forward.configs.push_back(std::move(walk[w]));
+                        forward.goal_of_row.push_back(lowest + w);
+                        forward.per_goal.push_back(walk_stats[w]);
+                    }
+                    back.resize(n - m);
+                    back_goal.resize(n - m);
+                    back_stats.resize(n - m);
+                    row = forward.configs.size() - 1;
+                }
+            }
+            if (!row) {
+                const Work w = work_of(walk_stats);
+                extra.first += w.first;
+                extra.second += w.second;
+            }
         }
         if (row) {
             // Forward rows 0..row, then the backward chain from the meeting posture to the goal.

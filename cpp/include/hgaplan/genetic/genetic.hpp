@@ -63,6 +63,8 @@ struct Evaluation {
     /// With a backbone (GoalQuery::backbone): the mean distance of the joints between base and
     /// tip from it, workspace units; 0 without one.
     double body = 0.0;
+    /// With a posture (GoalQuery::posture): the mean |q_i - posture_i|, radians; 0 without one.
+    double posture = 0.0;
 };
 
 /// True when a ranks strictly before b (valid first, then lower fitness, then lower index).
@@ -120,6 +122,12 @@ struct GoalQuery {
     /// population gains postures fitted along it (fit_backbone), blended from the previous
     /// configuration and moved onto the IG. Null: the paper's fitness. Must outlive solve().
     const std::vector<Vec2>* backbone = nullptr;
+    /// A posture to move toward (our extension: the chain from the start meeting one planned
+    /// back from the goal, see hgaplan/planner/chain.hpp), k angles. With one, F gains a term for
+    /// the mean joint distance from it, of the same kind and bound as the backbone's (the two
+    /// share one tolerance when both are set), and the hga's initial population gains the
+    /// posture blended from the previous configuration, moved onto the IG. Must outlive solve().
+    const double* posture = nullptr;
 };
 
 /// The answer for one IG.
