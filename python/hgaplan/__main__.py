@@ -23,10 +23,11 @@ def demo(argv: list[str]) -> int:
     matplotlib.use("Agg")
     import hgaplan
     from hgaplan import plotting
+    from hgaplan.experiments import PlanProgress
 
     options = {k: v for k, v in (("seed", args.seed), ("mode", args.mode)) if v is not None}
     scenario = hgaplan.load_scenario(hgaplan.example_path(args.example), **options)
-    progress = _IGProgress()
+    progress = PlanProgress()
     try:
         plan = hgaplan.plan(scenario, progress=progress)
     finally:
@@ -50,28 +51,6 @@ def demo(argv: list[str]) -> int:
     print(f"  animation: {animation}")
     print(f"  viewer:    {page}")
     return 0 if plan.success else 1
-
-
-class _IGProgress:
-    """The plan's progress over its IGs on stderr (see hgaplan.runner.ProgressBar: redrawn on a
-    terminal, a few plain lines otherwise)."""
-
-    def __init__(self) -> None:
-        self.bar = None
-
-    def __call__(self, event: dict) -> None:
-        if event.get("event") != "goal_finished":
-            return
-        if self.bar is None:
-            from hgaplan.runner import progress_bar
-
-            self.bar = progress_bar("planning", event["goal_count"], unit="IGs")
-        # Backtracking can step back: the bar shows the furthest IG solved so far.
-        self.bar(max(self.bar.done, event["goal_index"] + 1), event["goal_count"])
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
 
 
 def view(argv: list[str]) -> int:

@@ -8,7 +8,7 @@ import pytest
 
 import hgaplan
 from hgaplan import bench
-from hgaplan.runner import JobError, Runner
+from hgaplan.experiments import JobError, Runner
 
 
 def _square(x: int) -> int:

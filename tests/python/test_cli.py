@@ -15,7 +15,7 @@ import sys
 import pytest
 
 import hgaplan
-from hgaplan.runner import ProgressBar, Runner, text_progress
+from hgaplan.experiments import ProgressBar, Runner, text_progress
 
 BAD = os.path.join(os.path.dirname(__file__), "..", "data", "bad_self_intersecting.json")
 
@@ -143,9 +143,9 @@ def test_progress_bar_is_a_tqdm_bar_on_a_terminal():
 
 
 def test_demo_progress_has_no_carriage_return_in_a_log(capsys):
-    from hgaplan.__main__ import _IGProgress
+    from hgaplan.experiments import PlanProgress
 
-    progress = _IGProgress()
+    progress = PlanProgress()
     plan = hgaplan.plan(hgaplan.example_path("three_link_40"), progress=progress, seed=2)
     progress.close()
     err = capsys.readouterr().err

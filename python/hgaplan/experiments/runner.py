@@ -4,7 +4,7 @@ A job is a call ``fn(**kwargs)`` of a module-level function (so that it pickles)
 something picklable. The benchmark suite (``python -m hgaplan bench``) and the paper reproduction
 (``python -m hgaplan reproduce``) hand their runs to a :class:`Runner`::
 
-    from hgaplan.runner import Runner
+    from hgaplan.experiments import Runner
 
     with Runner(workers=2) as runner:                    # concurrent.futures process pool
         results = runner.map(my_job, [{"seed": s} for s in range(20)])
@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
-import sys
-import time
 from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence
 
@@ -163,83 +161,3 @@ class Runner:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-class ProgressBar:
-    """Progress of ``total`` jobs on ``stream`` (stderr): a tqdm bar redrawn in place on a terminal;
-    elsewhere (a log file, a pipe, CI) plain lines ``label: 12/40 jobs, 1m05s`` at every tenth and
-    at the end, never a carriage return. Call it as a :data:`ProgressFn` (``bar(done, total)``);
-    it closes itself when ``done == total``, or call :meth:`close`.
-    """
-
-    def __init__(self, label: str, total: Optional[int] = None, stream=None, unit: str = "jobs"):
-        self.label, self.total, self.unit = label, total, unit
-        self.stream = sys.stderr if stream is None else stream
-        self.done = 0
-        self._start = time.monotonic()
-        self._bar = None
-        self._tenth = 0  # tenths of the total already reported (off a terminal)
-        self._closed = False
-        self.terminal = _is_terminal(self.stream)
-
-    def __call__(self, done: int, total: int) -> None:
-        if self._closed:
-            return
-        self.total = total
-        if self.terminal:
-            if self._bar is None:
-                from tqdm import tqdm
-
-                self._bar = tqdm(total=total, desc=self.label, unit=self.unit, file=self.stream, dynamic_ncols=True,
-                                 leave=True)
-            self._bar.update(done - self.done)
-        elif total > 0 and (10 * done // total > self._tenth or done == total):
-            self._tenth = 10 * done // total
-            self.stream.write(f"{self.label}: {done}/{total} {self.unit}, {_duration(time.monotonic() - self._start)}\n")
-            self.stream.flush()
-        self.done = done
-        if done >= total:
-            self.close()
-
-    def close(self) -> None:
-        if self._closed:
-            return
-        self._closed = True
-        if self._bar is not None:
-            self._bar.close()
-        self.stream.flush()
-
-
-def progress_bar(label: str, total: Optional[int] = None, stream=None, unit: str = "jobs") -> ProgressBar:
-    """A :class:`ProgressBar` for ``Runner.map(..., progress=progress_bar("planning"))``."""
-    return ProgressBar(label, total, stream, unit)
-
-
-def text_progress(label: str, stream=None) -> ProgressBar:
-    """The former name of :func:`progress_bar` (it was a hand-drawn bar that wrote '\\r' into logs),
-    kept so that callers written against it get the same tqdm bar."""
-    return ProgressBar(label, None, stream)
-
-
-def _is_terminal(stream) -> bool:
-    try:
-        return bool(stream.isatty())
-    except (AttributeError, ValueError):  # no isatty, or a closed stream
-        return False
-
-
-def _duration(seconds: float) -> str:
-    seconds = int(round(seconds))
-    return f"{seconds // 60}m{seconds % 60:02d}s" if seconds >= 60 else f"{seconds}s"
-
-
-def cpu_model(default: str) -> str:
-    """The CPU's model name from /proc/cpuinfo, for the reports' machine line; `default` elsewhere."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return default

@@ -2,8 +2,9 @@
 
 Each function takes plain data (scenarios and plan result documents as parsed from the JSON of
 ``hga_plan plan`` / ``Plan.to_json()``, and lists of run summaries) and returns a
-``matplotlib.figure.Figure``; ``save(fig, path)`` writes it at a modest size. The decomposition
-figures (the paper's Figures 2 to 4) come from :mod:`hgaplan.plotting`.
+``matplotlib.figure.Figure``; ``save(fig, path)`` writes it at a modest size; :func:`make_figures`
+draws them all for a report. The decomposition figures (the paper's Figures 2 to 4) come from
+:mod:`hgaplan.plotting`.
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import plotting
+from .. import plotting
+from ..experiments import finite_values, quartiles, select
+from .settings import CHECKS, MODES
 
 MODE_STYLE = {
     "hga": {"color": "tab:blue", "label": "hga (inherited population)"},
@@ -91,13 +94,6 @@ def trajectories_figure(scenario, documents: Mapping[str, Mapping[str, Any]], *,
     return fig
 
 
-def _quartiles(values) -> tuple[float, float, float]:
-    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
-    if not len(v):
-        return (float("nan"),) * 3
-    return tuple(float(x) for x in np.percentile(v, [25, 50, 75]))
-
-
 def variation_bars(runs_by_mode: Mapping[str, Sequence[Mapping[str, Any]]], *, title: str = ""):
     """Per-link average variation between contiguous configurations, median over seeds with the
     interquartile range, hga next to conventional; the last group is the average of the links
@@ -113,7 +109,7 @@ def variation_bars(runs_by_mode: Mapping[str, Sequence[Mapping[str, Any]]], *, t
         med, lo, hi = [], [], []
         for i in range(k + 1):
             vals = [r["average_variation"] if i == k else r["link_variation"][i] for r in rows]
-            q1, q2, q3 = _quartiles(vals)
+            q1, q2, q3 = quartiles(vals)
             med.append(q2), lo.append(q2 - q1), hi.append(q3 - q2)
         style = MODE_STYLE.get(mode, {"color": f"C{j}", "label": mode})
         ax.bar(x + (j - (len(modes) - 1) / 2) * width, med, width, yerr=[lo, hi], capsize=2,
@@ -135,7 +131,7 @@ def generations_figure(runs_by_mode: Mapping[str, Sequence[Mapping[str, Any]]], 
         stats = []
         for i in range(n):
             vals = [r["generations"][i] for r in rows if i < len(r["generations"]) and r["reached"][i]]
-            stats.append(_quartiles(vals))
+            stats.append(quartiles(vals))
         s = np.asarray(stats).reshape(-1, 3)
         style = MODE_STYLE.get(mode, {"color": f"C{j}", "label": mode})
         ig = np.arange(1, n + 1)
@@ -199,7 +195,7 @@ def sweep_figure(values: Sequence[float], series: Mapping[str, Sequence[Sequence
     ax = fig.add_subplot(1, 1, 1)
     xs = np.asarray(values, dtype=float)
     for j, (name, per_value) in enumerate(series.items()):
-        q = np.asarray([_quartiles(v) for v in per_value]).reshape(-1, 3)
+        q = np.asarray([quartiles(v) for v in per_value]).reshape(-1, 3)
         colour = MODE_STYLE.get(name, {}).get("color", f"C{j}")
         ax.plot(xs, q[:, 1], marker="o", markersize=3, color=colour, label=name)
         ax.fill_between(xs, q[:, 0], q[:, 2], color=colour, alpha=0.2)
@@ -244,3 +240,76 @@ def save_animation(scenario, document: Mapping[str, Any], path: Path, *, steps_p
     images[0].save(path, save_all=True, append_images=images[1:] + [images[-1]] * 10, duration=frame_ms, loop=0,
                    optimize=True)
     return Path(path)
+
+
+def make_figures(report) -> None:
+    """All PNGs and the GIF of a :class:`hgaplan.reproduce.report.Report` into ``report.out``;
+    ``report.figures`` maps a key to the file name."""
+    import hgaplan
+
+    out = report.out
+    s = report.settings
+    fig_names = report.figures
+
+    def scenario(example):
+        return hgaplan.load_scenario(hgaplan.example_path(example))
+
+    # Figures 2-4: the decomposition, the graph and the route.
+    for example in ("three_obstacles", "u_obstacle"):
+        if example in s.examples:
+            name = f"global_{example}.png"
+            save(plotting.global_path_figure(scenario(example), figsize=(13.0, 3.6)), out / name, dpi=72)
+            fig_names[f"global:{example}"] = name
+    for example in s.examples:
+        sc = scenario(example)
+        for check in CHECKS:
+            docs = {}
+            for mode in MODES:
+                kept = [r for r in report.comparison(example, check, mode) if "document" in r]
+                if kept:
+                    docs[mode] = kept[0]["document"]
+            if len(docs) == 2:
+                name = f"trajectories_{example}_{check}.png"
+                fig = trajectories_figure(sc, docs, suptitle=f"{example}, collision_check={check}, seed 1")
+                save(fig, out / name, dpi=64)
+                fig_names[f"trajectories:{example}:{check}"] = name
+            by_mode = {mode: report.comparison(example, check, mode) for mode in MODES}
+            if all(by_mode.values()):
+                name = f"variation_{example}_{check}.png"
+                n = len(by_mode["hga"])
+                fig = variation_bars(by_mode, title=f"{example} ({check} check): link variation, median and IQR over {n} seeds")
+                save(fig, out / name, dpi=72)
+                fig_names[f"variation:{example}:{check}"] = name
+                name = f"generations_{example}_{check}.png"
+                fig = generations_figure(by_mode, title=f"{example} ({check} check): generations per IG")
+                save(fig, out / name, dpi=72)
+                fig_names[f"generations:{example}:{check}"] = name
+    pops = {p: select(report.runs, experiment="population", population=p) for p in s.populations}
+    if any(pops.values()):
+        max_gen = max((r["max_generations"] or 600) for rows in pops.values() for r in rows)
+        fig = convergence_figure(pops, max_gen, title=f"{s.convergence_example}: convergence against population (hga, configuration check)")
+        save(fig, out / "convergence.png", dpi=72)
+        fig_names["convergence"] = "convergence.png"
+    for example in s.sweep_examples:
+        rows = select(report.runs, experiment="inherit", example=example)
+        if rows:
+            vals = list(s.inherit_fractions)
+            series = {"avg link variation (rad)": [finite_values(select(rows, inherit_fraction=v), "average_variation") for v in vals]}
+            fig = sweep_figure(vals, series, xlabel="inherit_fraction", ylabel="rad", title=f"{example}: inherited fraction (hga)")
+            save(fig, out / f"inherit_{example}.png", dpi=72)
+            fig_names[f"inherit:{example}"] = f"inherit_{example}.png"
+        rows = select(report.runs, experiment="smoothness", example=example)
+        if rows:
+            vals = list(s.smoothness_weights)
+            series = {mode: [finite_values(select(rows, mode=mode, smoothness_weight=v), "average_variation") for v in vals] for mode in MODES}
+            fig = sweep_figure(vals, series, xlabel="smoothness_weight", ylabel="avg link variation (rad)",
+                                       title=f"{example}: smoothness weight", logx=True)
+            save(fig, out / f"smoothness_{example}.png", dpi=72)
+            fig_names[f"smoothness:{example}"] = f"smoothness_{example}.png"
+    # the kept plan (seed 1) of hga with the motion check, successful if there is one
+    kept = [r for check in ("motion", "configuration") for r in report.comparison(s.gif_example, check, "hga")
+            if "document" in r and r["document"].get("configurations")]
+    kept.sort(key=lambda r: (not r["success"], r["check"] != "motion"))
+    if kept:
+        save_animation(scenario(s.gif_example), kept[0]["document"], out / f"plan_{s.gif_example}.gif")
+        fig_names["gif"] = f"plan_{s.gif_example}.gif"
