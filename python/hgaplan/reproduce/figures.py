@@ -3,8 +3,8 @@
 Each function takes plain data (scenarios and plan result documents as parsed from the JSON of
 ``hga_plan plan`` / ``Plan.to_json()``, and lists of run summaries) and returns a
 ``matplotlib.figure.Figure``; ``save(fig, path)`` writes it at a modest size; :func:`make_figures`
-draws them all for a report. The decomposition figures (the paper's Figures 2 to 4) come from
-:mod:`hgaplan.plotting`.
+draws them all for a report. The decomposition figures (the paper's Figures 2 to 4) and the
+animated GIF come from :mod:`hgaplan.plotting`.
 """
 
 from __future__ import annotations
@@ -209,39 +209,6 @@ def sweep_figure(values: Sequence[float], series: Mapping[str, Sequence[Sequence
     return fig
 
 
-def save_animation(scenario, document: Mapping[str, Any], path: Path, *, steps_per_segment: int = 4,
-                   size: tuple[float, float] = (4.8, 3.0), dpi: int = 60, frame_ms: int = 60) -> Path:
-    """An animated GIF of the planned motion: the arm interpolated linearly in joint space between
-    contiguous configurations (the motion the motion check certifies), with the end-effector trace."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
-
-    q = np.asarray(document["configurations"], dtype=float).reshape(-1, scenario.dof)
-    frames_q = [q[0]]
-    for a, b in zip(q[:-1], q[1:]):
-        for t in np.linspace(0, 1, steps_per_segment + 1)[1:]:
-            frames_q.append(a + t * (b - a))
-    points = arm_points(scenario, frames_q)
-    fig = _figure(size)
-    canvas = FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    plotting.plot_workspace(scenario, ax)
-    ax.tick_params(labelsize=6)
-    ax.scatter([scenario.goal[0]], [scenario.goal[1]], marker="*", s=50, color="gold", edgecolor="black", zorder=7)
-    (arm,) = ax.plot([], [], "-o", color="tab:blue", markersize=2, linewidth=1.6, zorder=6)
-    (trace,) = ax.plot([], [], color="black", linewidth=0.6, zorder=5)
-    images = []
-    for i, p in enumerate(points):
-        arm.set_data(p[:, 0], p[:, 1])
-        trace.set_data(points[: i + 1, -1, 0], points[: i + 1, -1, 1])
-        canvas.draw()
-        rgba = np.asarray(canvas.buffer_rgba())
-        images.append(Image.fromarray(rgba[:, :, :3]).convert("P", palette=Image.ADAPTIVE, colors=32))
-    images[0].save(path, save_all=True, append_images=images[1:] + [images[-1]] * 10, duration=frame_ms, loop=0,
-                   optimize=True)
-    return Path(path)
-
-
 def make_figures(report) -> None:
     """All PNGs and the GIF of a :class:`hgaplan.reproduce.report.Report` into ``report.out``;
     ``report.figures`` maps a key to the file name."""
@@ -311,5 +278,6 @@ def make_figures(report) -> None:
             if "document" in r and r["document"].get("configurations")]
     kept.sort(key=lambda r: (not r["success"], r["check"] != "motion"))
     if kept:
-        save_animation(scenario(s.gif_example), kept[0]["document"], out / f"plan_{s.gif_example}.gif")
+        plotting.save_plan_animation(scenario(s.gif_example), kept[0]["document"], out / f"plan_{s.gif_example}.gif",
+                                     figsize=(6.4, 3.6), dpi=75, fps=15.0)
         fig_names["gif"] = f"plan_{s.gif_example}.gif"
