@@ -33,50 +33,18 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # numpy's BLAS threads would spin beside the timed loops
 
 import argparse
-import statistics
-import time
 
 import numpy as np
 
 import hgaplan
 from hgaplan import _core
-from hgaplan.scenes import random_scene
+from hgaplan.experiments import median_seconds, paired_medians
+from hgaplan.scenes import collision_scene, start_perturbations
 
 
 def scene(links: int, obstacles: int, seed: int = 0):
     # The benchmark report's scenes (hgaplan.bench.collision_rate).
-    radius = (0.02, 0.07) if obstacles <= 30 else (0.008, 0.025)
-    return hgaplan.load_scenario(random_scene(seed, links, obstacles, radius=radius))
-
-
-def configurations(s, n: int, rng) -> np.ndarray:
-    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
-    spread = 0.15 * 6 / s.dof ** 0.5 / 2.5
-    return np.clip(s.start + rng.normal(0.0, spread, size=(n, s.dof)), lo, hi)
-
-
-def median_seconds(fn, repeats: int) -> float:
-    fn()  # warm-up
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
-def paired_medians(fns, repeats: int) -> list:
-    """Median seconds of each function, run in turn within every repeat, so that the load of a
-    shared machine falls on all of them alike."""
-    for fn in fns:
-        fn()  # warm-up
-    times = [[] for _ in fns]
-    for _ in range(repeats):
-        for i, fn in enumerate(fns):
-            t0 = time.perf_counter()
-            fn()
-            times[i].append(time.perf_counter() - t0)
-    return [statistics.median(t) for t in times]
+    return hgaplan.load_scenario(collision_scene(links, obstacles, seed))
 
 
 def dls_step(s, q: np.ndarray, target: np.ndarray, damping: float = 1e-3) -> np.ndarray:
@@ -139,7 +107,7 @@ def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
         for o in obstacles:
             s = scene(k, o)
             n = max(2000, evaluations * 6 // k)
-            Q = configurations(s, n, np.random.default_rng(0))
+            Q = start_perturbations(s, n, np.random.default_rng(0))
             new = s.collides_batch(Q)
             same = bool(np.array_equal(new, _core.collides_reference_batch(s, Q))
                         and np.array_equal(new, _core.collides_order_batch(s, Q, True))

@@ -2,9 +2,9 @@
 
     python benchmarks/bench_decompose.py [--repeat N] [--max-vertices V]
 
-Scenes mix convex and star-shaped (non-convex) polygons of 5 to 10 vertices; "spread" keeps them
-apart, "cluttered" packs them so that many touch or overlap (they are merged first). The
-workspace grows with the vertex count so the obstacle density stays the same. Prints the median
+Scenes (hgaplan.scenes.decomposition_scene) mix convex and star-shaped (non-convex) polygons of 5 to
+10 vertices; "spread" keeps them apart, "cluttered" packs them so that many touch or overlap (they
+are merged first). The workspace grows with the vertex count so the obstacle density stays the same. Prints the median
 time of --repeat runs (one thread: decompose() is single-threaded) with the numbers of free
 links and regions. Target (issue 3): 1000 vertices in under 1 s.
 """
@@ -12,39 +12,11 @@ links and regions. Target (issue 3): 1000 vertices in under 1 s.
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import time
 
-import numpy as np
-
 import hgaplan
-
-
-def random_scene(seed: int, vertices: int, cluttered: bool):
-    rng = np.random.default_rng(seed)
-    side = 10.0 * math.sqrt(max(vertices, 10) / 10.0)
-    bounds = (0.0, 0.0, side, side)
-    obstacles = []
-    centres = []
-    total = 0
-    radius = 1.8 if cluttered else 0.9
-    tries = 0
-    while total < vertices and tries < 100000:
-        tries += 1
-        k = int(min(vertices - total, rng.integers(5, 11)))
-        if k < 3:
-            k = 3
-        r = radius * rng.uniform(0.5, 1.0)
-        c = rng.uniform(r, side - r, size=2)
-        if not cluttered and any(np.hypot(*(c - c2)) < r + r2 + 0.1 for c2, r2 in centres):
-            continue
-        centres.append((c, r))
-        angles = rng.uniform(0, 2 * math.pi) + (np.arange(k) + 0.8 * rng.uniform(size=k)) * 2 * math.pi / k
-        radii = r * (np.ones(k) if rng.uniform() < 0.5 else rng.uniform(0.35, 1.0, size=k))
-        obstacles.append(np.column_stack([c[0] + radii * np.cos(angles), c[1] + radii * np.sin(angles)]))
-        total += k
-    return bounds, obstacles, total
+from hgaplan.scenes import decomposition_scene
 
 
 def main() -> None:
@@ -61,7 +33,7 @@ def main() -> None:
     for cluttered in (False, True):
         for n in sizes:
             for seed in (1, 2):
-                bounds, obstacles, total = random_scene(seed + n, n, cluttered)
+                bounds, obstacles, total = decomposition_scene(seed + n, n, cluttered)
                 times = []
                 for _ in range(args.repeat):
                     t0 = time.perf_counter()

@@ -18,38 +18,34 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
-import time
 
 import numpy as np
 
 import hgaplan
-
-
-def median(values):
-    values = [v for v in values if v is not None and np.isfinite(v)]
-    return statistics.median(values) if values else float("nan")
+from hgaplan.experiments import load_average, median, run_plan
 
 
 def run(scenario, **options):
-    t0 = time.perf_counter()
-    plan = hgaplan.plan(scenario, **options)
-    wall = time.perf_counter() - t0
-    gens = np.array([g["generations"] for g in plan.per_goal], dtype=float)
-    reached = np.array([g["reached"] for g in plan.per_goal], dtype=bool)
+    """One plan in this process; its time and the generations per IG."""
+    result = run_plan(scenario, options)
+    if result.document is None:
+        raise RuntimeError(result.error)
+    doc = result.document
+    gens = np.array([g["generations"] for g in doc["per_goal"]], dtype=float)
+    reached = np.array([g["reached"] for g in doc["per_goal"]], dtype=bool)
     return {
-        "success": plan.success,
-        "seconds": wall,
-        "igs": len(plan.intermediate_goals),
+        "success": doc["success"],
+        "seconds": result.wall_seconds,
+        "igs": len(doc["intermediate_goals"]),
         "gens_per_ig": float(gens.mean()) if len(gens) else float("nan"),
         "gens_per_ig_after_first": float(gens[1:].mean()) if len(gens) > 1 else float("nan"),
         "median_gens_per_ig": float(np.median(gens)) if len(gens) else float("nan"),
         # As the paper's Figure 13: IGs that were not reached left out.
         "gens_per_reached_ig": float(gens[reached].mean()) if reached.any() else float("nan"),
-        "evals_per_second": plan.metrics["evaluations_per_second"],
-        "average_variation": plan.metrics["average_variation"],
-        "total_joint_change": plan.metrics["total_joint_change"],
+        "evals_per_second": doc["metrics"]["evaluations_per_second"],
+        "average_variation": doc["metrics"]["average_variation"],
+        "total_joint_change": doc["metrics"]["total_joint_change"],
     }
 
 
@@ -79,7 +75,7 @@ def modes(examples, seeds):
             m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
             ok = sum(r["success"] for r in rows)
             # The same with the default backtracking budget: success only.
-            ok_bt = sum(hgaplan.plan(s, seed=seed, threads=1, **variant).success for seed in seeds)
+            ok_bt = sum(run(s, seed=seed, threads=1, **variant)["success"] for seed in seeds)
             summary[mode] = m
             # The spread: the seed with the most generations per IG, and its plan time.
             worst = max(range(len(rows)), key=lambda i: (rows[i]["gens_per_ig"], rows[i]["seconds"]))
@@ -108,7 +104,7 @@ def modes(examples, seeds):
 
 
 def threads(example, seeds, population):
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    load = load_average()[0]
     print(f"2. threads 1 versus 2 at population {population} ({example}, medians over seeds; "
           f"{os.cpu_count()} cores, load average {load:.1f}: a loaded machine cannot show the scaling)")
     s = hgaplan.load_scenario(hgaplan.example_path(example))

@@ -24,19 +24,9 @@ SCENE = Path(__file__).resolve().parents[1] / "tests" / "data" / "stress_200x500
 
 # Run in the child: plan, then report what it did and the child's own peak memory.
 CHILD = r"""
-import json, resource, sys, time
+import json, sys, time
 import hgaplan
-def peak_rss_mb():
-    # This process's own high-water mark: ru_maxrss would include the parent's at fork time
-    # (Linux keeps it across exec), e.g. a pytest process that held a 65 MiB document.
-    try:
-        with open("/proc/self/status") as f:
-            for line in f:
-                if line.startswith("VmHWM:"):
-                    return int(line.split()[1]) / 1024
-    except OSError:
-        pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+from hgaplan.experiments import peak_rss_mb
 doc = json.load(open(sys.argv[1]))
 options = json.loads(sys.argv[2])
 t = time.perf_counter()
