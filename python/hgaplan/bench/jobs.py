@@ -193,10 +193,10 @@ def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[st
     jobs = []
     for cls, instance, scene in general_suite(instances, classes):
         for planner in planners:
-            if planner not in OURS and not have_ompl:
-                continue
             # "hga-tip": hga without body guidance (the tip-only global planner), for comparison.
             real, options = ("hga", {"body_guidance": False}) if planner == "hga-tip" else (planner, None)
+            if real not in OURS and not have_ompl:
+                continue
             for seed in range(1, seeds + 1):
                 jobs.append({"scene": scene, "planner": real, "seed": seed, "time_limit": limit, "bin_dir": bin_dir,
                              "options": options, "suite": "general", "family": cls, "size": instance,
