@@ -83,6 +83,20 @@ def _img(report: Report, key: str, alt: str) -> str:
     return f"![{alt}]({report.prefix}{name})" if name else ""
 
 
+def _table_section(add, title: str, columns: list, rows: list, image: str) -> None:
+    """A section of the report: its heading, a table of ``columns`` and ``rows`` (Markdown table
+    lines), and an image below it."""
+    add(title)
+    add("")
+    add("| " + " | ".join(columns) + " |")
+    add("|" + "---|" * len(columns))
+    for row in rows:
+        add(row)
+    add("")
+    add(image)
+    add("")
+
+
 def write_report(report: Report, path: Path) -> str:
     """The Markdown report; images are referenced as ``report.prefix + <file>``: no prefix inside the
     output folder, the folder's path relative to the report elsewhere (``--report``)."""
@@ -361,31 +375,29 @@ def write_report(report: Report, path: Path) -> str:
     for example in s.sweep_examples:
         rows = select(runs, experiment="inherit", example=example)
         if rows:
-            add(f"## Effect of `inherit_fraction` ({example}, hga, configuration check)")
-            add("")
-            add("| inherit_fraction | every IG reached; full success | average link variation (rad) | generations per reached IG | invalid motions (sum) | plan time (s) |")
-            add("|---|---|---|---|---|---|")
+            lines = []
             for v in s.inherit_fractions:
                 rs = select(rows, inherit_fraction=v)
-                add(f"| {v:g} | {_ok(rs)} | {_med(finite_values(rs, 'average_variation'))} | "
-                    f"{_med(reached_generations(rs))} | {sum(r['invalid_motions'] for r in rs)} | {_med(finite_values(rs, 'seconds'))} |")
-            add("")
-            add(_img(report, f"inherit:{example}", "inherit fraction"))
-            add("")
+                lines.append(f"| {v:g} | {_ok(rs)} | {_med(finite_values(rs, 'average_variation'))} | "
+                             f"{_med(reached_generations(rs))} | {sum(r['invalid_motions'] for r in rs)} | "
+                             f"{_med(finite_values(rs, 'seconds'))} |")
+            _table_section(add, f"## Effect of `inherit_fraction` ({example}, hga, configuration check)",
+                           ["inherit_fraction", "every IG reached; full success", "average link variation (rad)",
+                            "generations per reached IG", "invalid motions (sum)", "plan time (s)"],
+                           lines, _img(report, f"inherit:{example}", "inherit fraction"))
         rows = select(runs, experiment="smoothness", example=example)
         if rows:
-            add(f"## Effect of `smoothness_weight` ({example}, configuration check; our extension, 0 = the paper)")
-            add("")
-            add("| smoothness_weight | mode | every IG reached; full success | average link variation (rad) | generations per reached IG | plan time (s) |")
-            add("|---|---|---|---|---|---|")
+            lines = []
             for v in s.smoothness_weights:
                 for mode in MODES:
                     rs = select(rows, smoothness_weight=v, mode=mode)
-                    add(f"| {v:g} | {mode} | {_ok(rs)} | {_med(finite_values(rs, 'average_variation'))} | "
-                        f"{_med(reached_generations(rs))} | {_med(finite_values(rs, 'seconds'))} |")
-            add("")
-            add(_img(report, f"smoothness:{example}", "smoothness weight"))
-            add("")
+                    lines.append(f"| {v:g} | {mode} | {_ok(rs)} | {_med(finite_values(rs, 'average_variation'))} | "
+                                 f"{_med(reached_generations(rs))} | {_med(finite_values(rs, 'seconds'))} |")
+            _table_section(add, f"## Effect of `smoothness_weight` ({example}, configuration check; our extension, "
+                           "0 = the paper)",
+                           ["smoothness_weight", "mode", "every IG reached; full success", "average link variation (rad)",
+                            "generations per reached IG", "plan time (s)"],
+                           lines, _img(report, f"smoothness:{example}", "smoothness weight"))
     if "gif" in report.figures:
         add(f"## One plan, animated ({s.gif_example}, hga, seed 1)")
         add("")
