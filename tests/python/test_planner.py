@@ -429,3 +429,50 @@ def test_the_picture_has_a_legend_and_the_animation_titles_name_the_ig():
     assert titles[0] == f"three_link_40: start pose, moving to IG 1 of {n}, planned in {ms}"
     assert titles[2 * 3 + 1].startswith(f"three_link_40: moving to IG 4 of {n},")  # on the motion from q3 to q4
     assert titles[-1].startswith(f"three_link_40: final pose, {n} of {n} IGs,")
+
+
+def test_measure_trajectory_is_the_planners_own_recheck():
+    # One C++ function measures hga's plans (Plan.metrics) and, through this binding, any
+    # trajectory the benchmarks hand it (OMPL's paths): the same numbers for the same rows.
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    plan = hgaplan.plan(s, seed=2)
+    m = hgaplan._core.measure_trajectory(s, plan.configurations)
+    for key in ("total_joint_change", "max_joint_change", "average_variation", "end_effector_path_length",
+                "min_clearance", "invalid_configurations", "invalid_motions"):
+        assert m[key] == plan.metrics[key], key
+    np.testing.assert_array_equal(m["link_variation"], plan.metrics["link_variation"])
+    assert m["waypoints"] == len(plan.configurations)
+    # A jump through an obstacle is an invalid motion; rows of the wrong width are an error.
+    jump = np.array([plan.configurations[0], plan.configurations[0] + np.pi / 2])
+    assert hgaplan._core.measure_trajectory(s, jump)["invalid_motions"] + \
+        hgaplan._core.measure_trajectory(s, jump)["invalid_configurations"] >= 1
+    with pytest.raises(hgaplan.ScenarioError, match="configurations"):
+        hgaplan._core.measure_trajectory(s, plan.configurations[:, :3])
+
+
+def test_plan_status_names_how_a_plan_ended():
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    plan = hgaplan.plan(s, seed=1)
+    assert plan.status == hgaplan.PlanStatus.success and plan.success
+    assert json.loads(plan.to_json())["status"] == "success"
+    limited = hgaplan.plan(s, seed=1, time_limit=1e-6)
+    assert limited.status == hgaplan.PlanStatus.time_limit and not limited.success
+    assert json.loads(limited.to_json())["status"] == "time_limit"
+
+
+def test_goal_postures_rescue_a_greedy_chain_and_the_plan_rechecks():
+    # u_obstacle at seed 7, tip-only and without backtracking: the greedy chain stops at IG 13.
+    # With goal postures (the default) chains planned back from postures on the goal meet it by
+    # one certified motion; the plan's IGs are then those of its rows, and it re-checks with
+    # shapely. Deterministic for any thread count.
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, backtracks=0)
+    single = hgaplan.plan(s, seed=7, goal_postures=0)
+    assert single.status == hgaplan.PlanStatus.goals_not_reached
+    plan = hgaplan.plan(s, seed=7)
+    assert plan.success, plan.reason
+    assert len(plan.configurations) == len(plan.intermediate_goals) + 1
+    np.testing.assert_allclose(plan.intermediate_goals[-1], s.goal)
+    tips = np.array([forward(s.base, s.links, q)[-1] for q in plan.configurations[1:]])
+    assert np.all(np.linalg.norm(tips - plan.intermediate_goals, axis=1) <= plan.options["goal_tolerance"] + 1e-12)
+    assert recheck(s, plan) == (0, 0)
+    np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=7, threads=2).configurations)

@@ -253,25 +253,49 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
             for (std::size_t j = 0; j < k_; ++j) g[j] = reflect_into(g[j] + sigma * rng.normal(), limits[j].lo, limits[j].hi);
         }
     };
-    // With body guidance the seeded part (kept, shifted and fitted chromosomes) is scored first;
-    // when one of them already reaches the IG the random part is drawn but not scored (it ranks
-    // last): on a long arm its chains are never valid, and scoring them was most of the cost.
-    const std::size_t lazy_from = (query.backbone || query.posture) ? seeded + shifted + guided : n;
+    // With body guidance the initial population is scored in tiers, and once a tier holds a
+    // chromosome on the IG the rest is drawn but not scored (it ranks last). Tier 1: the best
+    // kept chromosome, its moved copy and the fitted ones, of which one is on the IG at most
+    // IGs of a long arm; tier 2: the other kept and moved ones; tier 3: the random part, whose
+    // chains on a long arm are never valid. Scoring everything was most of a long arm's cost.
+    const bool tiered = query.backbone || query.posture;
+    std::vector<std::size_t> order;  // slots in scoring order
+    std::size_t tier0 = n, tier1 = n, tier2 = n;
+    if (tiered) {
+        if (seeded > 0) order.push_back(0);
+        if (shifted > 0) order.push_back(seeded);
+        tier0 = order.size();
+        for (std::size_t i = seeded + shifted; i < seeded + shifted + guided; ++i) order.push_back(i);
+        tier1 = order.size();
+        for (std::size_t i = 1; i < seeded + shifted; ++i)
+            if (i != seeded) order.push_back(i);
+        tier2 = order.size();
+    }
+    for (std::size_t i = seeded + shifted + guided; i < n; ++i) order.push_back(i);
+    if (!tiered) {
+        order.clear();
+        for (std::size_t i = 0; i < n; ++i) order.push_back(i);
+    }
     bool evaluate_all = true;
     auto initial = [&](std::size_t begin, std::size_t end) {
         MotionScratch scratch;
         std::vector<double> xy(2 * (k_ + 1));
-        for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t at = begin; at < end; ++at) {
+            const std::size_t i = order[at];
+            double* g = genes_.data() + i * k_;
             if (!evaluate_all) {
-                Rng rng(derive_seed(seed, goal, initial_stream, i));
-                random_genes(genes_.data() + i * k_, limits, rng);
+                if (i < seeded + shifted) {
+                    seed_slot(i < seeded ? i : i - seeded, g);
+                } else {
+                    Rng rng(derive_seed(seed, goal, initial_stream, i));
+                    random_genes(g, limits, rng);
+                }
                 Evaluation skipped;
                 skipped.fitness = skipped.distance = std::numeric_limits<double>::infinity();
                 skipped.motion_checked = false;
                 evals_[i] = skipped;
                 continue;
             }
-            double* g = genes_.data() + i * k_;
             if (i < seeded) {
                 seed_slot(i, g);
             } else if (i < seeded + shifted) {
@@ -295,18 +319,19 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                                  fitted_seed ? fitted_query_budget : motion_query_budget);
         }
     };
-    if (lazy_from < n) {
-        pool_.parallel_for(lazy_from, std::max<std::size_t>(1, lazy_from / (4 * threads)), initial);
-        bool reached = false;
-        for (std::size_t i = 0; i < lazy_from && !reached; ++i) reached = evals_[i].valid && evals_[i].distance <= tolerance_;
-        evaluate_all = !reached;
-        pool_.parallel_for(n - lazy_from, std::max<std::size_t>(1, (n - lazy_from) / (4 * threads)),
-                           [&](std::size_t b, std::size_t e) { initial(lazy_from + b, lazy_from + e); });
-        result.evaluations += evaluate_all ? n : lazy_from;
-    } else {
-        pool_.parallel_for(n, std::max<std::size_t>(1, n / (4 * threads)), initial);
-        result.evaluations += n;
-    }
+    // Scores order[begin, end) in parallel (or draws it, once a tier reached the IG).
+    auto run_tier = [&](std::size_t begin, std::size_t end) {
+        if (end <= begin) return;
+        pool_.parallel_for(end - begin, std::max<std::size_t>(1, (end - begin) / (4 * threads)),
+                           [&](std::size_t b, std::size_t e) { initial(begin + b, begin + e); });
+        if (evaluate_all) result.evaluations += end - begin;
+        for (std::size_t at = begin; at < end && evaluate_all; ++at)
+            if (evals_[order[at]].valid && evals_[order[at]].distance <= tolerance_) evaluate_all = false;
+    };
+    run_tier(0, std::min(tier0, n));
+    run_tier(std::min(tier0, n), std::min(tier1, n));
+    run_tier(std::min(tier1, n), std::min(tier2, n));
+    run_tier(std::min(tier2, n), n);
     has_generation_ = true;
     sort_population();
 

@@ -79,7 +79,6 @@ def run_planner(scene: dict, planner: str, seed: int, time_limit: float, threads
     result = run.document
     configurations = result.get("configurations") or []
     metrics = trajectory_metrics(scene, configurations)
-    metrics["invalid_motions"] = int(result.get("metrics", {}).get("invalid_motions", 0))
     timings = result.get("timings", {})
     record.update(
         success=bool(result.get("success")),

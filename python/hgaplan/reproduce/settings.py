@@ -60,4 +60,5 @@ QUICK = Settings(
 #: The paper's method exactly: IG_1 random, inherited chromosomes as they were, one greedy pass.
 #: Our extensions (seed_from_start, shift_inherited, backtracks; all on by default) are measured
 #: in benchmarks/bench_planner.py and docs/benchmarks.md, not here.
-PAPER_SEEDING = {"seed_from_start": False, "shift_inherited": False, "backtracks": 0, "body_guidance": False}
+PAPER_SEEDING = {"seed_from_start": False, "shift_inherited": False, "backtracks": 0, "body_guidance": False,
+                 "goal_postures": 0}
