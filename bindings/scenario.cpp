@@ -116,6 +116,11 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
             return Eigen::Map<const Eigen::VectorXd>(h.scenario.start.data(), static_cast<Eigen::Index>(h.scenario.start.size())).eval();
         })
         .def_property_readonly("goal", [](const ScenarioHandle& h) { return Eigen::Vector2d(h.scenario.goal); })
+        .def_property_readonly("goal_configuration", [](const ScenarioHandle& h) -> std::optional<Eigen::VectorXd> {
+            if (!h.scenario.goal_configuration) return std::nullopt;
+            const std::vector<double>& g = *h.scenario.goal_configuration;
+            return Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size())).eval();
+        }, "The posture to end in (k angles), or None: the goal is then the point alone.")
         .def_property_readonly("options_json", [](const ScenarioHandle& h) { return planner_options_to_json(h.scenario.options); },
                                "The planner options as a JSON object text, every option present.")
         .def("to_json", [](const ScenarioHandle& h) { return scenario_to_json(h.scenario); },

@@ -117,3 +117,21 @@ TEST_CASE("a chain told to stop reports the time limit with the start as its onl
     CHECK(r.configs.size() == 1);
     CHECK(r.reason.find("time limit") != std::string::npos);
 }
+
+TEST_CASE("with a goal configuration the chain ends on it exactly") {
+    PlannerOptions o;
+    o.seed = 5;
+    Stage other(example("three_obstacles"), o);
+    const std::vector<double> posture = other.run().configs.back();
+    o.seed = 3;
+    Stage stage(example("three_obstacles"), o);
+    const ChainResult free = stage.run();
+    REQUIRE(free.status == PlanStatus::success);
+    REQUIRE(free.configs.back() != posture);
+    const ChainResult r = ChainPlanner(stage.checker, stage.options, stage.pool)
+                              .run(stage.scenario.start, stage.goals, {}, Stage::always(), &posture);
+    REQUIRE_MESSAGE(r.status == PlanStatus::success, r.reason);
+    CHECK(r.configs.back() == posture);
+    CHECK(r.met);
+    stage.check_rows(r);
+}

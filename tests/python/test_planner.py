@@ -476,3 +476,36 @@ def test_goal_postures_rescue_a_greedy_chain_and_the_plan_rechecks():
     assert np.all(np.linalg.norm(tips - plan.intermediate_goals, axis=1) <= plan.options["goal_tolerance"] + 1e-12)
     assert recheck(s, plan) == (0, 0)
     np.testing.assert_array_equal(plan.configurations, hgaplan.plan(s, seed=7, threads=2).configurations)
+
+
+def test_a_goal_configuration_is_where_the_plan_ends():
+    # Another seed's final posture, 3 rad away in some joint from seed 3's: the plan of seed 3
+    # must now end on it exactly, every motion certified (shapely re-check).
+    s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+    assert s.goal_configuration is None
+    free = hgaplan.plan(s, seed=3)
+    posture = hgaplan.plan(s, seed=5).configurations[-1]
+    assert np.abs(posture - free.configurations[-1]).max() > 1.0
+    doc = json.loads(s.to_json())
+    doc["goal_configuration"] = posture.tolist()
+    s2 = hgaplan.load_scenario(doc)
+    np.testing.assert_array_equal(s2.goal_configuration, posture)
+    assert json.loads(s2.to_json())["goal_configuration"] == posture.tolist()
+    plan = hgaplan.plan(s2, seed=3)
+    assert plan.success, plan.reason
+    np.testing.assert_array_equal(plan.configurations[-1], posture)
+    assert recheck(s2, plan) == (0, 0)
+    # Also in conventional mode and with goal_postures 0: the posture is part of the problem.
+    assert np.array_equal(hgaplan.plan(s2, seed=3, goal_postures=0).configurations[-1], posture)
+
+
+@pytest.mark.parametrize("value, message", [
+    ([0.0] * 5, "goal_configuration: has 5 joint angles, the robot has 6"),
+    ([0.0] * 6, "goal_configuration: its end effector is at"),
+    ([0.0, 0.0, 0.0, 0.0, 0.0, float("nan")], r"goal_configuration\[5\]"),
+])
+def test_a_bad_goal_configuration_is_named(value, message):
+    doc = json.loads(hgaplan.load_scenario(hgaplan.example_path("three_obstacles")).to_json())
+    doc["goal_configuration"] = value
+    with pytest.raises(hgaplan.ScenarioError, match=message):
+        hgaplan.load_scenario(doc)

@@ -244,8 +244,9 @@ class BackwardSearch {
 public:
     BackwardSearch(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool,
                    const std::vector<Vec2>& goals, const std::vector<std::vector<Vec2>>& backbones,
-                   const ChainHooks& hooks)
-        : checker_(checker), options_(options), pool_(pool), goals_(goals), backbones_(backbones), hooks_(hooks) {}
+                   const ChainHooks& hooks, const std::vector<double>* goal_configuration)
+        : checker_(checker), options_(options), pool_(pool), goals_(goals), backbones_(backbones), hooks_(hooks),
+          given_(goal_configuration) {}
 
     // Tries to join the reached prefix of `forward` to a backward chain; on success replaces its
     // rows and sets met, otherwise leaves its rows and adds the search's work to its last row.
@@ -269,6 +270,7 @@ private:
     const std::vector<Vec2>& goals_;
     const std::vector<std::vector<Vec2>>& backbones_;
     const ChainHooks& hooks_;
+    const std::vector<double>* given_;  // the scenario's goal_configuration, or null
     mutable MotionScratch scratch_;
 };
 
@@ -307,43 +309,54 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
             return true;
         };
     };
-    for (std::size_t a = 0; a < options_.goal_postures && !stopped; ++a) {
+    // With a goal_configuration every attempt starts from it (at least one attempt).
+    const std::size_t attempts = given_ ? std::max<std::size_t>(1, options_.goal_postures) : options_.goal_postures;
+    for (std::size_t a = 0; a < attempts && !stopped; ++a) {
         if (!hooks_.keep_going()) {
             stopped = true;
             break;
         }
         const Clock::time_point tg = Clock::now();
-        GoalQuery query;
-        query.target = goals_[n - 1];
-        query.previous = forward.configs[prefix].data();
-        query.index = n - 1;
-        query.attempt = goal_posture_attempt + 3 * a;
-        query.fresh = true;
-        if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
-        // Every other search is drawn toward a posture of the forward chain (its last reached
-        // row, then rows further back): a goal posture in the chain's own class is one the
-        // chains can meet from. The others are free, for a posture of another class.
-        const std::size_t pull = 4 * (a / 2);
-        if (a % 2 == 0 && pull <= prefix) query.posture = forward.configs[prefix - pull].data();
-        if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
-        GoalResult g = posture_solver.solve(query, hook_for(n - 1));
-        if (g.stopped) {
-            stopped = true;
-            extra.first += g.generations;
-            extra.second += g.evaluations;
-            break;
-        }
-        if (!g.reached) {
-            extra.first += g.generations;
-            extra.second += g.evaluations;
-            continue;
+        GoalResult g;
+        if (given_) {
+            g.best = *given_;
+            g.reached = true;
+            g.best_evaluation.valid = true;
+            g.best_evaluation.distance = (end_effector(checker_.robot(), given_->data()) - goals_[n - 1]).norm();
+            back_solver.reset();
+        } else {
+            GoalQuery query;
+            query.target = goals_[n - 1];
+            query.previous = forward.configs[prefix].data();
+            query.index = n - 1;
+            query.attempt = goal_posture_attempt + 3 * a;
+            query.fresh = true;
+            if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
+            // Every other search is drawn toward a posture of the forward chain (its last reached
+            // row, then rows further back): a goal posture in the chain's own class is one the
+            // chains can meet from. The others are free, for a posture of another class.
+            const std::size_t pull = 4 * (a / 2);
+            if (a % 2 == 0 && pull <= prefix) query.posture = forward.configs[prefix - pull].data();
+            if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
+            g = posture_solver.solve(query, hook_for(n - 1));
+            if (g.stopped) {
+                stopped = true;
+                extra.first += g.generations;
+                extra.second += g.evaluations;
+                break;
+            }
+            if (!g.reached) {
+                extra.first += g.generations;
+                extra.second += g.evaluations;
+                continue;
+            }
+            back_solver.restore(posture_solver.snapshot());
         }
         ++postures;
         // Walk back from the posture: rows of the backward chain, goal first.
         std::vector<std::vector<double>> back{g.best};
         std::vector<std::size_t> back_goal{n - 1};
         std::vector<GoalStats> back_stats{stats_of(g, {0, 0}, tg)};
-        back_solver.restore(posture_solver.snapshot());
         std::optional<std::size_t> row = meeting_row(forward, prefix, n - 1, g.best);
         for (std::size_t m = n - 1; !row && m-- > 0;) {
             if (!hooks_.keep_going()) {
@@ -474,17 +487,26 @@ ChainPlanner::ChainPlanner(const CollisionChecker& checker, const PlannerOptions
     : checker_(checker), options_(options), pool_(pool) {}
 
 ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vector<Vec2>& goals,
-                              const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks) {
+                              const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
+                              const std::vector<double>* goal_configuration) {
     ChainResult out;
     out.configs.push_back(start);
     GeneticSolver solver(checker_, options_, pool_);
     ForwardChain(solver, options_, goals, backbones, hooks, out).run();
+    if (goals.empty()) return out;
+    if (goal_configuration && out.status == PlanStatus::success && out.configs.back() != *goal_configuration) {
+        // On the goal, but in another posture than the one asked for: the backward search
+        // from that posture joins it (at once when one motion does).
+        out.status = PlanStatus::goals_not_reached;
+        out.reason = "the chain reached the goal in another posture than goal_configuration";
+    }
     const bool retry = out.status == PlanStatus::goals_not_reached || out.status == PlanStatus::no_valid_configuration;
-    if (!retry || options_.goal_postures == 0 || options_.mode != GaMode::hga || goals.empty()) return out;
+    if (!retry || (!goal_configuration && (options_.mode != GaMode::hga || options_.goal_postures == 0))) return out;
 
     const std::string forward_reason = out.reason;
     std::string note;
-    const bool stopped = BackwardSearch(checker_, options_, pool_, goals, backbones, hooks).run(out, note);
+    const bool stopped =
+        BackwardSearch(checker_, options_, pool_, goals, backbones, hooks, goal_configuration).run(out, note);
     if (out.met) {
         out.status = PlanStatus::success;
         out.reason.clear();

@@ -150,8 +150,9 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                    : event == ChainHooks::Event::generation ? Progress::Event::generation
                                                             : Progress::Event::goal_finished);
         };
-        ChainResult chain = ChainPlanner(checker, opts, *pool_).run(scenario.start, plan.intermediate_goals,
-                                                                    guide.backbones, hooks);
+        ChainResult chain = ChainPlanner(checker, opts, *pool_).run(
+            scenario.start, plan.intermediate_goals, guide.backbones, hooks,
+            scenario.goal_configuration ? &*scenario.goal_configuration : nullptr);
         configs = std::move(chain.configs);
         plan.per_goal = std::move(chain.per_goal);
         plan.metrics.backtracks = chain.backtracks;

@@ -277,7 +277,7 @@ json options_json(const PlannerOptions& o) {
 }
 
 Scenario read_scenario(const json& doc) {
-    expect_object(doc, "", {"name", "workspace", "obstacles", "robot", "start", "goal", "planner", "format"},
+    expect_object(doc, "", {"name", "workspace", "obstacles", "robot", "start", "goal", "goal_configuration", "planner", "format"},
                   {"workspace", "robot", "start", "goal"});
     Scenario s;
     if (doc.contains("format") && whole_number(doc["format"], "format", 1000) != 1) {
@@ -351,6 +351,8 @@ Scenario read_scenario(const json& doc) {
 
     s.start = numbers(doc["start"], "start", ScenarioLimits::max_links);
     s.goal = point(doc["goal"], "goal");
+    if (doc.contains("goal_configuration") && !doc["goal_configuration"].is_null())
+        s.goal_configuration = numbers(doc["goal_configuration"], "goal_configuration", ScenarioLimits::max_links);
     if (doc.contains("planner")) read_options(s.options, doc["planner"], "planner");
     return s;
 }
@@ -411,6 +413,7 @@ std::string scenario_to_json(const Scenario& s) {
              {"start", s.start},
              {"goal", {s.goal.x(), s.goal.y()}},
              {"planner", planner}};
+    if (s.goal_configuration) doc["goal_configuration"] = *s.goal_configuration;
     return doc.dump(2);
 }
 

@@ -3,6 +3,7 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/geometry/polygon_ops.hpp"
+#include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
 #include <cmath>
@@ -162,6 +163,30 @@ void validate_scenario(const Scenario& s) {
     const CollisionChecker checker(s.workspace, s.robot);
     const Contact contact = checker.check(s.start.data());
     if (contact.collides()) fail("start", "the start configuration is in collision: " + checker.describe(contact));
+
+    if (s.goal_configuration) {
+        const std::vector<double>& g = *s.goal_configuration;
+        if (g.size() != r.dof()) {
+            fail("goal_configuration", "has " + std::to_string(g.size()) + " joint angles, the robot has " +
+                                           std::to_string(r.dof()) + " joints");
+        }
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            const std::string where = "goal_configuration[" + std::to_string(i) + "]";
+            check_number(g[i], where);
+            if (g[i] < r.limits[i].lo || g[i] > r.limits[i].hi) {
+                fail(where, "joint " + std::to_string(i + 1) + "'s angle " + fmt(g[i]) + " is outside its limits robot.joint_limits[" +
+                                std::to_string(i) + "] [" + fmt(r.limits[i].lo) + ", " + fmt(r.limits[i].hi) + "]");
+            }
+        }
+        const Contact at_goal = checker.check(g.data());
+        if (at_goal.collides()) fail("goal_configuration", "the goal configuration is in collision: " + checker.describe(at_goal));
+        const double tolerance = s.options.goal_tolerance.value_or(0.02 * r.shortest_link());
+        const Vec2 tip = end_effector(r, g.data());
+        if ((tip - s.goal).norm() > tolerance) {
+            fail("goal_configuration", "its end effector is at " + fmt(tip) + ", " + fmt((tip - s.goal).norm()) +
+                                           " from the goal " + fmt(s.goal) + " (goal_tolerance " + fmt(tolerance) + ")");
+        }
+    }
 }
 
 }  // namespace hgaplan

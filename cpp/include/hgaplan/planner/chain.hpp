@@ -60,9 +60,12 @@ public:
     ChainPlanner(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool);
 
     /// Plans from `start` through goals (IG_1..IG_n, the goal last). backbones: empty, or one
-    /// per IG (body guidance, GoalQuery::backbone). Deterministic for any thread count.
+    /// per IG (body guidance, GoalQuery::backbone). goal_configuration (k angles, on the goal):
+    /// the posture the chain must end in; the backward search then starts from it alone, also
+    /// in conventional mode or with goal_postures 0. Deterministic for any thread count.
     ChainResult run(const std::vector<double>& start, const std::vector<Vec2>& goals,
-                    const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks);
+                    const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
+                    const std::vector<double>* goal_configuration = nullptr);
 
 private:
     const CollisionChecker& checker_;

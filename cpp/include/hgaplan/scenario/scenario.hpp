@@ -5,6 +5,7 @@
 #include "hgaplan/planner/options.hpp"
 #include "hgaplan/robot/robot.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct Scenario {
     std::vector<double> start;
     /// Goal: a point for the end effector.
     Vec2 goal = Vec2::Zero();
+    /// Optionally the posture to end in (k angles, radians; "goal_configuration"), as OMPL and most
+    /// arm users state goals: its end effector must be on the goal (within goal_tolerance), and
+    /// the plan's last row is then exactly this posture. Our extension (the paper's goal is the
+    /// point).
+    std::optional<std::vector<double>> goal_configuration;
     PlannerOptions options;
 };
 
