@@ -319,19 +319,33 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
                                  fitted_seed ? fitted_query_budget : motion_query_budget);
         }
     };
-    // Scores order[begin, end) in parallel (or draws it, once a tier reached the IG).
-    auto run_tier = [&](std::size_t begin, std::size_t end) {
+    // Scores order[begin, end) in parallel (or draws it, once a tier reached the IG). The kept
+    // posture's tier counts as reaching only when its body lies along the backbone no worse than
+    // the previous posture's did (by 5% of a link): a posture that drifts off the body's
+    // corridor step by step hooks a wall later, so then the fitted ones are scored too.
+    double drift_bound = std::numeric_limits<double>::infinity();
+    if (query.backbone && k_ > 1) {
+        std::vector<double> xy(2 * (k_ + 1));
+        forward_into(checker_.robot(), query.previous, xy.data());
+        double body = 0.0;
+        for (std::size_t j = 1; j < k_; ++j) body += distance_to_polyline(Vec2(xy[2 * j], xy[2 * j + 1]), *query.backbone);
+        drift_bound = 1.25 * body / static_cast<double>(k_ - 1) + 0.05 * checker_.robot().mean_link();
+    }
+    auto run_tier = [&](std::size_t begin, std::size_t end, double body_bound) {
         if (end <= begin) return;
         pool_.parallel_for(end - begin, std::max<std::size_t>(1, (end - begin) / (4 * threads)),
                            [&](std::size_t b, std::size_t e) { initial(begin + b, begin + e); });
         if (evaluate_all) result.evaluations += end - begin;
-        for (std::size_t at = begin; at < end && evaluate_all; ++at)
-            if (evals_[order[at]].valid && evals_[order[at]].distance <= tolerance_) evaluate_all = false;
+        for (std::size_t at = begin; at < end && evaluate_all; ++at) {
+            const Evaluation& e = evals_[order[at]];
+            if (e.valid && e.distance <= tolerance_ && e.body <= body_bound) evaluate_all = false;
+        }
     };
-    run_tier(0, std::min(tier0, n));
-    run_tier(std::min(tier0, n), std::min(tier1, n));
-    run_tier(std::min(tier1, n), std::min(tier2, n));
-    run_tier(std::min(tier2, n), n);
+    const double anywhere = std::numeric_limits<double>::infinity();
+    run_tier(0, std::min(tier0, n), drift_bound);
+    run_tier(std::min(tier0, n), std::min(tier1, n), anywhere);
+    run_tier(std::min(tier1, n), std::min(tier2, n), anywhere);
+    run_tier(std::min(tier2, n), n, anywhere);
     has_generation_ = true;
     sort_population();
 

@@ -357,6 +357,7 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
         std::vector<std::vector<double>> back{g.best};
         std::vector<std::size_t> back_goal{n - 1};
         std::vector<GoalStats> back_stats{stats_of(g, {0, 0}, tg)};
+        std::size_t low = n - 1;  // the lowest IG this backward chain reached
         std::optional<std::size_t> row = meeting_row(forward, prefix, n - 1, g.best);
         for (std::size_t m = n - 1; !row && m-- > 0;) {
             if (!hooks_.keep_going()) {
@@ -386,18 +387,19 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
             back.push_back(r.best);
             back_goal.push_back(m);
             back_stats.push_back(stats_of(r, {0, 0}, ti));
+            low = m;
             lowest = std::min(lowest, m);
             row = meeting_row(forward, prefix, m, r.best);
         }
-        if (!row && !stopped && lowest <= prefix) {
+        if (!row && !stopped && low <= prefix) {
             // The chains overlap but no single motion joins them (the postures differ along the
             // whole overlap): walk the forward chain on from the row before the overlap, each
             // step drawn toward the backward chain's posture on that IG, until one joins.
-            const std::size_t start_row = lowest;  // on IG lowest - 1 (row 0: the start)
+            const std::size_t start_row = low;  // on IG low - 1 (row 0: the start)
             std::vector<std::vector<double>> walk;
             std::vector<GoalStats> walk_stats;
             GeneticSolver morph_solver(checker_, options_, pool_);
-            for (std::size_t m = lowest; m < n && !row; ++m) {
+            for (std::size_t m = low; m < n && !row; ++m) {
                 if (!hooks_.keep_going()) {
                     stopped = true;
                     break;
@@ -422,14 +424,14 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
                 walk.push_back(r.best);
                 walk_stats.push_back(stats_of(r, {0, 0}, ti));
                 if (joined(walk.back(), toward)) {
-                    // Forward rows 0..start_row, the walk on IGs lowest..m, then the backward
+                    // Forward rows 0..start_row, the walk on IGs low..m, then the backward
                     // chain from its posture on IG m (a second row on that IG) to the goal.
                     forward.configs.resize(start_row + 1);
                     forward.per_goal.resize(start_row);
                     forward.goal_of_row.resize(start_row);
                     for (std::size_t w = 0; w < walk.size(); ++w) {
                         forward.configs.push_back(std::move(walk[w]));
-                        forward.goal_of_row.push_back(lowest + w);
+                        forward.goal_of_row.push_back(low + w);
                         forward.per_goal.push_back(walk_stats[w]);
                     }
                     back.resize(n - m);
