@@ -33,10 +33,14 @@ py::array_t<double> points_array(const std::vector<Vec2>& pts) {
     return out;
 }
 
+// A route name, as the option table reads planner.route.
 RouteKind route_kind(const std::string& name) {
-    if (name == "midpoint") return RouteKind::midpoint;
-    if (name == "optimised" || name == "optimized") return RouteKind::optimised;
-    throw ScenarioError("route must be \"midpoint\" or \"optimised\", got \"" + name + "\"");
+    const OptionRecord& route = *find_option("route");
+    const std::string* choice = route.find_choice(name);
+    if (!choice) throw ScenarioError("route must be " + route.choices_text() + ", got \"" + name + "\"");
+    PlannerOptions options;
+    route.set(options, *choice);
+    return options.global.route;
 }
 
 Workspace make_workspace(const std::vector<double>& bounds, const std::vector<PointArray>& obstacles) {
@@ -209,8 +213,8 @@ equal steps of at most spacing along its length; the last point is the polyline'
           py::arg("route"), py::arg("spacing"), "intermediate_goals() of a Route's points.");
 
     m.def("plan_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
-        const RouteKind k = kind ? route_kind(*kind) : h.scenario.options.route;
-        const double s = spacing ? *spacing : h.scenario.options.ig_spacing.value_or(0.5 * h.scenario.robot.mean_link());
+        const RouteKind k = kind ? route_kind(*kind) : h.scenario.options.global.route;
+        const double s = spacing ? *spacing : h.scenario.options.global.ig_spacing.value_or(0.5 * h.scenario.robot.mean_link());
         const Vec2 start = scenario_start_point(h);
         py::gil_scoped_release release;
         return plan_global_path(h.scenario.workspace, start, h.scenario.goal, k, s);
@@ -255,8 +259,8 @@ that crosses `links` in order, each crossed margin * its length from its ends; (
 can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc");
     m.def("body_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
         const Scenario& sc = h.scenario;
-        const RouteKind k = kind ? route_kind(*kind) : sc.options.route;
-        const double s = spacing ? *spacing : sc.options.ig_spacing.value_or(0.5 * sc.robot.mean_link());
+        const RouteKind k = kind ? route_kind(*kind) : sc.options.global.route;
+        const double s = spacing ? *spacing : sc.options.global.ig_spacing.value_or(0.5 * sc.robot.mean_link());
         GlobalPath global;
         BodyGuide guide;
         {

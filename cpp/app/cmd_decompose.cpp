@@ -99,9 +99,9 @@ int run_decompose(const std::vector<std::string>& args) {
             // Matched here rather than passed through JSON: a value that is not UTF-8 would make
             // the JSON library throw.
             if (route_flag == "midpoint")
-                opts.route = RouteKind::midpoint;
+                opts.global.route = RouteKind::midpoint;
             else if (route_flag == "optimised" || route_flag == "optimized")
-                opts.route = RouteKind::optimised;
+                opts.global.route = RouteKind::optimised;
             else
                 throw ScenarioError("--route: expected \"midpoint\" or \"optimised\", got \"" + printable(route_flag) + "\"");
         }
@@ -114,9 +114,9 @@ int run_decompose(const std::vector<std::string>& args) {
                 throw ScenarioError(std::string("--ig-spacing: ") + e.what());
             }
         }
-        const double spacing = opts.ig_spacing.value_or(0.5 * scenario.robot.mean_link());
+        const double spacing = opts.global.ig_spacing.value_or(0.5 * scenario.robot.mean_link());
         const Vec2 start = end_effector(scenario.robot, scenario.start.data());
-        const GlobalPath path = plan_global_path(scenario.workspace, start, scenario.goal, opts.route, spacing);
+        const GlobalPath path = plan_global_path(scenario.workspace, start, scenario.goal, opts.global.route, spacing);
         const Decomposition& d = path.decomposition;
 
         nlohmann::json out;
@@ -133,7 +133,7 @@ int run_decompose(const std::vector<std::string>& args) {
         out["goal"] = point_json(scenario.goal);
         out["start_region"] = path.start_region;
         out["goal_region"] = path.goal_region;
-        out["route_kind"] = to_string(opts.route);
+        out["route_kind"] = to_string(opts.global.route);
         out["route"] = points_json(path.route.points);
         out["route_links"] = path.route.links;
         out["route_regions"] = path.route.regions;

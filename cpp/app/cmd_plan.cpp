@@ -232,7 +232,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::string& outpu
         << m.invalid_configurations << ", invalid motions " << m.invalid_motions << '\n'
         << "  time:        " << plan.timings.total_seconds << " s (global " << plan.timings.global_seconds << ", GA "
         << plan.timings.local_seconds << ", re-check " << plan.timings.verify_seconds << "), mode "
-        << to_string(plan.options.mode) << ", seed " << plan.options.seed << '\n';
+        << to_string(plan.options.genetic.mode) << ", seed " << plan.options.genetic.seed << '\n';
     if (!output.empty() && output != "-") out << "  result:      " << output << '\n';
 }
 

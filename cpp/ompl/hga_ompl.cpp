@@ -385,7 +385,7 @@ int run(const Arguments& args) {
     const hgaplan::Scenario scenario = hgaplan::load_scenario(args.scenario);
     const hgaplan::Robot& robot = scenario.robot;
     const std::size_t k = robot.dof();
-    const double tolerance = *hgaplan::resolve_options(scenario.options, robot).goal_tolerance;
+    const double tolerance = *hgaplan::resolve_options(scenario.options, robot).genetic.goal_tolerance;
     const hgaplan::CollisionChecker checker(scenario.workspace, robot);
     Counters counters;
 

@@ -4,6 +4,7 @@
 #include "hgaplan/genetic/genetic.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/kinematics/inverse.hpp"
+#include "hgaplan/options/options.hpp"
 
 #include <doctest/doctest.h>
 
@@ -40,12 +41,12 @@ struct Chain {
 };
 
 // IGs on a straight line from the start's end effector towards `to`, 0.5 apart.
-Chain run_chain(const PlannerOptions& options, std::size_t goals = 7, Vec2 to = Vec2(3.0, 0.5)) {
+Chain run_chain(const GeneticOptions& options, std::size_t goals = 7, Vec2 to = Vec2(3.0, 0.5)) {
     const Workspace ws = three_obstacles();
     const Robot robot = six_links();
     const CollisionChecker checker(ws, robot);
     ThreadPool pool(options.threads);
-    PlannerOptions o = options;
+    GeneticOptions o = options;
     if (!o.goal_tolerance) o.goal_tolerance = 0.02;
     GeneticSolver solver(checker, o, pool);
     Chain chain;
@@ -82,7 +83,7 @@ bool identical(const Chain& a, const Chain& b) {
 }  // namespace
 
 TEST_CASE("every IG of a chain is reached with a valid configuration and motion") {
-    PlannerOptions o;
+    GeneticOptions o;
     o.seed = 3;
     const Chain chain = run_chain(o);
     const CollisionChecker checker(three_obstacles(), six_links());
@@ -101,7 +102,7 @@ TEST_CASE("every IG of a chain is reached with a valid configuration and motion"
 }
 
 TEST_CASE("results are bit-identical for 1, 2 and 4 threads and for the same seed twice") {
-    PlannerOptions o;
+    GeneticOptions o;
     o.seed = 17;
     o.population = 60;
     o.threads = 1;
@@ -119,7 +120,7 @@ TEST_CASE("results are bit-identical for 1, 2 and 4 threads and for the same see
 }
 
 TEST_CASE("different seeds give different results") {
-    PlannerOptions o;
+    GeneticOptions o;
     o.population = 60;
     o.seed = 1;
     const Chain a = run_chain(o, 4);
@@ -135,7 +136,7 @@ TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation, as they w
                                 std::pair{GaMode::conventional, true}}) {
         const GaMode mode = variant.first;
         const bool shift = variant.second;
-        PlannerOptions o;
+        GeneticOptions o;
         o.mode = mode;
         o.shift_inherited = shift;
         o.goal_tolerance = 0.02;
@@ -197,7 +198,7 @@ TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation, as they w
 TEST_CASE("generations per IG, hga versus conventional (printed, not asserted)") {
     std::size_t hga = 0, conventional = 0;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-        PlannerOptions o;
+        GeneticOptions o;
         o.seed = seed;
         for (const GoalResult& r : run_chain(o).results) hga += r.generations;
         o.mode = GaMode::conventional;
@@ -207,7 +208,7 @@ TEST_CASE("generations per IG, hga versus conventional (printed, not asserted)")
 }
 
 TEST_CASE("smoothness_weight adds the weighted joint change to the fitness") {
-    PlannerOptions o;
+    GeneticOptions o;
     o.smoothness_weight = 0.01;
     const Chain chain = run_chain(o, 3);
     for (const GoalResult& r : chain.results) {
@@ -220,7 +221,7 @@ TEST_CASE("smoothness_weight adds the weighted joint change to the fitness") {
 TEST_CASE("the hook sees every generation and can stop a run") {
     const CollisionChecker checker(three_obstacles(), six_links());
     ThreadPool pool(1);
-    PlannerOptions o;
+    GeneticOptions o;
     o.goal_tolerance = 1e-9;  // practically unreachable from a random population
     o.seed_from_start = false;  // a start copy moved by damped least squares would reach it
     o.max_generations = 50;
@@ -248,7 +249,7 @@ TEST_CASE("the hook sees every generation and can stop a run") {
 }
 
 TEST_CASE("bad options are rejected naming the field") {
-    PlannerOptions o;
+    GeneticOptions o;
     o.population = 1;
     CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("planner.population"), ScenarioError);
     o = {};
@@ -263,12 +264,13 @@ TEST_CASE("bad options are rejected naming the field") {
     o = {};
     o.goal_tolerance = -1.0;
     CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("planner.goal_tolerance"), ScenarioError);
-    o = {};
-    o.time_limit = 0.0;
-    CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("planner.time_limit"), ScenarioError);
+    PlannerOptions p;
+    p.time_limit = 0.0;
+    CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("planner.time_limit"), ScenarioError);
     o = {};
     o.max_generations = 0;
     CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("planner.max_generations"), ScenarioError);
+    CHECK_NOTHROW(GeneticOptions{}.validate());
     CHECK_NOTHROW(PlannerOptions{}.validate());
     CHECK(std::string(to_string(GaMode::conventional)) == "conventional");
     CHECK(std::string(to_string(CollisionCheck::configuration)) == "configuration");

@@ -73,9 +73,9 @@ TEST_CASE("plans succeed and every configuration and motion is valid") {
         REQUIRE(plan.per_goal.size() == n);
         CHECK(static_cast<std::size_t>(plan.configurations.cols()) == s.robot.dof());
         for (std::size_t i = 0; i < s.robot.dof(); ++i) CHECK(plan.configurations(0, Eigen::Index(i)) == s.start[i]);
-        CHECK(plan.options.goal_tolerance.has_value());
-        CHECK(plan.options.ig_spacing.has_value());
-        const double tol = *plan.options.goal_tolerance;
+        CHECK(plan.options.genetic.goal_tolerance.has_value());
+        CHECK(plan.options.global.ig_spacing.has_value());
+        const double tol = *plan.options.genetic.goal_tolerance;
         CHECK(tol == doctest::Approx(0.02 * s.robot.shortest_link()));
         CHECK((plan.intermediate_goals.back() - s.goal).norm() < 1e-9);
         const CollisionChecker checker(s.workspace, s.robot);
@@ -102,21 +102,21 @@ TEST_CASE("plans succeed and every configuration and motion is valid") {
 
 TEST_CASE("plans are bit-identical for 1, 2 and 4 threads; seeds matter") {
     Scenario s = parse_scenario(three_obstacles);
-    s.options.threads = 1;
+    s.options.genetic.threads = 1;
     const Plan one = Planner(s.options).plan(s);
     for (unsigned threads : {2u, 4u}) {
-        s.options.threads = threads;
+        s.options.genetic.threads = threads;
         CAPTURE(threads);
         CHECK(same_plan(one, Planner(s.options).plan(s)));
     }
-    s.options.threads = 1;
+    s.options.genetic.threads = 1;
     CHECK(same_plan(one, Planner(s.options).plan(s)));
-    s.options.seed = 2;
+    s.options.genetic.seed = 2;
     CHECK_FALSE(same_plan(one, Planner(s.options).plan(s)));
-    s.options.mode = GaMode::conventional;
-    s.options.threads = 1;
+    s.options.genetic.mode = GaMode::conventional;
+    s.options.genetic.threads = 1;
     const Plan c1 = Planner(s.options).plan(s);
-    s.options.threads = 4;
+    s.options.genetic.threads = 4;
     CHECK(same_plan(c1, Planner(s.options).plan(s)));
 }
 
@@ -124,7 +124,7 @@ TEST_CASE("one planner serves several plans, also from two threads at once") {
     const Scenario a = parse_scenario(three_links);
     const Scenario b = parse_scenario(two_obstacles);
     PlannerOptions o;
-    o.threads = 2;
+    o.genetic.threads = 2;
     Planner planner(o);
     const Plan pa = planner.plan(a), pb = planner.plan(b);
     Plan qa, qb;
@@ -169,7 +169,7 @@ TEST_CASE("time limit, cancellation and progress") {
         if (events.empty() || events.back() != p.event) events.push_back(p.event);
         if (p.event == Progress::Event::generation && ++generations == 5) cancel = true;
     };
-    s.options.threads = 2;
+    s.options.genetic.threads = 2;
     Planner planner(s.options);
     CHECK_THROWS_AS(planner.plan(s, control), Cancelled);
     CHECK(generations == 5);
@@ -199,7 +199,7 @@ TEST_CASE("time limit, cancellation and progress") {
 
 TEST_CASE("configuration mode plans and still reports the motions re-checked") {
     Scenario s = parse_scenario(three_links);
-    s.options.collision_check = CollisionCheck::configuration;
+    s.options.genetic.collision_check = CollisionCheck::configuration;
     const Plan plan = hgaplan::plan(s);
     CHECK(plan.metrics.invalid_configurations == 0);
     CHECK(plan.metrics.goals_reached == plan.intermediate_goals.size());
@@ -213,7 +213,7 @@ TEST_CASE("configuration mode plans and still reports the motions re-checked") {
 
 TEST_CASE("bad options and scenarios throw ScenarioError") {
     PlannerOptions o;
-    o.population = 1;
+    o.genetic.population = 1;
     CHECK_THROWS_WITH_AS(Planner{o}, doctest::Contains("planner.population"), ScenarioError);
     Scenario s = parse_scenario(three_links);
     s.start = {0.0, 0.0};  // wrong size
@@ -254,6 +254,6 @@ TEST_CASE("a start at zero clearance fails at once, naming the contact") {
     CHECK(plan.reason.rfind("start: link 3 touches a wall (zero clearance)", 0) == 0);
     CHECK(plan.per_goal.empty());
     // The paper's configuration check does not stop there.
-    s.options.collision_check = CollisionCheck::configuration;
+    s.options.genetic.collision_check = CollisionCheck::configuration;
     CHECK(hgaplan::plan(s).reason.find("zero clearance") == std::string::npos);
 }

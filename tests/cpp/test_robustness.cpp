@@ -57,11 +57,11 @@ void plan_cleanly(const Scenario& s) {
     const Decomposition d = decompose(s.workspace);
     CHECK(d.edges.size() == d.free_links.size());
     PlannerOptions o = s.options;
-    o.population = 8;
-    o.max_generations = 5;
-    o.threads = 1;
+    o.genetic.population = 8;
+    o.genetic.max_generations = 5;
+    o.genetic.threads = 1;
     o.time_limit = 10.0;
-    if (o.ig_spacing && *o.ig_spacing < 1e-3) o.ig_spacing.reset();
+    if (o.global.ig_spacing && *o.global.ig_spacing < 1e-3) o.global.ig_spacing.reset();
     Planner planner(o);
     const Plan p = planner.plan(s);
     CHECK((p.success || !p.reason.empty()));
@@ -145,9 +145,9 @@ TEST_CASE("whole numbers at the edge of uint64 are refused or kept exactly") {
         CAPTURE(seed);
         CHECK_THROWS_AS(parse_scenario(replace_first(text, "\"seed\": 1", std::string("\"seed\": ") + seed)), ScenarioError);
     }
-    CHECK(parse_scenario(replace_first(text, "\"seed\": 1", "\"seed\": 18446744073709551615")).options.seed ==
+    CHECK(parse_scenario(replace_first(text, "\"seed\": 1", "\"seed\": 18446744073709551615")).options.genetic.seed ==
           UINT64_MAX);
-    CHECK(parse_scenario(replace_first(text, "\"seed\": 1", "\"seed\": 9.2e18")).options.seed == 9200000000000000000u);
+    CHECK(parse_scenario(replace_first(text, "\"seed\": 1", "\"seed\": 9.2e18")).options.genetic.seed == 9200000000000000000u);
     CHECK_THROWS_WITH_AS(parse_scenario(replace_first(text, "\"population\": 100", "\"population\": 1e40")),
                          doctest::Contains("planner.population: must be at most 100000"), ScenarioError);
 }

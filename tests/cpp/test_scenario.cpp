@@ -53,8 +53,8 @@ TEST_CASE("a good scenario parses with its fields and options") {
     CHECK(s.robot.limits.size() == 3);
     CHECK(s.robot.limits[2].hi == doctest::Approx(3.1416));
     CHECK(s.workspace.obstacles.at(0).name == "A");
-    CHECK(s.options.seed == 7);
-    CHECK(s.options.population == 50);
+    CHECK(s.options.genetic.seed == 7);
+    CHECK(s.options.genetic.population == 50);
     CHECK(s.robot.self_collision);
 }
 
@@ -63,7 +63,7 @@ TEST_CASE("the scenario round-trips through its JSON form") {
     const Scenario t = parse_scenario(scenario_to_json(s));
     CHECK(t.workspace.obstacles.at(0).vertices == s.workspace.obstacles.at(0).vertices);
     CHECK(t.start == s.start);
-    CHECK(t.options.population == s.options.population);
+    CHECK(t.options.genetic.population == s.options.genetic.population);
 }
 
 TEST_CASE("malformed JSON reports line and column") {
@@ -110,8 +110,8 @@ TEST_CASE("planner options are range-checked by name") {
     CHECK_THROWS_WITH_AS(apply_planner_options(o, R"({"population": 1})"), doctest::Contains("planner.population"), ScenarioError);
     CHECK_THROWS_WITH_AS(apply_planner_options(o, R"({"mode": "fast"})"), doctest::Contains("planner.mode"), ScenarioError);
     apply_planner_options(o, R"({"mode": "conventional", "goal_tolerance": 0.01})");
-    CHECK(o.mode == GaMode::conventional);
-    CHECK(o.goal_tolerance.value() == doctest::Approx(0.01));
+    CHECK(o.genetic.mode == GaMode::conventional);
+    CHECK(o.genetic.goal_tolerance.value() == doctest::Approx(0.01));
 }
 
 TEST_CASE("deep nesting is refused without exhausting the stack") {

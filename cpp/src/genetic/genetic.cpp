@@ -89,7 +89,7 @@ void mutate_genes(double* genes, const std::vector<JointLimit>& limits, const st
     }
 }
 
-GeneticSolver::GeneticSolver(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool)
+GeneticSolver::GeneticSolver(const CollisionChecker& checker, const GeneticOptions& options, ThreadPool& pool)
     : checker_(checker), options_(options), pool_(pool), k_(checker.robot().dof()) {
     options_.validate();
     if (!options_.goal_tolerance) throw ScenarioError("planner.goal_tolerance: must be resolved before solving");

@@ -123,15 +123,15 @@ std::string stuck_start(const CollisionChecker& checker, const std::vector<doubl
 
 PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot) {
     PlannerOptions o = options;
-    if (!o.goal_tolerance) o.goal_tolerance = 0.02 * robot.shortest_link();
-    if (!o.ig_spacing) o.ig_spacing = 0.5 * robot.mean_link();
+    if (!o.genetic.goal_tolerance) o.genetic.goal_tolerance = 0.02 * robot.shortest_link();
+    if (!o.global.ig_spacing) o.global.ig_spacing = 0.5 * robot.mean_link();
     o.validate();
     return o;
 }
 
 Planner::Planner(PlannerOptions options) : options_(std::move(options)) {
     options_.validate();
-    pool_ = std::make_unique<ThreadPool>(options_.threads);
+    pool_ = std::make_unique<ThreadPool>(options_.genetic.threads);
 }
 
 Planner::~Planner() = default;
@@ -153,14 +153,14 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
 
     const Vec2 start_point = end_effector(robot, scenario.start.data());
     const Clock::time_point tg = Clock::now();
-    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.route, *opts.ig_spacing);
+    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.global.route, *opts.global.ig_spacing);
     BodyGuide guide;
-    if (opts.body_guidance && opts.mode == GaMode::hga) {
+    if (opts.body_guidance && opts.genetic.mode == GaMode::hga) {
         std::vector<double> xy(2 * (k + 1));
         forward_into(robot, scenario.start.data(), xy.data());
         std::vector<Vec2> joints;
         for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-        guide = guide_body(global, scenario.workspace, robot, joints, opts.route, *opts.ig_spacing);
+        guide = guide_body(global, scenario.workspace, robot, joints, opts.global.route, *opts.global.ig_spacing);
     }
     plan.timings.global_seconds = seconds_since(tg);
     plan.free_links = global.decomposition.free_links;
@@ -186,13 +186,13 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
         reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
                  ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
         all_reached = false;
-    } else if (opts.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
+    } else if (opts.genetic.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
         all_reached = false;
     } else if (!guide.unreachable.empty()) {
         reason = guide.unreachable;
         all_reached = false;
     } else {
-        GeneticSolver solver(checker, opts, *pool_);
+        GeneticSolver solver(checker, opts.genetic, *pool_);
         bool timed_out = false;
         // Backtracking (opts.backtracks): attempts[i] numbers the runs of IG i, spent[i] holds the
         // generations and evaluations of its runs that were undone, so per_goal counts all work.
@@ -366,7 +366,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
                 }
             }
             reason = std::to_string(missed) + " of " + std::to_string(n) + " IGs not reached within " +
-                     std::to_string(opts.max_generations) + " generations (first: IG " + std::to_string(first + 1) +
+                     std::to_string(opts.genetic.max_generations) + " generations (first: IG " + std::to_string(first + 1) +
                      ", distance " + fmt(plan.per_goal[first].distance) + ")";
         }
     }
@@ -403,7 +403,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     if (reason.empty() && (m.invalid_configurations > 0 || m.invalid_motions > 0)) {
         reason = std::to_string(m.invalid_configurations) + " configurations and " + std::to_string(m.invalid_motions) +
                  " motions are invalid on re-check";
-        if (opts.collision_check == CollisionCheck::configuration)
+        if (opts.genetic.collision_check == CollisionCheck::configuration)
             reason += " (collision_check = \"configuration\" does not check motions while planning)";
     }
     plan.success = reason.empty() && all_reached;

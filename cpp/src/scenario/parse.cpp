@@ -8,6 +8,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 namespace hgaplan {
 namespace {
@@ -126,11 +128,6 @@ bool boolean(const json& v, const std::string& where) {
     return v.get<bool>();
 }
 
-std::optional<double> optional_number(const json& v, const std::string& where) {
-    if (v.is_null()) return std::nullopt;
-    return number(v, where);
-}
-
 /// Line and column (1-based) of a byte offset, for parse errors.
 std::string position(const std::string& text, std::size_t byte) {
     std::size_t line = 1, column = 1;
@@ -191,87 +188,52 @@ json parse_json(const std::string& text, const std::string& what) {
     }
 }
 
-GaMode parse_mode(const std::string& s, const std::string& where) {
-    if (s == "hga") return GaMode::hga;
-    if (s == "conventional") return GaMode::conventional;
-    fail(where, "expected \"hga\" or \"conventional\", got \"" + shown(s) + "\"");
-}
-
-CollisionCheck parse_check(const std::string& s, const std::string& where) {
-    if (s == "motion") return CollisionCheck::motion;
-    if (s == "configuration") return CollisionCheck::configuration;
-    fail(where, "expected \"motion\" or \"configuration\", got \"" + shown(s) + "\"");
-}
-
-RouteKind parse_route(const std::string& s, const std::string& where) {
-    if (s == "midpoint") return RouteKind::midpoint;
-    if (s == "optimised" || s == "optimized") return RouteKind::optimised;
-    fail(where, "expected \"midpoint\" or \"optimised\", got \"" + shown(s) + "\"");
+/// One option's value from the "planner" block, converted as its record's type says. Whole
+/// numbers are bounded by the record's upper limit here (a huge number would not fit the field);
+/// every other limit is checked by validate().
+OptionValue option_value(const OptionRecord& r, const json& x, const std::string& at) {
+    switch (r.type) {
+        case OptionType::boolean: return boolean(x, at);
+        case OptionType::whole: return whole_number(x, at, r.whole_upper);
+        case OptionType::real:
+            if (r.optional && x.is_null()) return std::monostate{};
+            return number(x, at);
+        case OptionType::choice: {
+            const std::string name = text(x, at);
+            if (const std::string* c = r.find_choice(name)) return *c;
+            fail(at, "expected " + r.choices_text() + ", got \"" + shown(name) + "\"");
+        }
+    }
+    fail(at, "unsupported option type");
 }
 
 void read_options(PlannerOptions& o, const json& v, const std::string& where) {
-    static const std::set<std::string> keys{"mode",           "population",         "max_generations",
-                                            "inherit_fraction", "mutation_rate_base", "mutation_rate_tip",
-                                            "mutation_step",  "crossover_rate",     "punishment",
-                                            "goal_tolerance", "seed",               "threads",
-                                            "smoothness_weight", "collision_check", "ig_spacing", "seed_from_start", "shift_inherited", "body_guidance", "approach_rate", "backtracks",
-                                            "route",          "time_limit"};
+    static const std::set<std::string> keys = [] {
+        std::set<std::string> names;
+        for (const OptionRecord& r : option_table()) names.insert(r.name);
+        return names;
+    }();
     expect_object(v, where, keys);
     const std::string p = where + ".";
     for (auto it = v.begin(); it != v.end(); ++it) {
-        const std::string& key = it.key();
-        const json& x = it.value();
-        const std::string at = p + key;
-        if (key == "mode") o.mode = parse_mode(text(x, at), at);
-        else if (key == "population") o.population = whole_number(x, at, 100000);
-        else if (key == "max_generations") o.max_generations = whole_number(x, at, 100000000);
-        else if (key == "inherit_fraction") o.inherit_fraction = number(x, at);
-        else if (key == "mutation_rate_base") o.mutation_rate_base = number(x, at);
-        else if (key == "mutation_rate_tip") o.mutation_rate_tip = number(x, at);
-        else if (key == "mutation_step") o.mutation_step = number(x, at);
-        else if (key == "crossover_rate") o.crossover_rate = number(x, at);
-        else if (key == "punishment") o.punishment = number(x, at);
-        else if (key == "goal_tolerance") o.goal_tolerance = optional_number(x, at);
-        else if (key == "seed") o.seed = whole_number(x, at, std::numeric_limits<std::uint64_t>::max());
-        else if (key == "threads") o.threads = static_cast<unsigned>(whole_number(x, at, 1024));
-        else if (key == "smoothness_weight") o.smoothness_weight = number(x, at);
-        else if (key == "seed_from_start") o.seed_from_start = boolean(x, at);
-        else if (key == "body_guidance") o.body_guidance = boolean(x, at);
-        else if (key == "shift_inherited") o.shift_inherited = boolean(x, at);
-        else if (key == "approach_rate") o.approach_rate = number(x, at);
-        else if (key == "backtracks") o.backtracks = whole_number(x, at, 100000);
-        else if (key == "collision_check") o.collision_check = parse_check(text(x, at), at);
-        else if (key == "ig_spacing") o.ig_spacing = optional_number(x, at);
-        else if (key == "route") o.route = parse_route(text(x, at), at);
-        else if (key == "time_limit") o.time_limit = optional_number(x, at);
+        const OptionRecord& r = *find_option(it.key());
+        r.set(o, option_value(r, it.value(), p + it.key()));
     }
 }
 
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
 json options_json(const PlannerOptions& o) {
-    return json{{"mode", to_string(o.mode)},
-                {"population", o.population},
-                {"max_generations", o.max_generations},
-                {"inherit_fraction", o.inherit_fraction},
-                {"mutation_rate_base", o.mutation_rate_base},
-                {"mutation_rate_tip", o.mutation_rate_tip},
-                {"mutation_step", o.mutation_step},
-                {"crossover_rate", o.crossover_rate},
-                {"punishment", o.punishment},
-                {"goal_tolerance", optional_json(o.goal_tolerance)},
-                {"seed", o.seed},
-                {"threads", o.threads},
-                {"smoothness_weight", o.smoothness_weight},
-                {"seed_from_start", o.seed_from_start},
-                {"body_guidance", o.body_guidance},
-                {"shift_inherited", o.shift_inherited},
-                {"approach_rate", o.approach_rate},
-                {"backtracks", o.backtracks},
-                {"collision_check", to_string(o.collision_check)},
-                {"ig_spacing", optional_json(o.ig_spacing)},
-                {"route", to_string(o.route)},
-                {"time_limit", optional_json(o.time_limit)}};
+    json out = json::object();
+    for (const OptionRecord& r : option_table()) {
+        const OptionValue v = r.get(o);
+        std::visit(
+            [&](const auto& x) {
+                using T = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<T, std::monostate>) out[r.name] = nullptr;
+                else out[r.name] = x;
+            },
+            v);
+    }
+    return out;
 }
 
 Scenario read_scenario(const json& doc) {
@@ -393,8 +355,8 @@ std::string scenario_to_json(const Scenario& s) {
     for (const JointLimit& l : s.robot.limits) limits.push_back({l.lo, l.hi});
     json planner = options_json(s.options);
     // Unset optionals are omitted so the document reads back to the same options.
-    for (const char* key : {"goal_tolerance", "ig_spacing", "time_limit"}) {
-        if (planner[key].is_null()) planner.erase(key);
+    for (const OptionRecord& r : option_table()) {
+        if (r.optional && planner[r.name].is_null()) planner.erase(r.name);
     }
     const Bounds& b = s.workspace.bounds;
     json doc{{"name", s.name},

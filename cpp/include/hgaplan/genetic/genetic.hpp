@@ -35,7 +35,7 @@
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/genetic/random.hpp"
 #include "hgaplan/genetic/thread_pool.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/genetic/options.hpp"
 
 #include <cstddef>
 #include <functional>
@@ -156,7 +156,7 @@ public:
     /// `options` must be validated with goal_tolerance set (the Planner resolves it). The checker
     /// and the pool must outlive the solver.
     /// @throws ScenarioError when options are invalid or goal_tolerance is unset.
-    GeneticSolver(const CollisionChecker& checker, const PlannerOptions& options, ThreadPool& pool);
+    GeneticSolver(const CollisionChecker& checker, const GeneticOptions& options, ThreadPool& pool);
 
     /// Runs the GA for one IG, starting from a population seeded according to the mode.
     GoalResult solve(const GoalQuery& query, const GenerationHook& hook = {});
@@ -210,7 +210,7 @@ private:
     bool reached_index(std::size_t& index) const;
 
     const CollisionChecker& checker_;
-    PlannerOptions options_;
+    GeneticOptions options_;
     MotionCheckOptions motion_options_;
     MotionStart motion_start_;  // distances at query.previous, for every candidate's motion
     ThreadPool& pool_;

@@ -4,7 +4,7 @@
 /// workspace into convex free regions, the free-space graph, the end-effector route from the
 /// start's region to the goal's, and its intermediate goals.
 #include "hgaplan/geometry/workspace.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/global/options.hpp"
 
 #include <optional>
 #include <string>

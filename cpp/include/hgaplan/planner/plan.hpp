@@ -4,7 +4,7 @@
 /// quality metrics and timings.
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/options/options.hpp"
 
 #include <string>
 #include <vector>

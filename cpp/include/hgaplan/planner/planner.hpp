@@ -3,7 +3,7 @@
 /// The hierarchical planner: the global path planner (MAKLINK route and intermediate goals),
 /// then the genetic local motion planner along the IGs, then an independent re-check.
 #include "hgaplan/genetic/thread_pool.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/options/options.hpp"
 #include "hgaplan/planner/plan.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 

@@ -2,7 +2,7 @@
 /// @file
 /// A planning problem: workspace, robot, start configuration, goal point and planner options.
 #include "hgaplan/geometry/workspace.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/options/options.hpp"
 #include "hgaplan/robot/robot.hpp"
 
 #include <string>

@@ -1,10 +1,12 @@
 #pragma once
 /// @file
-/// Every option of the planner, with its unit, range and default. The scenario's "planner"
-/// block and hga_plan's flags set these by the names in parentheses.
+/// The genetic algorithm's options: one run per intermediate goal (see genetic.hpp). Nested in
+/// PlannerOptions as `genetic`; the scenario's "planner" block, the keyword arguments and
+/// hga_plan's flags set them by the names in parentheses (the option table,
+/// hgaplan/options/options.hpp, holds their ranges and defaults).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <string>
 
 namespace hgaplan {
 
@@ -20,18 +22,12 @@ enum class CollisionCheck {
     configuration,  ///< ("configuration") the configuration alone, as in the paper.
 };
 
-/// How the end-effector route crosses each free link.
-enum class RouteKind {
-    midpoint,   ///< ("midpoint") through free-link midpoints, as in the paper.
-    optimised,  ///< ("optimised") the shortest crossing points on the same links.
-};
-
-struct PlannerOptions {
+struct GeneticOptions {
     /// (mode) See GaMode.
     GaMode mode = GaMode::hga;
     /// (population) Individuals per generation, 2 .. 100000.
     std::size_t population = 100;
-    /// (max_generations) Generations allowed per intermediate goal, >= 1.
+    /// (max_generations) Generations allowed per intermediate goal, 1 .. 100000000.
     std::size_t max_generations = 600;
     /// (inherit_fraction) Share of IG_{i-1}'s last generation (best first) that seeds IG_i, 0..1.
     double inherit_fraction = 0.1;
@@ -47,11 +43,12 @@ struct PlannerOptions {
     /// (punishment) The paper's V_max: the fitness factor of an invalid chromosome, >= 1.
     double punishment = 1000.0;
     /// (goal_tolerance) End-effector distance at which an IG counts as reached, workspace units,
-    /// > 0; unset: 2% of the shortest link.
+    /// > 0; unset: 2% of the shortest link (the Planner resolves it before solving).
     std::optional<double> goal_tolerance;
     /// (seed) Master seed: every random choice derives from it.
     std::uint64_t seed = 1;
-    /// (threads) Worker threads for fitness evaluation; 0 = all cores. Results never depend on it.
+    /// (threads) Worker threads for fitness evaluation, 0 .. 1024; 0 = all cores. Results never
+    /// depend on it.
     unsigned threads = 1;
     /// (smoothness_weight) Weight of the joint change from the previous configuration added to F
     /// (our extension; 0 = the paper's fitness), >= 0, per radian.
@@ -67,14 +64,6 @@ struct PlannerOptions {
     /// IG spacing from the new goal; the moved copy is on it to first order, so the GA mostly
     /// has to check it rather than search.
     bool shift_inherited = true;
-    /// (body_guidance) hga only: plan for the whole arm, not only its tip (our extension; false =
-    /// the paper's tip-only global planner). The route is one the body can follow: among the
-    /// homotopy classes of the body (the start posture's body followed by the tip's route), only
-    /// those whose taut backbone from the base to the tip is within reach (find_body_route); an
-    /// IG no posture of its class can reach fails the plan at once. Each IG's backbone then
-    /// guides the GA: a fitness term for the joints' distance from it and fitted seeds (see
-    /// GoalQuery::backbone).
-    bool body_guidance = true;
     /// (approach_rate) Probability that an offspring, after mutation, is moved toward the IG
     /// by damped-least-squares steps (approach_target), 0..1; 0 (default) = the paper's
     /// operators. Mutation then explores postures while the step puts the end effector back on
@@ -82,30 +71,15 @@ struct PlannerOptions {
     /// generations of both modes (the conventional GA's most) but makes the hga's trajectories
     /// less smooth, as any posture on the goal is as fit as the one nearest the last.
     double approach_rate = 0.0;
-    /// (backtracks) Budget of backtracking steps per plan, 0 .. 100000; 0 = the paper's single
-    /// pass. When an IG is not reached, the planner drops the previous IG's answer and solves
-    /// that IG again from a fresh random population (another posture, say the other elbow
-    /// branch), then retries; at the first IG it retries that IG from a fresh population
-    /// (start-seeded with seed_from_start). A
-    /// greedy chain of answers can walk into a posture from which the next IG has no valid
-    /// motion; this lets it out. Our extension.
-    std::size_t backtracks = 8;
     /// (collision_check) See CollisionCheck.
     CollisionCheck collision_check = CollisionCheck::motion;
-    /// (ig_spacing) Spacing of the intermediate goals along the route, workspace units, > 0;
-    /// unset: half the mean link length.
-    std::optional<double> ig_spacing;
-    /// (route) See RouteKind.
-    RouteKind route = RouteKind::midpoint;
-    /// (time_limit) Wall-clock limit of a whole plan, seconds, > 0; unset: none.
-    std::optional<double> time_limit;
 
+    /// Checks every field against the option table's range.
     /// @throws ScenarioError naming the field ("planner.population") when a value is out of range.
     void validate() const;
 };
 
 const char* to_string(GaMode mode);
 const char* to_string(CollisionCheck check);
-const char* to_string(RouteKind route);
 
 }  // namespace hgaplan

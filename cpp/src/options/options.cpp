@@ -1,0 +1,379 @@
+// The option table: every planner option's one record (name, type, range, default, text), and
+// the validation and documentation driven by it. Reading and writing JSON is in
+// scenario/parse.cpp, the flags in cpp/app/, both from this table.
+#include "hgaplan/options/options.hpp"
+
+#include "hgaplan/errors.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hgaplan {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// Accessors: a field of PlannerOptions, or of one of its stage structs.
+template <auto Field>
+struct Top {
+    static auto& ref(PlannerOptions& o) { return o.*Field; }
+    static const auto& get(const PlannerOptions& o) { return o.*Field; }
+};
+template <auto Stage, auto Field>
+struct Nested {
+    static auto& ref(PlannerOptions& o) { return (o.*Stage).*Field; }
+    static const auto& get(const PlannerOptions& o) { return (o.*Stage).*Field; }
+};
+template <auto Field>
+using Genetic = Nested<&PlannerOptions::genetic, Field>;
+template <auto Field>
+using Global = Nested<&PlannerOptions::global, Field>;
+
+OptionRecord base(const char* name, OptionType type, OptionStage stage, const char* summary, const char* description) {
+    OptionRecord r{};
+    r.name = name;
+    r.type = type;
+    r.stage = stage;
+    r.summary = summary;
+    r.description = description;
+    return r;
+}
+
+template <class A>
+OptionRecord boolean(const char* name, OptionStage stage, const char* summary, const char* description) {
+    OptionRecord r = base(name, OptionType::boolean, stage, summary, description);
+    r.metavar = "true|false";
+    r.get = [](const PlannerOptions& o) -> OptionValue { return A::get(o); };
+    r.set = [](PlannerOptions& o, const OptionValue& v) { A::ref(o) = std::get<bool>(v); };
+    return r;
+}
+
+template <class A>
+OptionRecord whole(const char* name, OptionStage stage, std::uint64_t lower, std::uint64_t upper, const char* summary,
+                   const char* description, const char* range_note = nullptr) {
+    OptionRecord r = base(name, OptionType::whole, stage, summary, description);
+    r.metavar = "N";
+    r.whole_lower = lower;
+    r.whole_upper = upper;
+    r.range_note = range_note;
+    r.get = [](const PlannerOptions& o) -> OptionValue { return static_cast<std::uint64_t>(A::get(o)); };
+    r.set = [](PlannerOptions& o, const OptionValue& v) {
+        using T = std::decay_t<decltype(A::get(o))>;
+        A::ref(o) = static_cast<T>(std::get<std::uint64_t>(v));
+    };
+    return r;
+}
+
+template <class A>
+OptionRecord real(const char* name, OptionStage stage, double lower, bool lower_open, double upper, const char* summary,
+                  const char* description) {
+    OptionRecord r = base(name, OptionType::real, stage, summary, description);
+    r.metavar = "X";
+    r.lower = lower;
+    r.lower_open = lower_open;
+    r.upper = upper;
+    r.get = [](const PlannerOptions& o) -> OptionValue { return A::get(o); };
+    r.set = [](PlannerOptions& o, const OptionValue& v) { A::ref(o) = std::get<double>(v); };
+    return r;
+}
+
+/// An optional real: unset is std::monostate.
+template <class A>
+OptionRecord optional_real(const char* name, OptionStage stage, double lower, bool lower_open, const char* unset_meaning,
+                           const char* metavar, const char* summary, const char* description) {
+    OptionRecord r = base(name, OptionType::real, stage, summary, description);
+    r.metavar = metavar;
+    r.lower = lower;
+    r.lower_open = lower_open;
+    r.upper = inf;
+    r.optional = true;
+    r.unset_meaning = unset_meaning;
+    r.get = [](const PlannerOptions& o) -> OptionValue {
+        const std::optional<double>& v = A::get(o);
+        if (v) return *v;
+        return std::monostate{};
+    };
+    r.set = [](PlannerOptions& o, const OptionValue& v) {
+        if (std::holds_alternative<std::monostate>(v)) A::ref(o).reset();
+        else A::ref(o) = std::get<double>(v);
+    };
+    return r;
+}
+
+/// An enum E with values 0 .. count-1 named by to_string(E).
+template <class A, class E>
+OptionRecord choice(const char* name, OptionStage stage, int count, const char* summary, const char* description,
+                    std::vector<std::pair<std::string, std::string>> aliases = {}) {
+    OptionRecord r = base(name, OptionType::choice, stage, summary, description);
+    for (int i = 0; i < count; ++i) r.choices.emplace_back(to_string(static_cast<E>(i)));
+    for (const std::string& c : r.choices) r.metavar += (r.metavar.empty() ? "" : "|") + c;
+    r.aliases = std::move(aliases);
+    r.get = [](const PlannerOptions& o) -> OptionValue { return std::string(to_string(A::get(o))); };
+    r.set = [name, count](PlannerOptions& o, const OptionValue& v) {
+        const std::string& s = std::get<std::string>(v);
+        for (int i = 0; i < count; ++i) {
+            if (s == to_string(static_cast<E>(i))) {
+                A::ref(o) = static_cast<E>(i);
+                return;
+            }
+        }
+        throw ScenarioError(std::string("planner.") + name + ": unknown choice \"" + s + "\"");
+    };
+    return r;
+}
+
+std::vector<OptionRecord> make_table() {
+    using S = OptionStage;
+    using P = PlannerOptions;
+    using G = GeneticOptions;
+    std::vector<OptionRecord> t;
+    t.push_back(choice<Genetic<&G::mode>, GaMode>(
+        "mode", S::genetic, 2, "seed each IG from the previous one (hga) or randomly (conventional)",
+        "`\"hga\"`: IG_i's population seeded from IG_{i-1}'s last generation; `\"conventional\"`: random for every IG"));
+    t.push_back(whole<Genetic<&G::population>>("population", S::genetic, 2, 100000, "individuals per generation",
+                                               "individuals per generation"));
+    t.push_back(whole<Genetic<&G::max_generations>>("max_generations", S::genetic, 1, 100000000,
+                                                    "generations allowed per IG",
+                                                    "generations per IG before it is given up"));
+    t.push_back(real<Genetic<&G::inherit_fraction>>(
+        "inherit_fraction", S::genetic, 0.0, false, 1.0, "share of the previous IG's population that seeds the next (hga)",
+        "share of IG_{i-1}'s last generation (best first) seeding IG_i (the paper's 10%)"));
+    t.push_back(real<Genetic<&G::mutation_rate_base>>(
+        "mutation_rate_base", S::genetic, 0.0, false, 1.0, "mutation probability of the base joint",
+        "mutation probability of the base gene; the probability is linear from base to tip"));
+    t.push_back(real<Genetic<&G::mutation_rate_tip>>(
+        "mutation_rate_tip", S::genetic, 0.0, false, 1.0, "mutation probability of the distal joint",
+        "mutation probability of the distal gene; the probability is linear from base to tip"));
+    t.push_back(real<Genetic<&G::mutation_step>>("mutation_step", S::genetic, 0.0, true, inf,
+                                                 "standard deviation of a mutation, radians",
+                                                 "standard deviation of a mutation's angle change, radians"));
+    t.push_back(real<Genetic<&G::crossover_rate>>(
+        "crossover_rate", S::genetic, 0.0, false, 1.0, "probability that a pair of parents exchanges genes",
+        "probability that a pair of parents exchanges same-position genes"));
+    t.push_back(real<Genetic<&G::punishment>>("punishment", S::genetic, 1.0, false, inf,
+                                              "V_max, the fitness factor of an invalid chromosome",
+                                              "the paper's V_max, the fitness factor of an invalid chromosome"));
+    t.push_back(optional_real<Genetic<&G::goal_tolerance>>(
+        "goal_tolerance", S::genetic, 0.0, true, "2% of the shortest link", "X", "distance at which an IG counts as reached",
+        "end-effector distance at which an IG counts as reached"));
+    t.push_back(whole<Genetic<&G::seed>>("seed", S::genetic, 0, std::numeric_limits<std::uint64_t>::max(), "master seed",
+                                         "master seed; results are bit-identical for any thread count"));
+    t.push_back(whole<Genetic<&G::threads>>("threads", S::genetic, 0, 1024,
+                                            "worker threads, 0 = all cores (results do not depend on it)",
+                                            "fitness-evaluation threads, 0 = all cores", "0 = all cores"));
+    t.push_back(real<Genetic<&G::smoothness_weight>>(
+        "smoothness_weight", S::genetic, 0.0, false, inf, "weight of the joint change added to the fitness (0 = the paper's)",
+        "adds weight x joint change from the previous configuration to F (our extension)"));
+    t.push_back(boolean<Genetic<&G::seed_from_start>>(
+        "seed_from_start", S::genetic, "hga: seed IG 1 from the start configuration (needed for 25+ links)",
+        "hga: IG_1's population starts from the start configuration and perturbed copies of it (`inherit_fraction` of "
+        "it); false = the paper's random IG_1. Long arms (25+ links) need it: their random chains are almost never "
+        "valid (our extension)"));
+    t.push_back(boolean<Genetic<&G::shift_inherited>>(
+        "shift_inherited", S::genetic, "hga: add inherited chromosomes moved toward the new IG (Jacobian)",
+        "hga: the population also holds copies of the seeded chromosomes moved onto the new IG by "
+        "damped-least-squares steps of the arm's Jacobian; false = the paper's plain copies (our extension)"));
+    t.push_back(boolean<Top<&P::body_guidance>>(
+        "body_guidance", S::planner, "hga: plan for the whole arm (a body-aware route, backbone guidance)",
+        "hga: plan for the whole arm, not only its tip: a route the body can follow within its reach, each IG's "
+        "backbone as a fitness term and fitted seeds, and an IG no posture can reach fails at once; false = the "
+        "paper's tip-only global planner (our extension, see below)"));
+    t.push_back(real<Genetic<&G::approach_rate>>(
+        "approach_rate", S::genetic, 0.0, false, 1.0, "probability that an offspring is moved toward the IG (Jacobian)",
+        "probability that an offspring is moved onto the IG by the same steps after mutation, both modes; 0 = the "
+        "paper's operators (our extension)"));
+    t.push_back(whole<Top<&P::backtracks>>(
+        "backtracks", S::planner, 0, 100000, "re-solves of a previous IG allowed when an IG is not reached (0 = none)",
+        "budget per plan of backtracking steps: an IG not reached sends the planner back to solve the previous IG "
+        "again from a fresh population; 0 = the paper's single pass (our extension)"));
+    t.push_back(choice<Genetic<&G::collision_check>, CollisionCheck>(
+        "collision_check", S::genetic, 2, "check the motion to each configuration too, or the configuration alone",
+        "`\"motion\"`: the configuration and the certified straight motion to it; `\"configuration\"`: the paper's "
+        "check"));
+    t.push_back(optional_real<Global<&GlobalOptions::ig_spacing>>(
+        "ig_spacing", S::global, 0.0, true, "half the mean link length", "X", "spacing of the IGs along the route",
+        "spacing of the IGs along the route"));
+    t.push_back(choice<Global<&GlobalOptions::route>, RouteKind>(
+        "route", S::global, 2, "cross each free link at its midpoint, or where the route is shortest",
+        "`\"midpoint\"` (the paper) or `\"optimised\"` (shortest crossings of the same free links; also "
+        "`\"optimized\"`)",
+        {{"optimized", "optimised"}}));
+    t.push_back(optional_real<Top<&P::time_limit>>(
+        "time_limit", S::planner, 0.0, true, "none", "SECONDS",
+        "stop the plan (as a failure, partial result kept) after this long",
+        "seconds for a whole plan; then a \"time limit\" failure with the partial result"));
+    return t;
+}
+
+std::string show(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+std::string shown(const OptionValue& v) {
+    if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+    if (const auto* w = std::get_if<std::uint64_t>(&v)) return std::to_string(*w);
+    if (const auto* d = std::get_if<double>(&v)) return show(*d);
+    if (const auto* s = std::get_if<std::string>(&v)) return "\"" + *s + "\"";
+    return "unset";
+}
+
+/// The range as the docs show it: "2 .. 100000", "0 .. 1", "> 0", ">= 1".
+std::string range_text(const OptionRecord& r) {
+    std::ostringstream s;
+    switch (r.type) {
+        case OptionType::boolean: return "true, false";
+        case OptionType::choice: {
+            std::string out;
+            for (const std::string& c : r.choices) out += (out.empty() ? "" : ", ") + ("`\"" + c + "\"`");
+            return out;
+        }
+        case OptionType::whole:
+            if (r.whole_upper == std::numeric_limits<std::uint64_t>::max()) return ">= " + std::to_string(r.whole_lower);
+            return std::to_string(r.whole_lower) + " .. " + std::to_string(r.whole_upper);
+        case OptionType::real:
+            if (std::isinf(r.upper)) s << (r.lower_open ? "> " : ">= ") << r.lower;
+            else s << r.lower << " .. " << r.upper;
+            return s.str();
+    }
+    return {};
+}
+
+void validate_stage(const PlannerOptions& o, std::optional<OptionStage> stage) {
+    for (const OptionRecord& r : option_table()) {
+        if (stage && r.stage != *stage) continue;
+        const std::string problem = r.check(r.get(o));
+        if (!problem.empty()) throw ScenarioError(std::string("planner.") + r.name + ": " + problem);
+    }
+}
+
+}  // namespace
+
+std::string OptionRecord::flag() const {
+    std::string f = std::string("--") + name;
+    for (char& c : f)
+        if (c == '_') c = '-';
+    return f;
+}
+
+const std::string* OptionRecord::find_choice(const std::string& text) const {
+    for (const std::string& c : choices)
+        if (c == text) return &c;
+    for (const auto& [alias, meant] : aliases)
+        if (alias == text) return find_choice(meant);
+    return nullptr;
+}
+
+std::string OptionRecord::choices_text() const {
+    std::string out;
+    for (std::size_t i = 0; i < choices.size(); ++i)
+        out += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("\"" + choices[i] + "\"");
+    return out;
+}
+
+std::string OptionRecord::default_text() const {
+    const OptionValue v = get(PlannerOptions{});
+    if (std::holds_alternative<std::monostate>(v)) return unset_meaning ? unset_meaning : "unset";
+    if (const auto* d = std::get_if<double>(&v)) {
+        std::ostringstream s;
+        s << *d;
+        return s.str();
+    }
+    return shown(v);
+}
+
+std::string OptionRecord::check(const OptionValue& value) const {
+    switch (type) {
+        case OptionType::boolean: return {};
+        case OptionType::choice: {
+            const std::string& s = std::get<std::string>(value);
+            for (const std::string& c : choices)
+                if (c == s) return {};
+            return "must be " + choices_text();
+        }
+        case OptionType::whole: {
+            const std::uint64_t v = std::get<std::uint64_t>(value);
+            if (v >= whole_lower && v <= whole_upper) return {};
+            std::string range = "[" + std::to_string(whole_lower) + ", " + std::to_string(whole_upper) + "]";
+            if (range_note) range += std::string(" (") + range_note + ")";
+            return "must be in " + range + ", got " + std::to_string(v);
+        }
+        case OptionType::real: {
+            if (std::holds_alternative<std::monostate>(value)) return optional ? "" : "must be set";
+            const double v = std::get<double>(value);
+            const bool above = lower_open ? v > lower : v >= lower;
+            if (std::isfinite(v) && above && v <= upper) return {};
+            if (std::isinf(upper))
+                return std::string("must be a finite number ") + (lower_open ? "> " : ">= ") + show(lower) + ", got " +
+                       show(v);
+            return "must be in [" + show(lower) + ", " + show(upper) + "], got " + show(v);
+        }
+    }
+    return {};
+}
+
+const std::vector<OptionRecord>& option_table() {
+    static const std::vector<OptionRecord> table = make_table();
+    return table;
+}
+
+const OptionRecord* find_option(const std::string& name) {
+    for (const OptionRecord& r : option_table())
+        if (name == r.name) return &r;
+    return nullptr;
+}
+
+void PlannerOptions::validate() const { validate_stage(*this, std::nullopt); }
+
+void GeneticOptions::validate() const {
+    PlannerOptions o;
+    o.genetic = *this;
+    validate_stage(o, OptionStage::genetic);
+}
+
+void GlobalOptions::validate() const {
+    PlannerOptions o;
+    o.global = *this;
+    validate_stage(o, OptionStage::global);
+}
+
+std::string options_markdown() {
+    std::string out = "| option | default | range | meaning |\n| --- | --- | --- | --- |\n";
+    for (const OptionRecord& r : option_table()) {
+        // Names and booleans as code, numbers and the meaning of unset as text.
+        std::string def = r.default_text();
+        if (r.type == OptionType::choice || r.type == OptionType::boolean) def = "`" + def + "`";
+        out += std::string("| `") + r.name + "` | " + def + " | " + range_text(r) + " | " + r.description + " |\n";
+    }
+    return out;
+}
+
+const char* to_string(GaMode mode) {
+    switch (mode) {
+        case GaMode::hga: return "hga";
+        case GaMode::conventional: return "conventional";
+    }
+    return "?";
+}
+
+const char* to_string(CollisionCheck check) {
+    switch (check) {
+        case CollisionCheck::motion: return "motion";
+        case CollisionCheck::configuration: return "configuration";
+    }
+    return "?";
+}
+
+const char* to_string(RouteKind route) {
+    switch (route) {
+        case RouteKind::midpoint: return "midpoint";
+        case RouteKind::optimised: return "optimised";
+    }
+    return "?";
+}
+
+}  // namespace hgaplan
