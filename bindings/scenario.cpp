@@ -185,6 +185,28 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
 link-piece and link-link pair, no broadphase, no early exit. Box2D's 0.01 skin per shape makes
 near misses under ~0.02 units count as hits.)pbdoc");
 
+    m.def("planner_options", [] {
+        const char* types[] = {"bool", "int", "float", "str"};
+        const py::module_ json = py::module_::import("json");
+        py::list out;
+        const py::object defaults = json.attr("loads")(planner_options_to_json(PlannerOptions{}));
+        for (const OptionRecord& r : option_table()) {
+            py::dict d;
+            d["name"] = r.name;
+            d["type"] = types[static_cast<int>(r.type)];
+            d["optional"] = r.optional;
+            d["default"] = defaults[r.name];
+            d["flag"] = r.flag();
+            d["summary"] = r.summary;
+            d["description"] = r.description;
+            if (r.type == OptionType::choice) d["choices"] = r.choices;
+            out.append(d);
+        }
+        return out;
+    }, R"pbdoc(The option table: one dict per planner option (name, type, optional, default, flag,
+summary, description, and choices for a str option), in the documentation's order. The names are
+the keyword arguments of hgaplan.plan and load_scenario and the keys of the planner block.)pbdoc");
+
     m.def("parse_scenario", [](const std::string& text) { return std::make_shared<ScenarioHandle>(parse_scenario(text)); },
           py::arg("text"), "Parse and validate scenario JSON text. Raises ScenarioError.");
     m.def("load_scenario_file", [](const std::string& path) { return std::make_shared<ScenarioHandle>(load_scenario(path)); },

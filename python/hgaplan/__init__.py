@@ -4,7 +4,7 @@ The C++ core (hgaplan._core) does the geometry and the planning; this package ad
 files, strings and dicts, plotting, experiments and benchmark reports.
 """
 
-from ._core import Contact, Scenario, ScenarioError, __version__
+from ._core import Contact, Scenario, ScenarioError, __version__, planner_options
 from ._core import Decomposition, GlobalPath, Route, decompose, find_route, intermediate_goals, plan_global_path
 from .scenario import example_path, examples, load_scenario
 from .planning import Plan, Planner, plan, planner
@@ -21,6 +21,7 @@ __all__ = [
     "find_route",
     "intermediate_goals",
     "plan_global_path",
+    "planner_options",
     "example_path",
     "examples",
     "load_scenario",

@@ -364,6 +364,12 @@ def load_scenario_file(path: str) -> Scenario:
     """
     Read, parse and validate a scenario file. Raises ScenarioError.
     """
+def planner_options() -> list:
+    """
+    The option table: one dict per planner option (name, type, optional, default, flag,
+    summary, description, and choices for a str option), in the documentation's order. The names are
+    the keyword arguments of hgaplan.plan and load_scenario and the keys of the planner block.
+    """
 def parse_scenario(text: str) -> Scenario:
     """
     Parse and validate scenario JSON text. Raises ScenarioError.
