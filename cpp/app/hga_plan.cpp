@@ -19,6 +19,7 @@ commands:
   check SCENARIO.json...    validate scenarios and print a summary (one line per file for several)
   decompose SCENARIO.json   MAKLINK free-link decomposition and route, as JSON
   plan SCENARIO.json        plan a collision-free trajectory; the result JSON to -o FILE or stdout
+  options                   the planner options, their defaults and ranges (markdown)
 
 Run 'hga_plan <command> --help' for a command's options.
 options:
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
         if (command == "check") return hgaplan::app::run_check(rest);
         if (command == "decompose") return hgaplan::app::run_decompose(rest);
         if (command == "plan") return hgaplan::app::run_plan(rest);
+        if (command == "options") return hgaplan::app::run_options(rest);
         return hgaplan::app::report_error("unknown command '" + command + "' (try --help)");
     } catch (const std::exception& e) {
         // Subcommands report bad input themselves; anything reaching here is unexpected.
