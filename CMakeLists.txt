@@ -37,6 +37,18 @@ if(box2d_VERSION VERSION_GREATER_EQUAL 3)
 endif()
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
+# CLI11 parses hga_plan's arguments (Debian's libcli11-dev: 2.1 on Debian 12, headers in
+# /usr/include/CLI and a CMake config in /usr/share/cmake/CLI11; newer on Debian 13). Its config
+# is used where it is installed, else the header alone, as CLI11 is header-only.
+find_package(CLI11 2.1 CONFIG QUIET)
+if(NOT TARGET CLI11::CLI11)
+  find_path(HGAPLAN_CLI11_INCLUDE_DIR CLI/CLI.hpp)
+  if(NOT HGAPLAN_CLI11_INCLUDE_DIR)
+    message(FATAL_ERROR "CLI11 not found: install Debian's libcli11-dev (bash scripts/dev.sh does)")
+  endif()
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE "${HGAPLAN_CLI11_INCLUDE_DIR}")
+endif()
 
 add_subdirectory(cpp)
 

@@ -22,7 +22,8 @@ configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/hgaplan/ver
 # The executable: argument parsing and JSON I/O only; the work is in the core.
 file(GLOB HGAPLAN_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp")
 add_executable(hga_plan ${HGAPLAN_APP_SOURCES})
-target_link_libraries(hga_plan PRIVATE hgaplan::core nlohmann_json::nlohmann_json)
+# CLI11 and nlohmann_json are PRIVATE: only the executable's argument parsing and output use them.
+target_link_libraries(hga_plan PRIVATE hgaplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(hga_plan PROPERTIES CXX_EXTENSIONS OFF)
 hgaplan_set_warnings(hga_plan)
 

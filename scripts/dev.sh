@@ -13,7 +13,7 @@ MODE="${1:-demo}"
 shift || true
 
 APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-venv python3-dev
-              libcgal-dev libeigen3-dev libbox2d-dev nlohmann-json3-dev doctest-dev)
+              libcgal-dev libeigen3-dev libbox2d-dev nlohmann-json3-dev doctest-dev libcli11-dev)
 # pybind11 >= 2.12 comes from PyPI: Debian 12's 2.10 crashes with numpy 2 when returning Eigen arrays.
 PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
 PIP_RUN=("matplotlib>=3.5" "pillow>=9" "tqdm>=4.60")

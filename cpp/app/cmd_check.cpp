@@ -5,6 +5,8 @@
 #include "hgaplan/errors.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
@@ -88,26 +90,33 @@ void print_short(const std::string& path, const Summary& s) {
 }  // namespace
 
 int run_check(const std::vector<std::string>& args) {
-    for (const std::string& a : args) {
-        if (a == "-h" || a == "--help") {
+    std::vector<std::string> files;
+    bool help = false;
+    try {
+        CLI::App app;
+        prepare_app(app, help);
+        app.add_option("files", files);
+        const std::vector<std::string> extras = parse_command(app, args, "check");
+        if (help) {
             std::cout << check_usage;
             return 0;
         }
+        if (!extras.empty())
+            return report_error("check: unknown option '" + one_line(extras.front()) + "' (try 'hga_plan check --help')");
+    } catch (const ScenarioError& e) {
+        return report_error(e.what());
     }
-    if (args.empty()) return report_error("check needs at least one SCENARIO.json (try 'hga_plan check --help')");
-    for (const std::string& a : args) {
-        if (a.size() > 1 && a[0] == '-') return report_error("check: unknown option '" + one_line(a) + "' (try 'hga_plan check --help')");
-    }
-    if (args.size() == 1) {
+    if (files.empty()) return report_error("check needs at least one SCENARIO.json (try 'hga_plan check --help')");
+    if (files.size() == 1) {
         try {
-            print_long(summarise(args[0]));
+            print_long(summarise(files[0]));
             return 0;
         } catch (const ScenarioError& e) {
             return report_error(e.what());
         }
     }
     int worst = 0;
-    for (const std::string& path : args) {
+    for (const std::string& path : files) {
         try {
             print_short(path, summarise(path));
         } catch (const ScenarioError& e) {

@@ -7,6 +7,7 @@
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -37,15 +38,6 @@ exit codes: 0 success, 1 no route from the start's region to the goal's (the JSO
 written), 2 bad input
 )";
 
-/// An argument fit to quote in a message: bytes outside printable ASCII become '?', so that a
-/// stray byte (invalid UTF-8) never breaks the one-line error.
-std::string printable(const std::string& text) {
-    std::string out = text.substr(0, 80);
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-    return out;
-}
-
 nlohmann::json point_json(const Vec2& p) { return nlohmann::json::array({p.x(), p.y()}); }
 
 nlohmann::json points_json(const std::vector<Vec2>& pts) {
@@ -58,62 +50,31 @@ nlohmann::json points_json(const std::vector<Vec2>& pts) {
 
 int run_decompose(const std::vector<std::string>& args) {
     std::string scenario_path, output, route_flag, spacing_flag;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        std::string arg = args[i];
-        std::string value;
-        bool has_inline = false;
-        if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos) {
-            value = arg.substr(arg.find('=') + 1);
-            arg = arg.substr(0, arg.find('='));
-            has_inline = true;
+    bool help = false;
+    try {
+        CLI::App app;
+        prepare_app(app, help);
+        CLI::Option* output_option = app.add_option("-o,--output", output);
+        CLI::Option* route_option = app.add_option(find_option("route")->flag(), route_flag);
+        CLI::Option* spacing_option = app.add_option(find_option("ig_spacing")->flag(), spacing_flag);
+        app.add_option("scenario", scenario_path);
+        for (const std::string& extra : parse_command(app, args, "decompose")) {
+            if (help) break;
+            if (extra.size() > 1 && extra[0] == '-')
+                return report_error("unknown option '" + printable(extra) + "' (try 'hga_plan decompose --help')");
+            return report_error("decompose takes one SCENARIO.json, got also '" + printable(extra) + "'");
         }
-        const bool takes_value = arg == "-o" || arg == "--output" || arg == "--route" || arg == "--ig-spacing";
-        if (takes_value && !has_inline) {
-            if (i + 1 >= args.size()) return report_error(arg + " needs a value (try 'hga_plan decompose --help')");
-            value = args[++i];
-        }
-        if (arg == "-h" || arg == "--help") {
+        if (help) {
             std::cout << decompose_usage;
             return 0;
-        } else if (arg == "-o" || arg == "--output") {
-            if (value.empty()) return report_error(arg + " needs a file name");
-            output = value;
-        } else if (arg == "--route") {
-            route_flag = value;
-        } else if (arg == "--ig-spacing") {
-            spacing_flag = value;
-        } else if (!arg.empty() && arg[0] == '-') {
-            return report_error("unknown option '" + arg + "' (try 'hga_plan decompose --help')");
-        } else if (scenario_path.empty()) {
-            scenario_path = arg;
-        } else {
-            return report_error("decompose takes one SCENARIO.json, got also '" + arg + "'");
         }
-    }
-    if (scenario_path.empty()) return report_error("decompose needs a SCENARIO.json (try 'hga_plan decompose --help')");
+        if (output_option->count() > 0 && output.empty()) return report_error("--output needs a file name");
+        if (scenario_path.empty()) return report_error("decompose needs a SCENARIO.json (try 'hga_plan decompose --help')");
 
-    try {
         Scenario scenario = load_scenario(scenario_path);
         PlannerOptions& opts = scenario.options;
-        if (!route_flag.empty()) {
-            // Matched here rather than passed through JSON: a value that is not UTF-8 would make
-            // the JSON library throw.
-            if (route_flag == "midpoint")
-                opts.global.route = RouteKind::midpoint;
-            else if (route_flag == "optimised" || route_flag == "optimized")
-                opts.global.route = RouteKind::optimised;
-            else
-                throw ScenarioError("--route: expected \"midpoint\" or \"optimised\", got \"" + printable(route_flag) + "\"");
-        }
-        if (!spacing_flag.empty()) {
-            nlohmann::json v = nlohmann::json::parse(spacing_flag, nullptr, /*allow_exceptions=*/false);
-            if (!v.is_number()) throw ScenarioError("--ig-spacing: expects a number, got '" + printable(spacing_flag) + "'");
-            try {
-                apply_planner_options(opts, nlohmann::json{{"ig_spacing", v}}.dump());
-            } catch (const ScenarioError& e) {
-                throw ScenarioError(std::string("--ig-spacing: ") + e.what());
-            }
-        }
+        if (route_option->count() > 0) apply_flag(opts, *find_option("route"), route_flag);
+        if (spacing_option->count() > 0) apply_flag(opts, *find_option("ig_spacing"), spacing_flag);
         const double spacing = opts.global.ig_spacing.value_or(0.5 * scenario.robot.mean_link());
         const Vec2 start = end_effector(scenario.robot, scenario.start.data());
         const GlobalPath path = plan_global_path(scenario.workspace, start, scenario.goal, opts.global.route, spacing);

@@ -6,7 +6,7 @@
 #include "hgaplan/scenario/scenario.hpp"
 #include "hgaplan/version.hpp"
 
-#include <nlohmann/json.hpp>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #if defined(_WIN32)
@@ -17,14 +17,13 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 namespace hgaplan::app {
 
 namespace {
 
-constexpr const char* plan_usage = R"(usage: hga_plan plan SCENARIO.json [-o RESULT.json] [options]
+constexpr const char* plan_usage_head = R"(usage: hga_plan plan SCENARIO.json [-o RESULT.json] [options]
 
 Plans a collision-free trajectory: the MAKLINK global route and its intermediate goals (IGs),
 then the genetic algorithm for each IG, then an independent re-check of every configuration and
@@ -38,62 +37,18 @@ output:
   -h, --help                this help
   -V, --version             the version
 
-planner options (see the scenario format for ranges and defaults):
-  --mode hga|conventional   seed each IG from the previous one (hga) or randomly (conventional)
-  --seed N                  master seed
-  --threads N               worker threads, 0 = all cores (results do not depend on it)
-  --population N            individuals per generation
-  --max-generations N       generations allowed per IG
-  --inherit-fraction X      share of the previous IG's population that seeds the next (hga)
-  --mutation-rate-base X    mutation probability of the base joint
-  --mutation-rate-tip X     mutation probability of the distal joint
-  --mutation-step X         standard deviation of a mutation, radians
-  --crossover-rate X        probability that a pair of parents exchanges genes
-  --punishment X            V_max, the fitness factor of an invalid chromosome
-  --goal-tolerance X        distance at which an IG counts as reached
-  --smoothness-weight X     weight of the joint change added to the fitness (0 = the paper's)
-  --seed-from-start true|false  hga: seed IG 1 from the start configuration (needed for 25+ links)
-  --shift-inherited true|false  hga: add inherited chromosomes moved toward the new IG (Jacobian)
-  --approach-rate X         probability that an offspring is moved toward the IG (Jacobian)
-  --backtracks N            re-solves of a previous IG allowed when an IG is not reached (0 = none)
-  --collision-check motion|configuration
-  --ig-spacing X            spacing of the IGs along the route
-  --route midpoint|optimised
-  --time-limit SECONDS      stop the plan (as a failure, partial result kept) after this long
+planner options (ranges and defaults: 'hga_plan options'):
+)";
 
+constexpr const char* plan_usage_tail = R"(
 exit codes: 0 success, 1 planning failed (the result is still written, with the reason),
 2 bad input
 )";
 
-enum class ValueKind { number, text, boolean };
-
-// Flag -> option key and the kind of value it takes.
-const std::map<std::string, std::pair<std::string, ValueKind>>& option_flags() {
-    static const std::map<std::string, std::pair<std::string, ValueKind>> flags = {
-        {"--mode", {"mode", ValueKind::text}},
-        {"--seed", {"seed", ValueKind::number}},
-        {"--threads", {"threads", ValueKind::number}},
-        {"--population", {"population", ValueKind::number}},
-        {"--max-generations", {"max_generations", ValueKind::number}},
-        {"--inherit-fraction", {"inherit_fraction", ValueKind::number}},
-        {"--mutation-rate-base", {"mutation_rate_base", ValueKind::number}},
-        {"--mutation-rate-tip", {"mutation_rate_tip", ValueKind::number}},
-        {"--mutation-step", {"mutation_step", ValueKind::number}},
-        {"--crossover-rate", {"crossover_rate", ValueKind::number}},
-        {"--punishment", {"punishment", ValueKind::number}},
-        {"--goal-tolerance", {"goal_tolerance", ValueKind::number}},
-        {"--smoothness-weight", {"smoothness_weight", ValueKind::number}},
-        {"--seed-from-start", {"seed_from_start", ValueKind::boolean}},
-        {"--body-guidance", {"body_guidance", ValueKind::boolean}},
-        {"--shift-inherited", {"shift_inherited", ValueKind::boolean}},
-        {"--approach-rate", {"approach_rate", ValueKind::number}},
-        {"--backtracks", {"backtracks", ValueKind::number}},
-        {"--collision-check", {"collision_check", ValueKind::text}},
-        {"--ig-spacing", {"ig_spacing", ValueKind::number}},
-        {"--route", {"route", ValueKind::text}},
-        {"--time-limit", {"time_limit", ValueKind::number}},
-    };
-    return flags;
+std::string plan_usage() {
+    std::vector<const OptionRecord*> records;
+    for (const OptionRecord& r : option_table()) records.push_back(&r);
+    return plan_usage_head + flags_usage(records) + plan_usage_tail;
 }
 
 struct Arguments {
@@ -102,74 +57,29 @@ struct Arguments {
     bool quiet = false;
     bool help = false;
     bool version = false;
-    std::vector<std::pair<std::string, std::string>> overrides;  // flag, value
+    /// The table's options given as flags, with their text (the last one of each flag).
+    std::vector<std::pair<const OptionRecord*, std::string>> overrides;
 };
 
 Arguments parse_arguments(const std::vector<std::string>& args) {
     Arguments a;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        std::string arg = args[i];
-        std::string value;
-        bool inline_value = false;
-        if (arg.rfind("--", 0) == 0) {
-            const auto eq = arg.find('=');
-            if (eq != std::string::npos) {
-                value = arg.substr(eq + 1);
-                arg = arg.substr(0, eq);
-                inline_value = true;
-            }
-        }
-        auto take_value = [&]() -> std::string {
-            if (inline_value) return value;
-            if (i + 1 >= args.size()) throw ScenarioError(arg + " needs a value (try 'hga_plan plan --help')");
-            return args[++i];
-        };
-        if (arg == "-h" || arg == "--help") {
-            a.help = true;
-        } else if (arg == "-V" || arg == "--version") {
-            a.version = true;
-        } else if (arg == "-q" || arg == "--quiet") {
-            a.quiet = true;
-        } else if (arg == "-o" || arg == "--output") {
-            a.output = take_value();
-            if (a.output.empty()) throw ScenarioError(arg + " needs a file name");
-        } else if (option_flags().count(arg)) {
-            a.overrides.emplace_back(arg, take_value());
-        } else if (!arg.empty() && arg[0] == '-' && arg != "-") {
-            throw ScenarioError("unknown option '" + arg + "' (try 'hga_plan plan --help')");
-        } else if (a.scenario.empty()) {
-            a.scenario = arg;
-        } else {
-            throw ScenarioError("plan takes one SCENARIO.json, got also '" + arg + "'");
-        }
+    CLI::App app;
+    prepare_app(app, a.help);
+    app.add_flag("-V,--version", a.version);
+    app.add_flag("-q,--quiet", a.quiet);
+    CLI::Option* output = app.add_option("-o,--output", a.output);
+    app.add_option("scenario", a.scenario);
+    for (const OptionRecord& r : option_table()) {
+        app.add_option_function<std::string>(r.flag(), [&a, &r](const std::string& v) { a.overrides.emplace_back(&r, v); })
+            ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     }
+    for (const std::string& extra : parse_command(app, args, "plan")) {
+        if (extra.size() > 1 && extra[0] == '-')
+            throw ScenarioError("unknown option '" + printable(extra) + "' (try 'hga_plan plan --help')");
+        throw ScenarioError("plan takes one SCENARIO.json, got also '" + printable(extra) + "'");
+    }
+    if (output->count() > 0 && a.output.empty()) throw ScenarioError("--output needs a file name");
     return a;
-}
-
-void apply_override(PlannerOptions& options, const std::string& flag, const std::string& value) {
-    const auto& [key, kind] = option_flags().at(flag);
-    nlohmann::json v;
-    if (kind == ValueKind::text) {
-        v = value;
-    } else if (kind == ValueKind::boolean) {
-        if (value != "true" && value != "false")
-            throw ScenarioError(flag + ": expects true or false, got '" + value + "'");
-        v = value == "true";
-    } else {
-        try {
-            v = nlohmann::json::parse(value);
-        } catch (const nlohmann::json::exception&) {
-        }
-        if (!v.is_number()) throw ScenarioError(flag + ": expects a number, got '" + value + "'");
-    }
-    nlohmann::json obj = nlohmann::json::object();
-    obj[key] = v;
-    try {
-        // replace: a value that is not UTF-8 becomes an invalid value, reported as such.
-        apply_planner_options(options, obj.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "planner");
-    } catch (const ScenarioError& e) {
-        throw ScenarioError(flag + ": " + e.what());
-    }
 }
 
 bool stderr_is_terminal() {
@@ -244,7 +154,7 @@ int run_plan(const std::vector<std::string>& args) {
     try {
         a = parse_arguments(args);
         if (a.help) {
-            std::cout << plan_usage;
+            std::cout << plan_usage();
             return 0;
         }
         if (a.version) {
@@ -253,7 +163,7 @@ int run_plan(const std::vector<std::string>& args) {
         }
         if (a.scenario.empty()) throw ScenarioError("plan needs a SCENARIO.json argument (try 'hga_plan plan --help')");
         scenario = load_scenario(a.scenario);
-        for (const auto& [flag, value] : a.overrides) apply_override(scenario.options, flag, value);
+        for (const auto& [record, value] : a.overrides) apply_flag(scenario.options, *record, value);
         scenario.options.validate();
     } catch (const ScenarioError& e) {
         return report_error(e.what());
