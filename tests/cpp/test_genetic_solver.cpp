@@ -195,7 +195,10 @@ TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation, as they w
     }
 }
 
-TEST_CASE("generations per IG, hga versus conventional (printed, not asserted)") {
+// The paper's claim on a chain of IGs 0.5 apart: seeded from the previous IG, the hga needs far
+// fewer generations than a random start at every IG (measured: 23 against 389 over 3 seeds x 7
+// IGs). A factor of 4 leaves room for another compiler's rounding of the same streams.
+TEST_CASE("generations per IG: the hga needs far fewer than the conventional GA") {
     std::size_t hga = 0, conventional = 0;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
         GeneticOptions o;
@@ -205,6 +208,7 @@ TEST_CASE("generations per IG, hga versus conventional (printed, not asserted)")
         for (const GoalResult& r : run_chain(o).results) conventional += r.generations;
     }
     MESSAGE("generations over 3 seeds x 7 IGs: hga " << hga << ", conventional " << conventional);
+    CHECK(4 * hga < conventional);
 }
 
 TEST_CASE("smoothness_weight adds the weighted joint change to the fitness") {
