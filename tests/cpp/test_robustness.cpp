@@ -100,17 +100,22 @@ TEST_CASE("every proper prefix of an example is a ScenarioError") {
 TEST_CASE("byte flips of an example parse or fail cleanly, and what parses also plans") {
     std::mt19937_64 rng(20261215);
     const std::string& text = example();
-    std::size_t valid = 0;
+    std::size_t valid = 0, planned = 0;
     for (int round = 0; round < 1500; ++round) {
         std::string t = text;
         const int flips = 1 + static_cast<int>(rng() % 4);
         for (int f = 0; f < flips; ++f) t[rng() % t.size()] = static_cast<char>(rng() % 256);
         if (const auto s = parse_cleanly(t)) {
             ++valid;
-            if (valid % 10 == 1) plan_cleanly(*s);  // a sample: planning is the slow part
+            if (valid % 10 == 1) {  // a sample: planning is the slow part
+                plan_cleanly(*s);
+                ++planned;
+            }
         }
     }
-    MESSAGE(valid << " of 1500 flipped documents were still valid");
+    MESSAGE(valid << " of 1500 flipped documents were still valid, " << planned << " of them planned");
+    // The "also plans" half must have run: with no valid flip it would pass having planned nothing.
+    CHECK(planned >= 1);
 }
 
 TEST_CASE("hostile documents are ScenarioErrors") {
