@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cstdint>
 #include <cstring>
 #include <set>
 #include <string>
@@ -118,6 +119,42 @@ TEST_CASE("plans are bit-identical for 1, 2 and 4 threads; seeds matter") {
     const Plan c1 = Planner(s.options).plan(s);
     s.options.genetic.threads = 4;
     CHECK(same_plan(c1, Planner(s.options).plan(s)));
+}
+
+namespace {
+
+// FNV-1a over the bytes of the configurations, start first.
+std::uint64_t configurations_hash(const Plan& plan) {
+    std::uint64_t h = 14695981039346656037ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(plan.configurations.data());
+    const std::size_t n = sizeof(double) * static_cast<std::size_t>(plan.configurations.size());
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+    return h;
+}
+
+}  // namespace
+
+// Golden test after Box2D's test_determinism.c: a plan's configurations hashed, one hash for 1, 2
+// and 4 threads. The hash is compared across thread counts, not pinned: the libm of Debian 12 and
+// 13 need not round every sin and cos alike, and one last bit changes the hash.
+TEST_CASE("golden: the configurations' hash is the same for 1, 2 and 4 threads") {
+    for (const GaMode mode : {GaMode::hga, GaMode::conventional}) {
+        Scenario s = parse_scenario(two_obstacles);
+        s.options.genetic.mode = mode;
+        s.options.genetic.threads = 1;
+        const Plan one = Planner(s.options).plan(s);
+        REQUIRE(one.success);
+        const std::uint64_t expected = configurations_hash(one);
+        MESSAGE(std::string(to_string(mode)) << ": " << one.configurations.rows() << " configurations, hash " << expected);
+        for (unsigned threads : {2u, 4u}) {
+            CAPTURE(threads);
+            s.options.genetic.threads = threads;
+            CHECK(configurations_hash(Planner(s.options).plan(s)) == expected);
+        }
+        s.options.genetic.threads = 1;
+        s.options.genetic.seed = 2;
+        CHECK(configurations_hash(Planner(s.options).plan(s)) != expected);
+    }
 }
 
 TEST_CASE("one planner serves several plans, also from two threads at once") {
