@@ -561,7 +561,9 @@ TEST_CASE("same input gives the same decomposition") {
     CHECK(a.regions.size() == b.regions.size());
 }
 
-TEST_CASE("1000 obstacle vertices decompose quickly") {
+// Correctness at size only: the time is benchmarks/bench_decompose.py's to track (1 s target),
+// not a ctest assertion that a loaded machine could fail.
+TEST_CASE("1000 obstacle vertices decompose into a valid decomposition") {
     std::mt19937_64 rng(5);
     std::vector<std::vector<Vec2>> obstacles;
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -572,10 +574,7 @@ TEST_CASE("1000 obstacle vertices decompose quickly") {
         total += 10;
     }
     const Workspace ws = make_ws(Bounds{0, 0, 100, 100}, obstacles);
-    const auto t0 = std::chrono::steady_clock::now();
     const Decomposition d = hgaplan::decompose(ws);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE("1000 vertices: " << secs << " s, " << d.free_links.size() << " links, " << d.regions.size() << " regions");
+    MESSAGE("1000 vertices: " << d.free_links.size() << " links, " << d.regions.size() << " regions");
     check_invariants(ws, d, false, 5, 500);
-    CHECK(secs < 5.0);  // generous for shared CI machines; the benchmark tracks the 1 s target
 }
