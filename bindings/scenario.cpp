@@ -196,6 +196,7 @@ near misses under ~0.02 units count as hits.)pbdoc");
             d["type"] = types[static_cast<int>(r.type)];
             d["optional"] = r.optional;
             d["default"] = defaults[r.name];
+            d["range"] = r.range_text();
             d["flag"] = r.flag();
             d["summary"] = r.summary;
             d["description"] = r.description;
@@ -203,8 +204,8 @@ near misses under ~0.02 units count as hits.)pbdoc");
             out.append(d);
         }
         return out;
-    }, R"pbdoc(The option table: one dict per planner option (name, type, optional, default, flag,
-summary, description, and choices for a str option), in the documentation's order. The names are
+    }, R"pbdoc(The option table: one dict per planner option (name, type, optional, default, range,
+flag, summary, description, and choices for a str option), in the documentation's order. The names are
 the keyword arguments of hgaplan.plan and load_scenario and the keys of the planner block.)pbdoc");
 
     m.def("parse_scenario", [](const std::string& text) { return std::make_shared<ScenarioHandle>(parse_scenario(text)); },

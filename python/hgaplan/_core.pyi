@@ -366,8 +366,8 @@ def load_scenario_file(path: str) -> Scenario:
     """
 def planner_options() -> list:
     """
-    The option table: one dict per planner option (name, type, optional, default, flag,
-    summary, description, and choices for a str option), in the documentation's order. The names are
+    The option table: one dict per planner option (name, type, optional, default, range,
+    flag, summary, description, and choices for a str option), in the documentation's order. The names are
     the keyword arguments of hgaplan.plan and load_scenario and the keys of the planner block.
     """
 def parse_scenario(text: str) -> Scenario:

@@ -29,7 +29,9 @@ def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, 
     ``scenario`` is a Scenario, a path to a JSON file, a JSON text or a dict (see
     load_scenario). Keyword arguments override the scenario's planner options by their names
     (``mode="conventional"``, ``seed=3``, ``threads=2``, ``population=200``, ``time_limit=5``,
-    ...); ``None`` for goal_tolerance, ig_spacing or time_limit means the default. The GIL is
+    ...; every option, its default and range: ``hgaplan.planner_options()``); ``None`` for
+    goal_tolerance, ig_spacing or time_limit means the default. An unknown name is a
+    ScenarioError naming it. The GIL is
     released while C++ plans, so other Python threads run meanwhile; Ctrl-C stops the plan
     within a few milliseconds and raises KeyboardInterrupt.
 

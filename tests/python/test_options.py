@@ -18,6 +18,7 @@ def test_the_table_lists_every_option_of_the_planner_block():
     assert set(names) == set(defaults)
     by_name = {o["name"]: o for o in table}
     assert by_name["population"]["default"] == 100 and by_name["population"]["type"] == "int"
+    assert by_name["population"]["range"] == "2 .. 100000"
     assert by_name["max_generations"]["flag"] == "--max-generations"
     assert by_name["route"]["choices"] == ["midpoint", "optimised"]
     assert by_name["time_limit"]["optional"] and by_name["time_limit"]["default"] is None

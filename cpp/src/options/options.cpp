@@ -222,27 +222,6 @@ std::string shown(const OptionValue& v) {
     return "unset";
 }
 
-/// The range as the docs show it: "2 .. 100000", "0 .. 1", "> 0", ">= 1".
-std::string range_text(const OptionRecord& r) {
-    std::ostringstream s;
-    switch (r.type) {
-        case OptionType::boolean: return "true, false";
-        case OptionType::choice: {
-            std::string out;
-            for (const std::string& c : r.choices) out += (out.empty() ? "" : ", ") + ("`\"" + c + "\"`");
-            return out;
-        }
-        case OptionType::whole:
-            if (r.whole_upper == std::numeric_limits<std::uint64_t>::max()) return ">= " + std::to_string(r.whole_lower);
-            return std::to_string(r.whole_lower) + " .. " + std::to_string(r.whole_upper);
-        case OptionType::real:
-            if (std::isinf(r.upper)) s << (r.lower_open ? "> " : ">= ") << r.lower;
-            else s << r.lower << " .. " << r.upper;
-            return s.str();
-    }
-    return {};
-}
-
 void validate_stage(const PlannerOptions& o, std::optional<OptionStage> stage) {
     for (const OptionRecord& r : option_table()) {
         if (stage && r.stage != *stage) continue;
@@ -284,6 +263,26 @@ std::string OptionRecord::default_text() const {
         return s.str();
     }
     return shown(v);
+}
+
+std::string OptionRecord::range_text() const {
+    std::ostringstream s;
+    switch (type) {
+        case OptionType::boolean: return "true, false";
+        case OptionType::choice: {
+            std::string out;
+            for (const std::string& c : choices) out += (out.empty() ? "" : ", ") + ("`\"" + c + "\"`");
+            return out;
+        }
+        case OptionType::whole:
+            if (whole_upper == std::numeric_limits<std::uint64_t>::max()) return ">= " + std::to_string(whole_lower);
+            return std::to_string(whole_lower) + " .. " + std::to_string(whole_upper);
+        case OptionType::real:
+            if (std::isinf(upper)) s << (lower_open ? "> " : ">= ") << lower;
+            else s << lower << " .. " << upper;
+            return s.str();
+    }
+    return {};
 }
 
 std::string OptionRecord::check(const OptionValue& value) const {
@@ -347,7 +346,7 @@ std::string options_markdown() {
         // Names and booleans as code, numbers and the meaning of unset as text.
         std::string def = r.default_text();
         if (r.type == OptionType::choice || r.type == OptionType::boolean) def = "`" + def + "`";
-        out += std::string("| `") + r.name + "` | " + def + " | " + range_text(r) + " | " + r.description + " |\n";
+        out += std::string("| `") + r.name + "` | " + def + " | " + r.range_text() + " | " + r.description + " |\n";
     }
     return out;
 }

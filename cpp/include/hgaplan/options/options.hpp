@@ -102,6 +102,9 @@ struct OptionRecord {
     /// The default (PlannerOptions{}) as the documentation shows it: 100, 0.05, true, "hga",
     /// or unset_meaning.
     std::string default_text() const;
+    /// The accepted values as the documentation shows them: "2 .. 100000", "0 .. 1", "> 0",
+    /// ">= 1", "true, false", or the choices as markdown code.
+    std::string range_text() const;
     /// Empty when `value` (of the record's type) is in range, else the problem ("must be in
     /// [2, 100000], got 1"), without the field's name.
     std::string check(const OptionValue& value) const;
