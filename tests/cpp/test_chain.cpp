@@ -26,9 +26,9 @@ struct Stage {
 
     Stage(Scenario s, PlannerOptions o)
         : scenario(std::move(s)), options(resolve_options(o, scenario.robot)),
-          checker(scenario.workspace, scenario.robot), pool(options.threads) {
+          checker(scenario.workspace, scenario.robot), pool(options.genetic.threads) {
         const Vec2 start = end_effector(scenario.robot, scenario.start.data());
-        goals = plan_global_path(scenario.workspace, start, scenario.goal, options.route, *options.ig_spacing)
+        goals = plan_global_path(scenario.workspace, start, scenario.goal, options.global.route, *options.global.ig_spacing)
                     .intermediate_goals;
     }
 
@@ -49,7 +49,7 @@ struct Stage {
         MotionScratch scratch;
         for (std::size_t row = 1; row < r.configs.size(); ++row) {
             const Vec2 tip = end_effector(scenario.robot, r.configs[row].data());
-            CHECK((tip - goals[r.goal_of_row[row - 1]]).norm() <= *options.goal_tolerance);
+            CHECK((tip - goals[r.goal_of_row[row - 1]]).norm() <= *options.genetic.goal_tolerance);
             CHECK_FALSE(checker.collides(r.configs[row].data()));
             CHECK(check_motion(checker, r.configs[row - 1].data(), r.configs[row].data(), MotionCheckOptions{}, &scratch)
                       .free());
@@ -60,7 +60,7 @@ struct Stage {
 PlannerOptions tip_only(std::size_t goal_postures) {
     // The greedy tip-only chain of the paper's reading, which fails u_obstacle at seed 7 (IG 13).
     PlannerOptions o;
-    o.seed = 7;
+    o.genetic.seed = 7;
     o.body_guidance = false;
     o.backtracks = 0;
     o.goal_postures = goal_postures;
@@ -71,7 +71,7 @@ PlannerOptions tip_only(std::size_t goal_postures) {
 
 TEST_CASE("a forward chain that gets through has one row per IG, in order") {
     PlannerOptions o;
-    o.seed = 1;
+    o.genetic.seed = 1;
     Stage stage(example("three_obstacles"), o);
     const ChainResult r = stage.run();
     CHECK(r.status == PlanStatus::success);
@@ -99,7 +99,7 @@ TEST_CASE("a chain planned back from a goal posture meets the failed greedy chai
     stage.check_rows(r);
     // Deterministic for any thread count.
     PlannerOptions two = tip_only(4);
-    two.threads = 2;
+    two.genetic.threads = 2;
     Stage stage2(example("u_obstacle"), two);
     const ChainResult r2 = stage2.run();
     CHECK(r2.configs == r.configs);
@@ -108,7 +108,7 @@ TEST_CASE("a chain planned back from a goal posture meets the failed greedy chai
 
 TEST_CASE("a chain told to stop reports the time limit with the start as its only row") {
     PlannerOptions o;
-    o.seed = 1;
+    o.genetic.seed = 1;
     Stage stage(example("three_obstacles"), o);
     ChainHooks stop;
     stop.keep_going = [] { return false; };
@@ -120,10 +120,10 @@ TEST_CASE("a chain told to stop reports the time limit with the start as its onl
 
 TEST_CASE("with a goal configuration the chain ends on it exactly") {
     PlannerOptions o;
-    o.seed = 5;
+    o.genetic.seed = 5;
     Stage other(example("three_obstacles"), o);
     const std::vector<double> posture = other.run().configs.back();
-    o.seed = 3;
+    o.genetic.seed = 3;
     Stage stage(example("three_obstacles"), o);
     const ChainResult free = stage.run();
     REQUIRE(free.status == PlanStatus::success);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cstdint>
 #include <cstring>
 #include <set>
 #include <string>
@@ -73,9 +74,9 @@ TEST_CASE("plans succeed and every configuration and motion is valid") {
         REQUIRE(plan.per_goal.size() == n);
         CHECK(static_cast<std::size_t>(plan.configurations.cols()) == s.robot.dof());
         for (std::size_t i = 0; i < s.robot.dof(); ++i) CHECK(plan.configurations(0, Eigen::Index(i)) == s.start[i]);
-        CHECK(plan.options.goal_tolerance.has_value());
-        CHECK(plan.options.ig_spacing.has_value());
-        const double tol = *plan.options.goal_tolerance;
+        CHECK(plan.options.genetic.goal_tolerance.has_value());
+        CHECK(plan.options.global.ig_spacing.has_value());
+        const double tol = *plan.options.genetic.goal_tolerance;
         CHECK(tol == doctest::Approx(0.02 * s.robot.shortest_link()));
         CHECK((plan.intermediate_goals.back() - s.goal).norm() < 1e-9);
         const CollisionChecker checker(s.workspace, s.robot);
@@ -102,29 +103,73 @@ TEST_CASE("plans succeed and every configuration and motion is valid") {
 
 TEST_CASE("plans are bit-identical for 1, 2 and 4 threads; seeds matter") {
     Scenario s = parse_scenario(three_obstacles);
-    s.options.threads = 1;
+    s.options.genetic.threads = 1;
     const Plan one = Planner(s.options).plan(s);
     for (unsigned threads : {2u, 4u}) {
-        s.options.threads = threads;
+        s.options.genetic.threads = threads;
         CAPTURE(threads);
         CHECK(same_plan(one, Planner(s.options).plan(s)));
     }
-    s.options.threads = 1;
+    s.options.genetic.threads = 1;
     CHECK(same_plan(one, Planner(s.options).plan(s)));
-    s.options.seed = 2;
-    CHECK_FALSE(same_plan(one, Planner(s.options).plan(s)));
-    s.options.mode = GaMode::conventional;
-    s.options.threads = 1;
+    // The hga here reaches every IG with the first tier of its initial population (the kept
+    // posture moved onto the IG, no random draw), so its plan is the same for every seed; the
+    // conventional GA draws for every IG.
+    s.options.genetic.mode = GaMode::conventional;
+    s.options.genetic.threads = 1;
     const Plan c1 = Planner(s.options).plan(s);
-    s.options.threads = 4;
+    s.options.genetic.threads = 4;
     CHECK(same_plan(c1, Planner(s.options).plan(s)));
+    s.options.genetic.threads = 1;
+    s.options.genetic.seed = 2;
+    CHECK_FALSE(same_plan(c1, Planner(s.options).plan(s)));
+}
+
+namespace {
+
+// FNV-1a over the bytes of the configurations, start first.
+std::uint64_t configurations_hash(const Plan& plan) {
+    std::uint64_t h = 14695981039346656037ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(plan.configurations.data());
+    const std::size_t n = sizeof(double) * static_cast<std::size_t>(plan.configurations.size());
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+    return h;
+}
+
+}  // namespace
+
+// Golden test after Box2D's test_determinism.c: a plan's configurations hashed, one hash for 1, 2
+// and 4 threads. The hash is compared across thread counts, not pinned: the libm of Debian 12 and
+// 13 need not round every sin and cos alike, and one last bit changes the hash.
+TEST_CASE("golden: the configurations' hash is the same for 1, 2 and 4 threads") {
+    for (const GaMode mode : {GaMode::hga, GaMode::conventional}) {
+        Scenario s = parse_scenario(two_obstacles);
+        s.options.genetic.mode = mode;
+        s.options.genetic.threads = 1;
+        const Plan one = Planner(s.options).plan(s);
+        REQUIRE(one.success);
+        const std::uint64_t expected = configurations_hash(one);
+        MESSAGE(std::string(to_string(mode)) << ": " << one.configurations.rows() << " configurations, hash " << expected);
+        for (unsigned threads : {2u, 4u}) {
+            CAPTURE(threads);
+            s.options.genetic.threads = threads;
+            CHECK(configurations_hash(Planner(s.options).plan(s)) == expected);
+        }
+        if (mode == GaMode::conventional) {
+            // Random draws at every IG: another seed, another plan. (The hga reaches each IG of
+            // this scene without a draw, see above.)
+            s.options.genetic.threads = 1;
+            s.options.genetic.seed = 2;
+            CHECK(configurations_hash(Planner(s.options).plan(s)) != expected);
+        }
+    }
 }
 
 TEST_CASE("one planner serves several plans, also from two threads at once") {
     const Scenario a = parse_scenario(three_links);
     const Scenario b = parse_scenario(two_obstacles);
     PlannerOptions o;
-    o.threads = 2;
+    o.genetic.threads = 2;
     Planner planner(o);
     const Plan pa = planner.plan(a), pb = planner.plan(b);
     Plan qa, qb;
@@ -171,7 +216,7 @@ TEST_CASE("time limit, cancellation and progress") {
         if (events.empty() || events.back() != p.event) events.push_back(p.event);
         if (p.event == Progress::Event::generation && ++generations == 5) cancel = true;
     };
-    s.options.threads = 2;
+    s.options.genetic.threads = 2;
     Planner planner(s.options);
     CHECK_THROWS_AS(planner.plan(s, control), Cancelled);
     CHECK(generations == 5);
@@ -201,7 +246,7 @@ TEST_CASE("time limit, cancellation and progress") {
 
 TEST_CASE("configuration mode plans and still reports the motions re-checked") {
     Scenario s = parse_scenario(three_links);
-    s.options.collision_check = CollisionCheck::configuration;
+    s.options.genetic.collision_check = CollisionCheck::configuration;
     const Plan plan = hgaplan::plan(s);
     CHECK(plan.metrics.invalid_configurations == 0);
     CHECK(plan.metrics.goals_reached == plan.intermediate_goals.size());
@@ -216,7 +261,7 @@ TEST_CASE("configuration mode plans and still reports the motions re-checked") {
 
 TEST_CASE("bad options and scenarios throw ScenarioError") {
     PlannerOptions o;
-    o.population = 1;
+    o.genetic.population = 1;
     CHECK_THROWS_WITH_AS(Planner{o}, doctest::Contains("planner.population"), ScenarioError);
     Scenario s = parse_scenario(three_links);
     s.start = {0.0, 0.0};  // wrong size
@@ -259,6 +304,6 @@ TEST_CASE("a start at zero clearance fails at once, naming the contact") {
     CHECK(plan.status == PlanStatus::invalid_start);
     CHECK(plan.per_goal.empty());
     // The paper's configuration check does not stop there.
-    s.options.collision_check = CollisionCheck::configuration;
+    s.options.genetic.collision_check = CollisionCheck::configuration;
     CHECK(hgaplan::plan(s).reason.find("zero clearance") == std::string::npos);
 }

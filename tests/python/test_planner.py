@@ -119,11 +119,14 @@ def test_threads_do_not_change_the_result_and_seeds_do():
     one = hgaplan.plan(s, threads=1)
     two = hgaplan.plan(s, threads=2)
     again = hgaplan.plan(s, threads=1)
-    other = hgaplan.plan(s, seed=12345)
     np.testing.assert_array_equal(one.configurations, two.configurations)
     np.testing.assert_array_equal(one.configurations, again.configurations)
     assert [g["generations"] for g in one.per_goal] == [g["generations"] for g in two.per_goal]
-    assert not np.array_equal(one.configurations, other.configurations) or len(one.configurations) != len(
+    # The hga reaches every IG of this scene with the first tier of its initial population (the
+    # kept posture moved onto the IG: no random draw), so seeds show in the conventional GA.
+    first = hgaplan.plan(s, mode="conventional")
+    other = hgaplan.plan(s, mode="conventional", seed=12345)
+    assert not np.array_equal(first.configurations, other.configurations) or len(first.configurations) != len(
         other.configurations)
     assert other.options["seed"] == 12345
 
@@ -479,12 +482,12 @@ def test_goal_postures_rescue_a_greedy_chain_and_the_plan_rechecks():
 
 
 def test_a_goal_configuration_is_where_the_plan_ends():
-    # Another seed's final posture, 3 rad away in some joint from seed 3's: the plan of seed 3
-    # must now end on it exactly, every motion certified (shapely re-check).
+    # The conventional GA's final posture, far from the hga's in some joint: the hga's plan must
+    # now end on it exactly, every motion certified (shapely re-check).
     s = hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
     assert s.goal_configuration is None
     free = hgaplan.plan(s, seed=3)
-    posture = hgaplan.plan(s, seed=5).configurations[-1]
+    posture = hgaplan.plan(s, seed=5, mode="conventional").configurations[-1]
     assert np.abs(posture - free.configurations[-1]).max() > 1.0
     doc = json.loads(s.to_json())
     doc["goal_configuration"] = posture.tolist()

@@ -232,7 +232,7 @@ void ForwardChain::run() {
         }
         out_.status = PlanStatus::goals_not_reached;
         out_.reason = std::to_string(missed) + " of " + std::to_string(n) + " IGs not reached within " +
-                      std::to_string(options_.max_generations) + " generations (first: IG " +
+                      std::to_string(options_.genetic.max_generations) + " generations (first: IG " +
                       std::to_string(out_.goal_of_row[first] + 1) + ", distance " +
                       fmt(out_.per_goal[first].distance) + ")";
     }
@@ -259,7 +259,7 @@ private:
     std::optional<std::size_t> meeting_row(const ChainResult& forward, std::size_t prefix, std::size_t m,
                                            const std::vector<double>& q) const;
     bool joined(const std::vector<double>& a, const std::vector<double>& b) const {
-        if (options_.collision_check == CollisionCheck::configuration) return true;
+        if (options_.genetic.collision_check == CollisionCheck::configuration) return true;
         // The full budget of the final re-check: a joint accepted here must pass it.
         return check_motion(checker_, a.data(), b.data(), MotionCheckOptions{}, &scratch_).free();
     }
@@ -291,14 +291,14 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
     std::size_t prefix = 0;
     while (prefix < forward.per_goal.size() && forward.per_goal[prefix].reached) ++prefix;
 
-    PlannerOptions posture_options = options_;
+    GeneticOptions posture_options = options_.genetic;
     // A goal posture is any valid configuration on the goal: the motion to it is planned later.
     posture_options.collision_check = CollisionCheck::configuration;
     // Near full reach few postures touch the goal: moving offspring onto it (approach_target)
     // finds them where selection alone does not.
     posture_options.approach_rate = std::max(posture_options.approach_rate, 0.5);
     GeneticSolver posture_solver(checker_, posture_options, pool_);
-    GeneticSolver back_solver(checker_, options_, pool_);
+    GeneticSolver back_solver(checker_, options_.genetic, pool_);
     Work extra{0, 0};  // work of attempts that did not meet, counted on the last row
     std::size_t postures = 0, lowest = n - 1;  // the lowest IG a backward chain reached
     bool stopped = false;
@@ -398,7 +398,7 @@ bool BackwardSearch::run(ChainResult& forward, std::string& note) {
             const std::size_t start_row = low;  // on IG low - 1 (row 0: the start)
             std::vector<std::vector<double>> walk;
             std::vector<GoalStats> walk_stats;
-            GeneticSolver morph_solver(checker_, options_, pool_);
+            GeneticSolver morph_solver(checker_, options_.genetic, pool_);
             for (std::size_t m = low; m < n && !row; ++m) {
                 if (!hooks_.keep_going()) {
                     stopped = true;
@@ -493,7 +493,7 @@ ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vecto
                               const std::vector<double>* goal_configuration) {
     ChainResult out;
     out.configs.push_back(start);
-    GeneticSolver solver(checker_, options_, pool_);
+    GeneticSolver solver(checker_, options_.genetic, pool_);
     ForwardChain(solver, options_, goals, backbones, hooks, out).run();
     if (goals.empty()) return out;
     if (goal_configuration && out.status == PlanStatus::success && out.configs.back() != *goal_configuration) {
@@ -503,7 +503,7 @@ ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vecto
         out.reason = "the chain reached the goal in another posture than goal_configuration";
     }
     const bool retry = out.status == PlanStatus::goals_not_reached || out.status == PlanStatus::no_valid_configuration;
-    if (!retry || (!goal_configuration && (options_.mode != GaMode::hga || options_.goal_postures == 0))) return out;
+    if (!retry || (!goal_configuration && (options_.genetic.mode != GaMode::hga || options_.goal_postures == 0))) return out;
 
     const std::string forward_reason = out.reason;
     std::string note;

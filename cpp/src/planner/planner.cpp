@@ -63,15 +63,15 @@ std::string stuck_start(const CollisionChecker& checker, const std::vector<doubl
 
 PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot) {
     PlannerOptions o = options;
-    if (!o.goal_tolerance) o.goal_tolerance = 0.02 * robot.shortest_link();
-    if (!o.ig_spacing) o.ig_spacing = 0.5 * robot.mean_link();
+    if (!o.genetic.goal_tolerance) o.genetic.goal_tolerance = 0.02 * robot.shortest_link();
+    if (!o.global.ig_spacing) o.global.ig_spacing = 0.5 * robot.mean_link();
     o.validate();
     return o;
 }
 
 Planner::Planner(PlannerOptions options) : options_(std::move(options)) {
     options_.validate();
-    pool_ = std::make_unique<ThreadPool>(options_.threads);
+    pool_ = std::make_unique<ThreadPool>(options_.genetic.threads);
 }
 
 Planner::~Planner() = default;
@@ -93,14 +93,14 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
 
     const Vec2 start_point = end_effector(robot, scenario.start.data());
     const Clock::time_point tg = Clock::now();
-    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.route, *opts.ig_spacing);
+    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.global.route, *opts.global.ig_spacing);
     BodyGuide guide;
-    if (opts.body_guidance && opts.mode == GaMode::hga) {
+    if (opts.body_guidance && opts.genetic.mode == GaMode::hga) {
         std::vector<double> xy(2 * (k + 1));
         forward_into(robot, scenario.start.data(), xy.data());
         std::vector<Vec2> joints;
         for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-        guide = guide_body(global, scenario.workspace, robot, joints, opts.route, *opts.ig_spacing);
+        guide = guide_body(global, scenario.workspace, robot, joints, opts.global.route, *opts.global.ig_spacing);
     }
     plan.timings.global_seconds = seconds_since(tg);
     plan.free_links = global.decomposition.free_links;
@@ -126,7 +126,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
         status = PlanStatus::no_route;
         reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
                  ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
-    } else if (opts.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
+    } else if (opts.genetic.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
         status = PlanStatus::invalid_start;
     } else if (!guide.unreachable.empty()) {
         status = PlanStatus::unreachable;
@@ -200,7 +200,7 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
         status = PlanStatus::invalid_on_recheck;
         reason = std::to_string(m.invalid_configurations) + " configurations and " + std::to_string(m.invalid_motions) +
                  " motions are invalid on re-check";
-        if (opts.collision_check == CollisionCheck::configuration)
+        if (opts.genetic.collision_check == CollisionCheck::configuration)
             reason += " (collision_check = \"configuration\" does not check motions while planning)";
     }
     plan.success = status == PlanStatus::success;

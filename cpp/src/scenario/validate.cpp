@@ -180,7 +180,7 @@ void validate_scenario(const Scenario& s) {
         }
         const Contact at_goal = checker.check(g.data());
         if (at_goal.collides()) fail("goal_configuration", "the goal configuration is in collision: " + checker.describe(at_goal));
-        const double tolerance = s.options.goal_tolerance.value_or(0.02 * r.shortest_link());
+        const double tolerance = s.options.genetic.goal_tolerance.value_or(0.02 * r.shortest_link());
         const Vec2 tip = end_effector(r, g.data());
         if ((tip - s.goal).norm() > tolerance) {
             fail("goal_configuration", "its end effector is at " + fmt(tip) + ", " + fmt((tip - s.goal).norm()) +

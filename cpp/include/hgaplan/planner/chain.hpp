@@ -14,7 +14,7 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/genetic/genetic.hpp"
 #include "hgaplan/genetic/thread_pool.hpp"
-#include "hgaplan/planner/options.hpp"
+#include "hgaplan/options/options.hpp"
 #include "hgaplan/planner/plan.hpp"
 
 #include <cstddef>
