@@ -71,8 +71,8 @@ Eigen::VectorXd vector(const std::vector<double>& v) {
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-// The same keys as the "metrics" object of the JSON document.
-py::dict metrics_dict(const PlanMetrics& m) {
+// The trajectory's part of the metrics (what measure_trajectory fills).
+py::dict trajectory_dict(const PlanMetrics& m) {
     py::dict d;
     d["link_variation"] = vector(m.link_variation);
     d["average_variation"] = m.average_variation;
@@ -83,6 +83,12 @@ py::dict metrics_dict(const PlanMetrics& m) {
     d["min_clearance"] = m.min_clearance;
     d["invalid_configurations"] = m.invalid_configurations;
     d["invalid_motions"] = m.invalid_motions;
+    return d;
+}
+
+// The same keys as the "metrics" object of the JSON document.
+py::dict metrics_dict(const PlanMetrics& m) {
+    py::dict d = trajectory_dict(m);
     d["goals_reached"] = m.goals_reached;
     d["total_generations"] = m.total_generations;
     d["total_evaluations"] = m.total_evaluations;
@@ -234,16 +240,7 @@ goal_index (0-based), goal_count, generation, best_distance, best_valid, reached
             py::gil_scoped_release release;
             measure_trajectory(*h.checker, configs, m);
         }
-        py::dict d;
-        d["link_variation"] = vector(m.link_variation);
-        d["average_variation"] = m.average_variation;
-        d["joint_variation"] = vector(m.joint_variation);
-        d["total_joint_change"] = m.total_joint_change;
-        d["max_joint_change"] = m.max_joint_change;
-        d["end_effector_path_length"] = m.end_effector_path_length;
-        d["min_clearance"] = m.min_clearance;
-        d["invalid_configurations"] = m.invalid_configurations;
-        d["invalid_motions"] = m.invalid_motions;
+        py::dict d = trajectory_dict(m);
         d["waypoints"] = configs.size();
         return d;
     }, py::arg("scenario"), py::arg("configurations"),

@@ -1,5 +1,7 @@
 #include "hgaplan/planner/chain.hpp"
 
+#include "clock.hpp"
+
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -13,17 +15,10 @@ namespace hgaplan {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
+using detail::fmt;
+using detail::seconds_since;
 using Work = std::pair<std::size_t, std::size_t>;  // generations, evaluations
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string fmt(double v, int precision = 4) {
-    std::ostringstream s;
-    s.precision(precision);
-    s << v;
-    return s.str();
-}
 
 Work work_of(const std::vector<GoalStats>& goals) {
     Work w{0, 0};
@@ -246,7 +241,8 @@ public:
                    const std::vector<Vec2>& goals, const std::vector<std::vector<Vec2>>& backbones,
                    const ChainHooks& hooks, const std::vector<double>* goal_configuration)
         : checker_(checker), options_(options), pool_(pool), goals_(goals), backbones_(backbones), hooks_(hooks),
-          given_(goal_configuration) {}
+          given_(goal_configuration), posture_solver_(checker, posture_options(options), pool),
+          back_solver_(checker, options.genetic, pool) {}
 
     // Tries to join the reached prefix of `forward` to a backward chain; on success replaces its
     // rows and sets met, otherwise leaves its rows and adds the search's work to its last row.
@@ -254,9 +250,59 @@ public:
     bool run(ChainResult& forward, std::string& note);
 
 private:
+    // Rows of one chain, in the order planned, with the IG and the statistics of each.
+    struct Rows {
+        std::vector<std::vector<double>> configs;
+        std::vector<std::size_t> goals;
+        std::vector<GoalStats> stats;
+        void push(std::vector<double> q, std::size_t goal, const GoalStats& s) {
+            configs.push_back(std::move(q));
+            goals.push_back(goal);
+            stats.push_back(s);
+        }
+    };
+
+    // A goal posture must only be valid: the motion to it is planned later. Near full reach few
+    // postures touch the goal, and moving offspring onto it (approach_target) finds them where
+    // selection alone does not.
+    static GeneticOptions posture_options(const PlannerOptions& options) {
+        GeneticOptions o = options.genetic;
+        o.collision_check = CollisionCheck::configuration;
+        o.approach_rate = std::max(o.approach_rate, 0.5);
+        return o;
+    }
+    // The search's GA hook: the time limit and the progress report of IG `goal`.
+    GenerationHook hook_for(std::size_t goal) {
+        return [this, goal](std::size_t generation, const Evaluation& best) {
+            if (!hooks_.keep_going()) return false;
+            if (hooks_.report) hooks_.report(ChainHooks::Event::generation, goal, generation, &best, false);
+            return true;
+        };
+    }
+    // Runs one GA; a run that did not reach its IG (or was stopped) adds its work to extra_.
+    std::optional<GoalResult> solve(GeneticSolver& solver, const GoalQuery& query) {
+        GoalResult r = solver.solve(query, hook_for(query.index));
+        if (r.stopped) stopped_ = true;
+        if (r.stopped || !r.reached) {
+            extra_.first += r.generations;
+            extra_.second += r.evaluations;
+            return std::nullopt;
+        }
+        return r;
+    }
+    // Attempt a's posture on the goal (the given one, or a GA's), or none.
+    std::optional<GoalResult> goal_posture(const ChainResult& forward, std::size_t a);
+    // Walks back from the posture (back's only row) until a row meets the forward prefix; returns
+    // the forward row it meets, or none with back holding the chain down to its lowest IG.
+    std::optional<std::size_t> walk_back(const ChainResult& forward, std::size_t a, Rows& back);
+    // Where the chains overlap without a joining motion: walks the forward chain on from the row
+    // before the overlap, each step drawn toward the backward posture on its IG, until one joins.
+    // On success `walk` holds the new forward rows (from start_row on) and back is cut to the rows
+    // from the joined IG to the goal.
+    bool morph(const ChainResult& forward, std::size_t a, std::size_t start_row, Rows& back, Rows& walk);
     // The first prefix row (searching from the one on IG m + 2 down to the one on IG m - 2)
     // that one certified motion joins to q, or none.
-    std::optional<std::size_t> meeting_row(const ChainResult& forward, std::size_t prefix, std::size_t m,
+    std::optional<std::size_t> meeting_row(const ChainResult& forward, std::size_t m,
                                            const std::vector<double>& q) const;
     bool joined(const std::vector<double>& a, const std::vector<double>& b) const {
         if (options_.genetic.collision_check == CollisionCheck::configuration) return true;
@@ -271,13 +317,18 @@ private:
     const std::vector<std::vector<Vec2>>& backbones_;
     const ChainHooks& hooks_;
     const std::vector<double>* given_;  // the scenario's goal_configuration, or null
+    GeneticSolver posture_solver_;
+    GeneticSolver back_solver_;
     mutable MotionScratch scratch_;
+    std::size_t prefix_ = 0;    // the forward chain's reached rows: 0..prefix_, row r on IG r - 1
+    std::size_t lowest_ = 0;    // the lowest IG any backward chain reached
+    Work extra_{0, 0};          // work of attempts that did not meet, counted on the last row
+    bool stopped_ = false;      // the time limit (or the caller) stopped the search
 };
 
-std::optional<std::size_t> BackwardSearch::meeting_row(const ChainResult& forward, std::size_t prefix,
-                                                       std::size_t m, const std::vector<double>& q) const {
-    // Row r >= 1 is on IG goal_of_row[r - 1] = r - 1 within the reached prefix; row 0 is the start.
-    const std::size_t hi = std::min(prefix, m + 3);
+std::optional<std::size_t> BackwardSearch::meeting_row(const ChainResult& forward, std::size_t m,
+                                                       const std::vector<double>& q) const {
+    const std::size_t hi = std::min(prefix_, m + 3);
     const std::size_t lo = m >= 1 ? m - 1 : 0;
     for (std::size_t r = hi + 1; r-- > lo;) {
         if (joined(forward.configs[r], q)) return r;
@@ -285,202 +336,161 @@ std::optional<std::size_t> BackwardSearch::meeting_row(const ChainResult& forwar
     return std::nullopt;
 }
 
+std::optional<GoalResult> BackwardSearch::goal_posture(const ChainResult& forward, std::size_t a) {
+    const std::size_t n = goals_.size();
+    if (given_) {
+        GoalResult g;
+        g.best = *given_;
+        g.reached = true;
+        g.best_evaluation.valid = true;
+        g.best_evaluation.distance = (end_effector(checker_.robot(), given_->data()) - goals_[n - 1]).norm();
+        back_solver_.reset();
+        return g;
+    }
+    GoalQuery query;
+    query.target = goals_[n - 1];
+    query.previous = forward.configs[prefix_].data();
+    query.index = n - 1;
+    query.attempt = goal_posture_attempt + 3 * a;
+    query.fresh = true;
+    if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
+    // Every other search is drawn toward a posture of the forward chain (its last reached row,
+    // then rows further back): a goal posture in the chain's own class is one the chains can
+    // meet from. The others are free, for a posture of another class.
+    const std::size_t pull = 4 * (a / 2);
+    if (a % 2 == 0 && pull <= prefix_) query.posture = forward.configs[prefix_ - pull].data();
+    if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
+    std::optional<GoalResult> g = solve(posture_solver_, query);
+    if (g) back_solver_.restore(posture_solver_.snapshot());
+    return g;
+}
+
+std::optional<std::size_t> BackwardSearch::walk_back(const ChainResult& forward, std::size_t a, Rows& back) {
+    std::optional<std::size_t> row = meeting_row(forward, back.goals.back(), back.configs.back());
+    for (std::size_t m = back.goals.back(); !row && m-- > 0;) {
+        if (!hooks_.keep_going()) {
+            stopped_ = true;
+            break;
+        }
+        const Clock::time_point ti = Clock::now();
+        GoalQuery step;
+        step.target = goals_[m];
+        step.previous = back.configs.back().data();
+        step.index = m;
+        step.attempt = goal_posture_attempt + 3 * a + 1;
+        if (m < backbones_.size()) step.backbone = &backbones_[m];
+        // Over the forward chain's reached part, drawn toward its posture on the same IG
+        // (RRTConnect's connect step: grow toward the other tree).
+        if (m + 1 <= prefix_) step.posture = forward.configs[m + 1].data();
+        if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, m, 0, nullptr, false);
+        std::optional<GoalResult> r = solve(back_solver_, step);
+        if (hooks_.report && !stopped_)
+            hooks_.report(ChainHooks::Event::goal_finished, m, r ? r->generations : 0, r ? &r->best_evaluation : nullptr,
+                          r.has_value());
+        if (!r) break;
+        back.push(r->best, m, stats_of(*r, {0, 0}, ti));
+        lowest_ = std::min(lowest_, m);
+        row = meeting_row(forward, m, r->best);
+    }
+    return row;
+}
+
+bool BackwardSearch::morph(const ChainResult& forward, std::size_t a, std::size_t start_row, Rows& back, Rows& walk) {
+    const std::size_t n = goals_.size();
+    const std::size_t low = back.goals.back();
+    GeneticSolver solver(checker_, options_.genetic, pool_);
+    for (std::size_t m = low; m < n; ++m) {
+        if (!hooks_.keep_going()) {
+            stopped_ = true;
+            return false;
+        }
+        // back.configs[b] is on IG n - 1 - b.
+        const std::vector<double>& toward = back.configs[n - 1 - m];
+        const Clock::time_point ti = Clock::now();
+        GoalQuery step;
+        step.target = goals_[m];
+        step.previous = walk.configs.empty() ? forward.configs[start_row].data() : walk.configs.back().data();
+        step.index = m;
+        step.attempt = goal_posture_attempt + 3 * a + 2;
+        step.posture = toward.data();
+        if (m < backbones_.size()) step.backbone = &backbones_[m];
+        std::optional<GoalResult> r = solve(solver, step);
+        if (!r) return false;
+        walk.push(r->best, m, stats_of(*r, {0, 0}, ti));
+        if (joined(walk.configs.back(), toward)) {
+            back.configs.resize(n - m);
+            back.goals.resize(n - m);
+            back.stats.resize(n - m);
+            return true;
+        }
+    }
+    return false;
+}
+
 bool BackwardSearch::run(ChainResult& forward, std::string& note) {
     const std::size_t n = goals_.size();
-    // The reached prefix: rows 0..prefix, row r on IG r - 1 (the forward chain's rows are in IG order).
-    std::size_t prefix = 0;
-    while (prefix < forward.per_goal.size() && forward.per_goal[prefix].reached) ++prefix;
-
-    GeneticOptions posture_options = options_.genetic;
-    // A goal posture is any valid configuration on the goal: the motion to it is planned later.
-    posture_options.collision_check = CollisionCheck::configuration;
-    // Near full reach few postures touch the goal: moving offspring onto it (approach_target)
-    // finds them where selection alone does not.
-    posture_options.approach_rate = std::max(posture_options.approach_rate, 0.5);
-    GeneticSolver posture_solver(checker_, posture_options, pool_);
-    GeneticSolver back_solver(checker_, options_.genetic, pool_);
-    Work extra{0, 0};  // work of attempts that did not meet, counted on the last row
-    std::size_t postures = 0, lowest = n - 1;  // the lowest IG a backward chain reached
-    bool stopped = false;
-    auto hook_for = [&](std::size_t goal) {
-        return [&, goal](std::size_t generation, const Evaluation& best) {
-            if (!hooks_.keep_going()) return false;
-            if (hooks_.report) hooks_.report(ChainHooks::Event::generation, goal, generation, &best, false);
-            return true;
-        };
-    };
+    while (prefix_ < forward.per_goal.size() && forward.per_goal[prefix_].reached) ++prefix_;
+    lowest_ = n - 1;
+    std::size_t postures = 0;
     // With a goal_configuration every attempt starts from it (at least one attempt).
     const std::size_t attempts = given_ ? std::max<std::size_t>(1, options_.goal_postures) : options_.goal_postures;
-    for (std::size_t a = 0; a < attempts && !stopped; ++a) {
+    for (std::size_t a = 0; a < attempts && !stopped_; ++a) {
         if (!hooks_.keep_going()) {
-            stopped = true;
+            stopped_ = true;
             break;
         }
         const Clock::time_point tg = Clock::now();
-        GoalResult g;
-        if (given_) {
-            g.best = *given_;
-            g.reached = true;
-            g.best_evaluation.valid = true;
-            g.best_evaluation.distance = (end_effector(checker_.robot(), given_->data()) - goals_[n - 1]).norm();
-            back_solver.reset();
-        } else {
-            GoalQuery query;
-            query.target = goals_[n - 1];
-            query.previous = forward.configs[prefix].data();
-            query.index = n - 1;
-            query.attempt = goal_posture_attempt + 3 * a;
-            query.fresh = true;
-            if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
-            // Every other search is drawn toward a posture of the forward chain (its last reached
-            // row, then rows further back): a goal posture in the chain's own class is one the
-            // chains can meet from. The others are free, for a posture of another class.
-            const std::size_t pull = 4 * (a / 2);
-            if (a % 2 == 0 && pull <= prefix) query.posture = forward.configs[prefix - pull].data();
-            if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
-            g = posture_solver.solve(query, hook_for(n - 1));
-            if (g.stopped) {
-                stopped = true;
-                extra.first += g.generations;
-                extra.second += g.evaluations;
-                break;
-            }
-            if (!g.reached) {
-                extra.first += g.generations;
-                extra.second += g.evaluations;
-                continue;
-            }
-            back_solver.restore(posture_solver.snapshot());
-        }
+        const std::optional<GoalResult> g = goal_posture(forward, a);
+        if (!g) continue;
         ++postures;
-        // Walk back from the posture: rows of the backward chain, goal first.
-        std::vector<std::vector<double>> back{g.best};
-        std::vector<std::size_t> back_goal{n - 1};
-        std::vector<GoalStats> back_stats{stats_of(g, {0, 0}, tg)};
-        std::size_t low = n - 1;  // the lowest IG this backward chain reached
-        std::optional<std::size_t> row = meeting_row(forward, prefix, n - 1, g.best);
-        for (std::size_t m = n - 1; !row && m-- > 0;) {
-            if (!hooks_.keep_going()) {
-                stopped = true;
-                break;
-            }
-            const Clock::time_point ti = Clock::now();
-            GoalQuery step;
-            step.target = goals_[m];
-            step.previous = back.back().data();
-            step.index = m;
-            step.attempt = goal_posture_attempt + 3 * a + 1;
-            if (m < backbones_.size()) step.backbone = &backbones_[m];
-            // Over the forward chain's reached part, drawn toward its posture on the same IG
-            // (RRTConnect's connect step: grow toward the other tree).
-            if (m + 1 <= prefix) step.posture = forward.configs[m + 1].data();
-            if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, m, 0, nullptr, false);
-            GoalResult r = back_solver.solve(step, hook_for(m));
-            if (hooks_.report && !r.stopped)
-                hooks_.report(ChainHooks::Event::goal_finished, m, r.generations, &r.best_evaluation, r.reached);
-            if (r.stopped || !r.reached) {
-                stopped = r.stopped;
-                extra.first += r.generations;
-                extra.second += r.evaluations;
-                break;
-            }
-            back.push_back(r.best);
-            back_goal.push_back(m);
-            back_stats.push_back(stats_of(r, {0, 0}, ti));
-            low = m;
-            lowest = std::min(lowest, m);
-            row = meeting_row(forward, prefix, m, r.best);
-        }
-        if (!row && !stopped && low <= prefix) {
-            // The chains overlap but no single motion joins them (the postures differ along the
-            // whole overlap): walk the forward chain on from the row before the overlap, each
-            // step drawn toward the backward chain's posture on that IG, until one joins.
-            const std::size_t start_row = low;  // on IG low - 1 (row 0: the start)
-            std::vector<std::vector<double>> walk;
-            std::vector<GoalStats> walk_stats;
-            GeneticSolver morph_solver(checker_, options_.genetic, pool_);
-            for (std::size_t m = low; m < n && !row; ++m) {
-                if (!hooks_.keep_going()) {
-                    stopped = true;
-                    break;
-                }
-                // back[b] is on IG n - 1 - b.
-                const std::vector<double>& toward = back[n - 1 - m];
-                const Clock::time_point ti = Clock::now();
-                GoalQuery step;
-                step.target = goals_[m];
-                step.previous = walk.empty() ? forward.configs[start_row].data() : walk.back().data();
-                step.index = m;
-                step.attempt = goal_posture_attempt + 3 * a + 2;
-                step.posture = toward.data();
-                if (m < backbones_.size()) step.backbone = &backbones_[m];
-                GoalResult r = morph_solver.solve(step, hook_for(m));
-                if (r.stopped || !r.reached) {
-                    stopped = r.stopped;
-                    extra.first += r.generations;
-                    extra.second += r.evaluations;
-                    break;
-                }
-                walk.push_back(r.best);
-                walk_stats.push_back(stats_of(r, {0, 0}, ti));
-                if (joined(walk.back(), toward)) {
-                    // Forward rows 0..start_row, the walk on IGs low..m, then the backward
-                    // chain from its posture on IG m (a second row on that IG) to the goal.
-                    forward.configs.resize(start_row + 1);
-                    forward.per_goal.resize(start_row);
-                    forward.goal_of_row.resize(start_row);
-                    for (std::size_t w = 0; w < walk.size(); ++w) {
-                        forward.configs.push_back(std::move(walk[w]));
-                        forward.goal_of_row.push_back(low + w);
-                        forward.per_goal.push_back(walk_stats[w]);
-                    }
-                    back.resize(n - m);
-                    back_goal.resize(n - m);
-                    back_stats.resize(n - m);
-                    row = forward.configs.size() - 1;
-                }
-            }
-            if (!row) {
-                const Work w = work_of(walk_stats);
-                extra.first += w.first;
-                extra.second += w.second;
-            }
-        }
+        Rows back, walk;
+        back.push(g->best, n - 1, stats_of(*g, {0, 0}, tg));
+        std::optional<std::size_t> row = walk_back(forward, a, back);
+        const std::size_t low = back.goals.back();
+        if (!row && !stopped_ && low <= prefix_ && morph(forward, a, low, back, walk)) row = low;
         if (row) {
-            // Forward rows 0..row, then the backward chain from the meeting posture to the goal.
+            // Forward rows 0..row, the morph walk if any, then the backward chain from the
+            // meeting posture to the goal.
             forward.configs.resize(*row + 1);
             forward.per_goal.resize(*row);
             forward.goal_of_row.resize(*row);
-            for (std::size_t b = back.size(); b-- > 0;) {
-                forward.configs.push_back(std::move(back[b]));
-                forward.goal_of_row.push_back(back_goal[b]);
-                forward.per_goal.push_back(back_stats[b]);
+            for (std::size_t w = 0; w < walk.configs.size(); ++w) {
+                forward.configs.push_back(std::move(walk.configs[w]));
+                forward.goal_of_row.push_back(walk.goals[w]);
+                forward.per_goal.push_back(walk.stats[w]);
             }
-            forward.per_goal.back().generations += extra.first;
-            forward.per_goal.back().evaluations += extra.second;
+            for (std::size_t b = back.configs.size(); b-- > 0;) {
+                forward.configs.push_back(std::move(back.configs[b]));
+                forward.goal_of_row.push_back(back.goals[b]);
+                forward.per_goal.push_back(back.stats[b]);
+            }
+            forward.per_goal.back().generations += extra_.first;
+            forward.per_goal.back().evaluations += extra_.second;
             forward.goal_postures = postures;
             forward.met = true;
             return false;
         }
-        const Work w = work_of(back_stats);
-        extra.first += w.first;
-        extra.second += w.second;
+        for (const Rows* rows : {&back, &walk}) {
+            const Work w = work_of(rows->stats);
+            extra_.first += w.first;
+            extra_.second += w.second;
+        }
     }
     // Not met: the forward chain stays as it was, with the backward search's work on its last
     // row (none when it broke at IG 1: the start has no row of its own).
     if (!forward.per_goal.empty()) {
-        forward.per_goal.back().generations += extra.first;
-        forward.per_goal.back().evaluations += extra.second;
+        forward.per_goal.back().generations += extra_.first;
+        forward.per_goal.back().evaluations += extra_.second;
     }
     forward.goal_postures = postures;
     if (postures == 0) {
         note = std::to_string(options_.goal_postures) + " searches found no valid posture on the goal";
     } else {
         note = std::to_string(postures) + " goal postures tried; the chains back from them got down to IG " +
-               std::to_string(lowest + 1) + " without meeting the chain from the start (reached up to IG " +
-               std::to_string(prefix) + ")";
+               std::to_string(lowest_ + 1) + " without meeting the chain from the start (reached up to IG " +
+               std::to_string(prefix_) + ")";
     }
-    return stopped;
+    return stopped_;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "hgaplan/planner/planner.hpp"
 
+#include "clock.hpp"
+
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/errors.hpp"
@@ -19,16 +21,9 @@ namespace hgaplan {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string fmt(double v, int precision = 4) {
-    std::ostringstream s;
-    s.precision(precision);
-    s << v;
-    return s.str();
-}
+using detail::Clock;
+using detail::fmt;
+using detail::seconds_since;
 
 }  // namespace
 
