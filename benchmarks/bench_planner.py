@@ -72,7 +72,7 @@ def modes(examples, seeds):
         s = hgaplan.load_scenario(hgaplan.example_path(name))
         summary = {}
         for mode, variant in VARIANTS.items():
-            rows = [run(s, seed=seed, threads=1, backtracks=0, goal_postures=0, **variant) for seed in seeds]
+            rows = [run(s, seed=seed, threads=1, **{"backtracks": 0, "goal_postures": 0, **variant}) for seed in seeds]
             m = {key: median([r[key] for r in rows]) for key in rows[0] if key != "success"}
             ok = sum(r["success"] for r in rows)
             # The same with the default backtracking budget: success only.
@@ -106,12 +106,15 @@ def modes(examples, seeds):
 
 def threads(example, seeds, population):
     load = load_average()[0]
-    print(f"2. threads 1 versus 2 at population {population} ({example}, medians over seeds; "
+    print(f"2. threads 1 versus 2 at population {population} ({example}, conventional GA, medians over seeds; "
           f"{os.cpu_count()} cores, load average {load:.1f}: a loaded machine cannot show the scaling)")
+    # The conventional GA runs generations at every IG. The hga with its defaults reaches most
+    # IGs with the first tier of its initial population (two evaluations), which leaves the
+    # threads nothing to share and measures their start-up instead.
     s = hgaplan.load_scenario(hgaplan.example_path(example))
     rates = {}
     for t in (1, 2):
-        rows = [run(s, seed=seed, threads=t, population=population) for seed in seeds]
+        rows = [run(s, seed=seed, threads=t, population=population, mode="conventional") for seed in seeds]
         rates[t] = median([r["evals_per_second"] for r in rows])
         print(f"   threads {t}: {rates[t]:.3g} evaluations/s, plan {median([r['seconds'] for r in rows]) * 1e3:.0f} ms")
     ratio = rates[2] / rates[1]

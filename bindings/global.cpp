@@ -2,6 +2,8 @@
 // Thin: conversion to numpy at the boundary, the GIL released around the geometry.
 #include "common.hpp"
 
+#include "hgaplan/planner/global_stage.hpp"
+
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
@@ -75,10 +77,6 @@ Channel make_channel(const Decomposition& d, int first_region, const std::vector
         c.cross(d, l);
     }
     return c;
-}
-
-Vec2 scenario_start_point(const ScenarioHandle& h) {
-    return end_effector(h.scenario.robot, h.scenario.start.data());
 }
 
 }  // namespace
@@ -213,11 +211,12 @@ equal steps of at most spacing along its length; the last point is the polyline'
           py::arg("route"), py::arg("spacing"), "intermediate_goals() of a Route's points.");
 
     m.def("plan_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
-        const RouteKind k = kind ? route_kind(*kind) : h.scenario.options.global.route;
-        const double s = spacing ? *spacing : h.scenario.options.global.ig_spacing.value_or(0.5 * h.scenario.robot.mean_link());
-        const Vec2 start = scenario_start_point(h);
+        PlannerOptions o = h.scenario.options;
+        if (kind) o.global.route = route_kind(*kind);
+        if (spacing) o.global.ig_spacing = *spacing;
+        o.body_guidance = false;  // the paper's tip route; body_global_path gives the other
         py::gil_scoped_release release;
-        return plan_global_path(h.scenario.workspace, start, h.scenario.goal, k, s);
+        return plan_global_stage(h.scenario, o).path;
     }, py::arg("scenario"), py::arg("kind") = py::none(), py::arg("spacing") = py::none(), R"pbdoc(The global
 planner for a scenario: from the start configuration's end effector to the goal. kind and spacing
 default to the scenario's planner.route and planner.ig_spacing (else half the mean link length).)pbdoc");
@@ -258,20 +257,18 @@ that crosses `links` in order, each crossed margin * its length from its ends; (
 `goal` that a body of length `reach` fixed at `base`, starting in the class (first_region, links),
 can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc");
     m.def("body_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
-        const Scenario& sc = h.scenario;
-        const RouteKind k = kind ? route_kind(*kind) : sc.options.global.route;
-        const double s = spacing ? *spacing : sc.options.global.ig_spacing.value_or(0.5 * sc.robot.mean_link());
-        GlobalPath global;
-        BodyGuide guide;
+        PlannerOptions o = h.scenario.options;
+        if (kind) o.global.route = route_kind(*kind);
+        if (spacing) o.global.ig_spacing = *spacing;
+        o.body_guidance = true;
+        o.genetic.mode = GaMode::hga;
+        GlobalStage stage;
         {
             py::gil_scoped_release release;
-            global = plan_global_path(sc.workspace, scenario_start_point(h), sc.goal, k, s);
-            std::vector<double> xy(2 * (sc.robot.dof() + 1));
-            forward_into(sc.robot, sc.start.data(), xy.data());
-            std::vector<Vec2> joints;
-            for (std::size_t j = 0; j <= sc.robot.dof(); ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-            guide = guide_body(global, sc.workspace, sc.robot, joints, k, s);
+            stage = plan_global_stage(h.scenario, o);
         }
+        const GlobalPath& global = stage.path;
+        const BodyGuide& guide = stage.guide;
         py::list backbones;
         for (const auto& b : guide.backbones) backbones.append(points_array(b));
         py::dict info;

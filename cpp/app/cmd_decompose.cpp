@@ -2,6 +2,8 @@
 // goals, as JSON.
 #include "commands.hpp"
 
+#include "hgaplan/planner/global_stage.hpp"
+
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
@@ -75,9 +77,8 @@ int run_decompose(const std::vector<std::string>& args) {
         PlannerOptions& opts = scenario.options;
         if (route_option->count() > 0) apply_flag(opts, *find_option("route"), route_flag);
         if (spacing_option->count() > 0) apply_flag(opts, *find_option("ig_spacing"), spacing_flag);
-        const double spacing = opts.global.ig_spacing.value_or(0.5 * scenario.robot.mean_link());
-        const Vec2 start = end_effector(scenario.robot, scenario.start.data());
-        const GlobalPath path = plan_global_path(scenario.workspace, start, scenario.goal, opts.global.route, spacing);
+        opts.body_guidance = false;  // decompose shows the paper's global planner: the tip's route
+        const GlobalPath path = plan_global_stage(scenario, opts).path;
         const Decomposition& d = path.decomposition;
 
         nlohmann::json out;
@@ -90,7 +91,7 @@ int run_decompose(const std::vector<std::string>& args) {
         out["free_links"] = std::move(links);
         out["regions"] = std::move(regions);
         out["edges"] = std::move(edges);
-        out["start"] = point_json(start);
+        out["start"] = point_json(end_effector(scenario.robot, scenario.start.data()));
         out["goal"] = point_json(scenario.goal);
         out["start_region"] = path.start_region;
         out["goal_region"] = path.goal_region;
@@ -99,7 +100,7 @@ int run_decompose(const std::vector<std::string>& args) {
         out["route_links"] = path.route.links;
         out["route_regions"] = path.route.regions;
         out["route_length"] = path.route.length;
-        out["ig_spacing"] = spacing;
+        out["ig_spacing"] = resolved_ig_spacing(opts, scenario.robot);
         out["intermediate_goals"] = points_json(path.intermediate_goals);
 
         const std::string text = out.dump(1) + "\n";

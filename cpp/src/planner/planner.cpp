@@ -6,6 +6,7 @@
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/planner/chain.hpp"
+#include "hgaplan/planner/global_stage.hpp"
 #include "hgaplan/planner/trajectory.hpp"
 #include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
@@ -59,7 +60,7 @@ std::string stuck_start(const CollisionChecker& checker, const std::vector<doubl
 PlannerOptions resolve_options(const PlannerOptions& options, const Robot& robot) {
     PlannerOptions o = options;
     if (!o.genetic.goal_tolerance) o.genetic.goal_tolerance = 0.02 * robot.shortest_link();
-    if (!o.global.ig_spacing) o.global.ig_spacing = 0.5 * robot.mean_link();
+    o.global.ig_spacing = resolved_ig_spacing(o, robot);
     o.validate();
     return o;
 }
@@ -86,17 +87,10 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     CollisionChecker checker(scenario.workspace, robot);
     std::vector<std::vector<double>> configs{scenario.start};
 
-    const Vec2 start_point = end_effector(robot, scenario.start.data());
     const Clock::time_point tg = Clock::now();
-    GlobalPath global = plan_global_path(scenario.workspace, start_point, scenario.goal, opts.global.route, *opts.global.ig_spacing);
-    BodyGuide guide;
-    if (opts.body_guidance && opts.genetic.mode == GaMode::hga) {
-        std::vector<double> xy(2 * (k + 1));
-        forward_into(robot, scenario.start.data(), xy.data());
-        std::vector<Vec2> joints;
-        for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-        guide = guide_body(global, scenario.workspace, robot, joints, opts.global.route, *opts.global.ig_spacing);
-    }
+    const GlobalStage stage = plan_global_stage(scenario, opts);
+    const GlobalPath& global = stage.path;
+    const BodyGuide& guide = stage.guide;
     plan.timings.global_seconds = seconds_since(tg);
     plan.free_links = global.decomposition.free_links;
     plan.route = global.route.points;

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// The global stage of a plan, from a scenario and options: the one entry point the planner,
+/// `hga_plan decompose` and the Python bindings share.
+#include "hgaplan/global/backbone.hpp"
+#include "hgaplan/global/global_planner.hpp"
+#include "hgaplan/options/options.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+namespace hgaplan {
+
+/// What the global stage hands the local one.
+struct GlobalStage {
+    /// Decomposition, route and IGs (the body-aware route when `guide.body_route`).
+    GlobalPath path;
+    /// The body's guidance (empty without body guidance).
+    BodyGuide guide;
+};
+
+/// Plans the global stage of `scenario` with `options` (options.global.ig_spacing unset: half
+/// the mean link, as resolve_options sets it): the end effector's start point from the start
+/// configuration, plan_global_path, and, with body_guidance in hga mode, guide_body from the
+/// start posture's joints.
+GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options);
+
+/// The IG spacing a plan of `robot` with `options` uses: options.global.ig_spacing, or half the
+/// mean link length.
+double resolved_ig_spacing(const PlannerOptions& options, const Robot& robot);
+
+}  // namespace hgaplan

@@ -1,0 +1,30 @@
+#include "hgaplan/planner/global_stage.hpp"
+
+#include "hgaplan/kinematics/forward.hpp"
+
+#include <vector>
+
+namespace hgaplan {
+
+double resolved_ig_spacing(const PlannerOptions& options, const Robot& robot) {
+    return options.global.ig_spacing.value_or(0.5 * robot.mean_link());
+}
+
+GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options) {
+    const Robot& robot = scenario.robot;
+    const std::size_t k = robot.dof();
+    const double spacing = resolved_ig_spacing(options, robot);
+    std::vector<double> xy(2 * (k + 1));
+    forward_into(robot, scenario.start.data(), xy.data());
+    const Vec2 start_point(xy[2 * k], xy[2 * k + 1]);
+    GlobalStage stage;
+    stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing);
+    if (options.body_guidance && options.genetic.mode == GaMode::hga) {
+        std::vector<Vec2> joints;
+        for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
+        stage.guide = guide_body(stage.path, scenario.workspace, robot, joints, options.global.route, spacing);
+    }
+    return stage;
+}
+
+}  // namespace hgaplan
