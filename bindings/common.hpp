@@ -10,9 +10,12 @@
 
 namespace hgaplan::python {
 
+// A prepared problem (hgaplan::Problem: validated once, one checker) as Python sees it; the
+// scenario and checker fields are the problem's, for the binding files' convenience.
 struct ScenarioHandle {
-    explicit ScenarioHandle(Scenario s)
-        : scenario(std::move(s)), checker(std::make_shared<const CollisionChecker>(scenario.workspace, scenario.robot)) {}
+    explicit ScenarioHandle(Problem p)
+        : problem(std::move(p)), scenario(problem.scenario()), checker(problem.shared_checker()) {}
+    Problem problem;
     Scenario scenario;
     std::shared_ptr<const CollisionChecker> checker;
 };

@@ -113,7 +113,8 @@ PlannerOptions options_with(PlannerOptions base, const std::optional<std::string
 }
 
 // Runs planner.plan with the GIL released. `progress` is None or a callable taking a Progress.
-Plan run(Planner& planner, const Scenario& scenario, const py::object& progress) {
+// The problem's checker is the Scenario object's: nothing is validated or partitioned again.
+Plan run(Planner& planner, const Problem& problem, const py::object& progress) {
     using Clock = std::chrono::steady_clock;
     // Generation events come many times a second: the callback and the signal check see them
     // at most every 20 ms; every other event always.
@@ -130,7 +131,7 @@ Plan run(Planner& planner, const Scenario& scenario, const py::object& progress)
         if (has_callback) progress(progress_dict(p));
     };
     py::gil_scoped_release release;
-    return planner.plan(scenario, control);
+    return planner.plan(problem, control);
 }
 
 }  // namespace
@@ -217,7 +218,7 @@ serialised; use one per thread to plan in parallel.)pbdoc")
              "options_json: a JSON object of options over the defaults, e.g. '{\"seed\": 3}'.")
         .def_property_readonly("options_json", [](const Planner& p) { return planner_options_to_json(p.options()); })
         .def("plan", [](Planner& planner, const ScenarioHandle& h, const py::object& progress) {
-                 return run(planner, h.scenario, progress);
+                 return run(planner, h.problem, progress);
              },
              py::arg("scenario"), py::arg("progress") = py::none(),
              R"pbdoc(Plans the scenario. progress, if given, is called on this thread with a dict: event
@@ -250,10 +251,9 @@ straight joint-space motions, each certified by check_motion): the trajectory ke
 hga_ompl's paths.)pbdoc");
 
     m.def("_plan", [](const ScenarioHandle& h, const std::optional<std::string>& options_json, const py::object& progress) {
-              Scenario scenario = h.scenario;
-              scenario.options = options_with(scenario.options, options_json);
-              Planner planner(scenario.options);
-              return run(planner, scenario, progress);
+              const PlannerOptions options = options_with(h.scenario.options, options_json);
+              Planner planner(options);
+              return run(planner, h.problem, progress);
           },
           py::arg("scenario"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
           "Plans with the scenario's options, overridden by options_json. See hgaplan.plan.");

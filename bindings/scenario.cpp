@@ -213,9 +213,9 @@ near misses under ~0.02 units count as hits.)pbdoc");
 flag, summary, description, and choices for a str option), in the documentation's order. The names are
 the keyword arguments of hgaplan.plan and load_scenario and the keys of the planner block.)pbdoc");
 
-    m.def("parse_scenario", [](const std::string& text) { return std::make_shared<ScenarioHandle>(parse_scenario(text)); },
+    m.def("parse_scenario", [](const std::string& text) { return std::make_shared<ScenarioHandle>(parse_problem(text)); },
           py::arg("text"), "Parse and validate scenario JSON text. Raises ScenarioError.");
-    m.def("load_scenario_file", [](const std::string& path) { return std::make_shared<ScenarioHandle>(load_scenario(path)); },
+    m.def("load_scenario_file", [](const std::string& path) { return std::make_shared<ScenarioHandle>(load_problem(path)); },
           py::arg("path"), "Read, parse and validate a scenario file. Raises ScenarioError.");
 }
 

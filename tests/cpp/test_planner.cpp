@@ -307,3 +307,21 @@ TEST_CASE("a start at zero clearance fails at once, naming the contact") {
     s.options.genetic.collision_check = CollisionCheck::configuration;
     CHECK(hgaplan::plan(s).reason.find("zero clearance") == std::string::npos);
 }
+
+TEST_CASE("a prepared problem is validated once, shares its checker and plans as the scenario does") {
+    const Scenario s = parse_scenario(three_obstacles);
+    const Problem problem(s);
+    PlannerOptions other = s.options;
+    other.genetic.seed = 9;
+    const Problem again = problem.with_options(other);
+    CHECK(again.shared_checker() == problem.shared_checker());
+    CHECK(again.scenario().options.genetic.seed == 9);
+    other.genetic.population = 1;
+    CHECK_THROWS_WITH_AS(problem.with_options(other), doctest::Contains("planner.population"), ScenarioError);
+    Planner planner(s.options);
+    CHECK(same_plan(planner.plan(problem), planner.plan(s)));
+    Scenario bad = s;
+    bad.start = {0.0, 0.0};
+    CHECK_THROWS_WITH_AS(Problem{bad}, doctest::Contains("start"), ScenarioError);
+    CHECK_THROWS_WITH_AS(parse_problem("{}"), doctest::Contains("missing required key"), ScenarioError);
+}

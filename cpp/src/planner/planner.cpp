@@ -72,10 +72,13 @@ Planner::Planner(PlannerOptions options) : options_(std::move(options)) {
 
 Planner::~Planner() = default;
 
-Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
+Plan Planner::plan(const Scenario& scenario, const PlanControl& control) { return plan(Problem(scenario), control); }
+
+Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     std::lock_guard<std::mutex> lock(mutex_);
     const Clock::time_point t0 = Clock::now();
-    validate_scenario(scenario);
+    const Scenario& scenario = problem.scenario();
+    const CollisionChecker& checker = problem.checker();
     const Robot& robot = scenario.robot;
     const std::size_t k = robot.dof();
 
@@ -84,7 +87,6 @@ Plan Planner::plan(const Scenario& scenario, const PlanControl& control) {
     const PlannerOptions& opts = plan.options;
     const double time_limit = opts.time_limit.value_or(std::numeric_limits<double>::infinity());
 
-    CollisionChecker checker(scenario.workspace, robot);
     std::vector<std::vector<double>> configs{scenario.start};
 
     const Clock::time_point tg = Clock::now();

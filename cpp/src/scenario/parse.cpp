@@ -325,13 +325,36 @@ Scenario parse_scenario(const std::string& json_text) {
     return s;
 }
 
-Scenario load_scenario(const std::string& path) {
+namespace {
+
+// The file's text, or a ScenarioError naming the path.
+std::string read_text_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ScenarioError(path + ": cannot open the file");
     std::ostringstream buffer;
     buffer << in.rdbuf();
+    return buffer.str();
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+    const std::string text = read_text_file(path);
     try {
-        return parse_scenario(buffer.str());
+        return parse_scenario(text);
+    } catch (const ScenarioError& e) {
+        throw ScenarioError(path + ": " + e.what());
+    }
+}
+
+Problem parse_problem(const std::string& json_text) {
+    return Problem(read_scenario(parse_json(json_text, "scenario")));
+}
+
+Problem load_problem(const std::string& path) {
+    const std::string text = read_text_file(path);
+    try {
+        return parse_problem(text);
     } catch (const ScenarioError& e) {
         throw ScenarioError(path + ": " + e.what());
     }

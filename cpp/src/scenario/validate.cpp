@@ -7,6 +7,7 @@
 #include "hgaplan/scenario/scenario.hpp"
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 namespace hgaplan {
@@ -119,7 +120,7 @@ void validate_robot(const Scenario& s) {
 
 }  // namespace
 
-void validate_scenario(const Scenario& s) {
+std::shared_ptr<const CollisionChecker> validated_checker(const Scenario& s) {
     validate_bounds(s.workspace.bounds);
     if (s.workspace.obstacles.size() > ScenarioLimits::max_obstacles) fail("obstacles", "too many obstacles");
     std::size_t total = 0;
@@ -160,7 +161,10 @@ void validate_scenario(const Scenario& s) {
 
     s.options.validate();
 
-    const CollisionChecker checker(s.workspace, s.robot);
+    // The geometry is valid from here on, so the checker (its convex partition) can be built;
+    // it is the one the prepared problem keeps.
+    auto shared = std::make_shared<const CollisionChecker>(s.workspace, s.robot);
+    const CollisionChecker& checker = *shared;
     const Contact contact = checker.check(s.start.data());
     if (contact.collides()) fail("start", "the start configuration is in collision: " + checker.describe(contact));
 
@@ -187,6 +191,18 @@ void validate_scenario(const Scenario& s) {
                                            " from the goal " + fmt(s.goal) + " (goal_tolerance " + fmt(tolerance) + ")");
         }
     }
+    return shared;
+}
+
+void validate_scenario(const Scenario& s) { validated_checker(s); }
+
+Problem::Problem(Scenario scenario) : scenario_(std::move(scenario)), checker_(validated_checker(scenario_)) {}
+
+Problem Problem::with_options(const PlannerOptions& options) const {
+    options.validate();
+    Problem p = *this;
+    p.scenario_.options = options;
+    return p;
 }
 
 }  // namespace hgaplan

@@ -70,6 +70,9 @@ public:
     /// whatever control.progress throws.
     Plan plan(const Scenario& scenario, const PlanControl& control = {});
 
+    /// Plans a prepared problem (validated once, its checker shared) with this planner's options.
+    Plan plan(const Problem& problem, const PlanControl& control = {});
+
 private:
     PlannerOptions options_;
     std::unique_ptr<ThreadPool> pool_;

@@ -1,10 +1,12 @@
 #pragma once
 /// @file
 /// A planning problem: workspace, robot, start configuration, goal point and planner options.
+#include "hgaplan/collision/checker.hpp"
 #include "hgaplan/geometry/workspace.hpp"
 #include "hgaplan/options/options.hpp"
 #include "hgaplan/robot/robot.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +46,29 @@ struct Scenario {
 /// @throws ScenarioError naming the field and the problem.
 void validate_scenario(const Scenario& scenario);
 
+/// A prepared problem: a scenario validated once, with its collision checker (the convex
+/// partition of its obstacles) built once and shared by whatever plans or checks it: the
+/// Planner, the Python Scenario object, the bindings' checks. Copies share the checker.
+class Problem {
+public:
+    /// Validates `scenario` (as validate_scenario) and keeps the checker that validation built.
+    /// @throws ScenarioError naming the field and the problem.
+    explicit Problem(Scenario scenario);
+
+    const Scenario& scenario() const { return scenario_; }
+    const CollisionChecker& checker() const { return *checker_; }
+    const std::shared_ptr<const CollisionChecker>& shared_checker() const { return checker_; }
+
+    /// The same problem with other planner options (validated), sharing the checker: the
+    /// geometry does not depend on them.
+    /// @throws ScenarioError naming the option.
+    Problem with_options(const PlannerOptions& options) const;
+
+private:
+    Scenario scenario_;
+    std::shared_ptr<const CollisionChecker> checker_;
+};
+
 /// Parses scenario format v1 (JSON) and validates it. Unknown keys are errors.
 /// @throws ScenarioError ("line 3, column 7: ..." for malformed JSON).
 Scenario parse_scenario(const std::string& json_text);
@@ -51,6 +76,12 @@ Scenario parse_scenario(const std::string& json_text);
 /// Reads and parses a scenario file.
 /// @throws ScenarioError when the file cannot be read or is invalid.
 Scenario load_scenario(const std::string& path);
+
+/// parse_scenario and load_scenario as a prepared problem: validated once, the checker that
+/// validation built kept.
+/// @throws ScenarioError as they do.
+Problem parse_problem(const std::string& json_text);
+Problem load_problem(const std::string& path);
 
 /// Applies a JSON object of planner options ({"population": 50, ...}) on top of `options`,
 /// naming fields as "<context>.<key>". Unknown keys are errors.
