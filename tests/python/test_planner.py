@@ -303,7 +303,7 @@ def test_to_json_is_the_document_the_cli_writes(tmp_path):
     assert "plan: success" in r.stdout
     cli = json.loads(out.read_text())
     ours = json.loads(plan.to_json())
-    assert list(ours) == ["success", "reason", "configurations", "intermediate_goals", "route", "free_links",
+    assert list(ours) == ["success", "status", "reason", "configurations", "intermediate_goals", "route", "free_links",
                           "per_goal", "metrics", "timings", "options"]
     assert list(cli) == list(ours)
     assert _without_timings(cli) == _without_timings(ours)
