@@ -222,6 +222,40 @@ TEST_CASE("smoothness_weight adds the weighted joint change to the fitness") {
     }
 }
 
+TEST_CASE("an avoided posture is never the answer: the next one is at least the radius away") {
+    const CollisionChecker checker(three_obstacles(), six_links());
+    ThreadPool pool(1);
+    GeneticOptions o;
+    o.goal_tolerance = 0.02;
+    GeneticSolver solver(checker, o, pool);
+    const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
+    GoalQuery q;
+    q.target = Vec2(2.5, 2.0);
+    q.previous = start.data();
+    q.fresh = true;
+    std::vector<std::vector<double>> found;
+    auto mean_gap = [](const std::vector<double>& a, const std::vector<double>& b) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < a.size(); ++i) s += std::fabs(a[i] - b[i]);
+        return s / static_cast<double>(a.size());
+    };
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        q.attempt = 0;  // the same streams every time: only the avoided postures differ
+        if (!found.empty()) {
+            q.avoid = &found;
+            q.avoid_radius = 0.2;
+        }
+        const GoalResult r = solver.solve(q);
+        REQUIRE(r.reached);
+        CHECK(r.best_evaluation.valid);
+        for (const std::vector<double>& before : found) CHECK(mean_gap(r.best, before) >= 0.2);
+        found.push_back(r.best);
+    }
+    // Without the list the same query finds the first posture again.
+    q.avoid = nullptr;
+    CHECK(solver.solve(q).best == found.front());
+}
+
 TEST_CASE("the hook sees every generation and can stop a run") {
     const CollisionChecker checker(three_obstacles(), six_links());
     ThreadPool pool(1);

@@ -140,6 +140,16 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     if (query.backbone) extra += share * tolerance_ * e.body / (e.body + checker_.robot().mean_link());
     if (query.posture) extra += share * tolerance_ * e.posture / (e.posture + 0.1);
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
+    if (e.valid && query.avoid) {
+        for (const std::vector<double>& a : *query.avoid) {
+            double off = 0.0;
+            for (std::size_t i = 0; i < k_; ++i) off += std::fabs(q[i] - a[i]);
+            if (off < query.avoid_radius * static_cast<double>(k_)) {
+                e.valid = false;
+                break;
+            }
+        }
+    }
     if (e.valid && options_.collision_check == CollisionCheck::motion) {
         // A chromosome that could not survive selection even if valid is not worth the motion
         // certificate (the expensive part): it is recorded as unchecked and ranked invalid. It

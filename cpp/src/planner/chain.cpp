@@ -44,6 +44,10 @@ GoalStats stats_of(const GoalResult& r, Work undone, Clock::time_point ti) {
 // Random streams of the backward search, apart from every forward attempt (backtracking counts
 // those from 0 and is capped at 100000 steps).
 constexpr std::size_t goal_posture_attempt = std::size_t{1} << 20;
+// Goal postures of one backward search differ by at least this mean joint angle, radians. Without
+// it the four postures of a failed wrap-around plan were one and the same; 0.2 rad a joint is
+// well apart and still near enough for the searches drawn toward the forward chain.
+constexpr double distinct_posture_radius = 0.2;
 
 // The forward chain: the paper's greedy pass along the IGs, with backtracking
 // (PlannerOptions::backtracks).
@@ -319,6 +323,7 @@ private:
     const std::vector<double>* given_;  // the scenario's goal_configuration, or null
     GeneticSolver posture_solver_;
     GeneticSolver back_solver_;
+    std::vector<std::vector<double>> tried_;  // the goal postures found so far
     mutable MotionScratch scratch_;
     std::size_t prefix_ = 0;    // the forward chain's reached rows: 0..prefix_, row r on IG r - 1
     std::size_t lowest_ = 0;    // the lowest IG any backward chain reached
@@ -359,9 +364,19 @@ std::optional<GoalResult> BackwardSearch::goal_posture(const ChainResult& forwar
     // meet from. The others are free, for a posture of another class.
     const std::size_t pull = 4 * (a / 2);
     if (a % 2 == 0 && pull <= prefix_) query.posture = forward.configs[prefix_ - pull].data();
+    // Never near a posture tried before: the fitted and blended seeds are deterministic, so
+    // without this every attempt drawn the same way found the same posture and walked back the
+    // same chain that did not meet (measured on the suite's clutter and wrap-around scenes).
+    if (!tried_.empty()) {
+        query.avoid = &tried_;
+        query.avoid_radius = distinct_posture_radius;
+    }
     if (hooks_.report) hooks_.report(ChainHooks::Event::goal_started, n - 1, 0, nullptr, false);
     std::optional<GoalResult> g = solve(posture_solver_, query);
-    if (g) back_solver_.restore(posture_solver_.snapshot());
+    if (g) {
+        back_solver_.restore(posture_solver_.snapshot());
+        tried_.push_back(g->best);
+    }
     return g;
 }
 

@@ -55,7 +55,8 @@ struct Evaluation {
     /// sum_i |q_i - p_i| from the previous configuration, radians.
     double joint_change = 0.0;
     /// Inside the limits and collision-free (and, with collision_check = motion, the certified
-    /// straight motion from the previous configuration is collision-free).
+    /// straight motion from the previous configuration is collision-free), and not near a posture
+    /// the query avoids (GoalQuery::avoid).
     bool valid = false;
     /// False when the motion check was skipped because the chromosome could not survive
     /// selection (see GeneticSolver::evaluate); it then counts as invalid.
@@ -128,6 +129,12 @@ struct GoalQuery {
     /// share one tolerance when both are set), and the hga's initial population gains the
     /// posture blended from the previous configuration, moved onto the IG. Must outlive solve().
     const double* posture = nullptr;
+    /// Postures the answer must stay away from (our extension: the backward search's goal
+    /// postures already tried, so that every attempt starts from a new one), k angles each. A
+    /// chromosome whose mean |q_i - a_i| to one of them is below `avoid_radius` radians counts
+    /// as invalid. Null: none. Must outlive solve().
+    const std::vector<std::vector<double>>* avoid = nullptr;
+    double avoid_radius = 0.0;
 };
 
 /// The answer for one IG.
