@@ -231,6 +231,17 @@ default to the scenario's planner.route and planner.ig_spacing (else half the me
           py::arg("kind") = "midpoint", "The global planner on raw geometry (see decompose()).");
 
     // Body-aware global planning (our extension, see hgaplan/global/backbone.hpp).
+    auto guide_info = [](const BodyGuide& guide) {
+        py::list backbones;
+        for (const auto& b : guide.backbones) backbones.append(points_array(b));
+        py::dict info;
+        info["backbones"] = backbones;
+        info["needed_reach"] = guide.needed_reach;
+        info["body_route"] = guide.body_route;
+        info["unreachable"] = guide.unreachable;
+        info["goal_class"] = py::make_tuple(guide.goal_class.first_region, guide.goal_class.links);
+        return info;
+    };
     m.def("channel_of_polyline", [](const Decomposition& d, const Eigen::Ref<const PointArray>& points) -> py::object {
         const auto c = channel_of_polyline(d, to_points(points));
         if (!c) return py::none();
@@ -256,7 +267,7 @@ that crosses `links` in order, each crossed margin * its length from its ends; (
           py::arg("goal"), py::arg("reach"), py::arg("max_states") = 20000, R"pbdoc(A tip route from `tip` to
 `goal` that a body of length `reach` fixed at `base`, starting in the class (first_region, links),
 can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc");
-    m.def("body_global_path", [](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
+    m.def("body_global_path", [guide_info](const ScenarioHandle& h, std::optional<std::string> kind, std::optional<double> spacing) {
         PlannerOptions o = h.scenario.options;
         if (kind) o.global.route = route_kind(*kind);
         if (spacing) o.global.ig_spacing = *spacing;
@@ -267,20 +278,35 @@ can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc
             py::gil_scoped_release release;
             stage = plan_global_stage(h.scenario, o);
         }
-        const GlobalPath& global = stage.path;
-        const BodyGuide& guide = stage.guide;
-        py::list backbones;
-        for (const auto& b : guide.backbones) backbones.append(points_array(b));
-        py::dict info;
-        info["backbones"] = backbones;
-        info["needed_reach"] = guide.needed_reach;
-        info["body_route"] = guide.body_route;
-        info["unreachable"] = guide.unreachable;
-        return py::make_tuple(global, info);
+        return py::make_tuple(stage.path, guide_info(stage.guide));
     }, py::arg("scenario"), py::arg("kind") = py::none(), py::arg("spacing") = py::none(), R"pbdoc(The
 body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one (m, 2)
 array per IG, "needed_reach": per IG the geodesic length its body's class needs, "body_route":
-whether the route is the body-aware one, "unreachable": empty, or why an IG cannot be reached}).)pbdoc");
+whether the route is the body-aware one, "unreachable": empty, or why an IG cannot be reached,
+"goal_class": (first_region, links) of the body's class with the tip on the goal}).)pbdoc");
+    m.def("body_routes", [guide_info](const ScenarioHandle& h, std::size_t count) {
+        PlannerOptions o = h.scenario.options;
+        o.body_guidance = true;
+        o.genetic.mode = GaMode::hga;
+        std::vector<GlobalStage> stages;
+        {
+            py::gil_scoped_release release;
+            stages.push_back(plan_global_stage(h.scenario, o));
+            std::vector<BodyGuide> tried{stages.front().guide};
+            while (stages.size() < count) {
+                std::optional<GlobalStage> other = plan_alternative_stage(h.scenario, o, stages.front(), tried);
+                if (!other) break;
+                tried.push_back(other->guide);
+                stages.push_back(std::move(*other));
+            }
+        }
+        py::list out;
+        for (const GlobalStage& stage : stages) out.append(py::make_tuple(stage.path, guide_info(stage.guide)));
+        return out;
+    }, py::arg("scenario"), py::arg("count"), R"pbdoc(Up to `count` body routes of distinct classes, as the
+planner tries them (planner option routes): [(GlobalPath, info as body_global_path gives it)], the
+first body_global_path's, each next one alternative_body_guide's from those before it; fewer when
+no other class is found.)pbdoc");
     m.def("fit_backbone", [](const ScenarioHandle& h, const Eigen::Ref<const PointArray>& backbone) {
         std::vector<double> q(h.scenario.robot.dof());
         fit_backbone(h.scenario.robot, to_points(backbone), q.data());

@@ -457,7 +457,14 @@ def body_global_path(scenario: Scenario, kind: str | None = None, spacing: typin
     The body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one
     (m, 2) array per IG, "needed_reach": per IG the geodesic length its body's class needs,
     "body_route": whether the route is the body-aware one, "unreachable": empty, or why an IG
-    cannot be reached}).
+    cannot be reached, "goal_class": (first_region, links) of the body's class with the tip on
+    the goal}).
+    """
+def body_routes(scenario: Scenario, count: typing.SupportsInt) -> list:
+    """
+    Up to `count` body routes of distinct classes, as the planner tries them (planner option
+    routes): [(GlobalPath, info as body_global_path gives it)], the first body_global_path's, each
+    next one alternative_body_guide's from those before it; fewer when no other class is found.
     """
 def fit_backbone(scenario: Scenario, backbone: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"]) -> list[float]:
     """

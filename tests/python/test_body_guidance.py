@@ -161,3 +161,44 @@ def test_suite_instances_plan_and_recheck(name, instance):
     plan = hgaplan.plan(s, seed=1, threads=1, time_limit=20)
     assert plan.success, plan.reason
     assert recheck(s, plan) == (0, 0)
+
+
+def test_other_body_routes_are_of_other_classes_in_free_space_and_reach():
+    # clutter-6 instance 0: the first body route's chain fails at every seed; the planner's next
+    # routes (planner option routes) must each end in another class of the body.
+    doc = scenes.SUITE_CLASSES["clutter-6"](0)
+    s = hgaplan.load_scenario(doc)
+    routes = _core.body_routes(s, 4)
+    assert len(routes) >= 2
+    first, _ = _core.body_global_path(s)
+    np.testing.assert_allclose(routes[0][0].route.points, first.route.points)
+    free = free_space(doc).buffer(1e-9)
+    reach = sum(doc["robot"]["links"])
+    obstacles = [Polygon(o["vertices"]) for o in doc["obstacles"]]
+    for i, (path, info) in enumerate(routes):
+        points = path.route.points
+        assert free.contains(LineString(points))
+        np.testing.assert_allclose(points[0], plotting.arm_points(s, s.start)[-1], atol=1e-12)
+        np.testing.assert_allclose(points[-1], doc["goal"])
+        assert info["unreachable"] == "" and max(info["needed_reach"]) <= reach + 1e-9
+        for other, _ in routes[:i]:
+            # Reference for "another class": the loop out along one route and back along the
+            # other encloses an obstacle (homotopic paths with the same ends enclose none).
+            loop = shapely.make_valid(Polygon(np.vstack([points, other.route.points[::-1]])))
+            assert any(loop.contains(o.representative_point()) for o in obstacles), i
+    assert len({repr(info["goal_class"]) for _, info in routes}) == len(routes)
+
+
+def test_a_plan_whose_first_route_fails_is_planned_on_another():
+    doc = scenes.SUITE_CLASSES["clutter-6"](0)
+    s = hgaplan.load_scenario(doc)
+    one = hgaplan.plan(s, seed=1, routes=1)
+    assert not one.success
+    plan = hgaplan.plan(s, seed=1)
+    assert plan.success, plan.reason
+    assert recheck(s, plan) == (0, 0)
+    first, _ = _core.body_global_path(s)
+    # The plan reports the route it planned on, and its IGs are on that route.
+    assert plan.route.shape != first.route.points.shape or not np.allclose(plan.route, first.route.points)
+    route = LineString(plan.route)
+    assert max(route.distance(Point(p)) for p in plan.intermediate_goals) < 1e-9

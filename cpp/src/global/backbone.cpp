@@ -171,7 +171,10 @@ std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, c
 
 std::optional<Route> find_body_route(const Decomposition& route_d, const Decomposition& body_d, const Vec2& base,
                                      const Channel& body, const Vec2& tip, const Vec2& goal, double reach,
-                                     std::size_t max_states) {
+                                     std::size_t max_states, const std::vector<int>& penalised, double penalty) {
+    std::vector<char> penalised_link(route_d.free_links.size(), 0);
+    for (int l : penalised)
+        if (l >= 0 && static_cast<std::size_t>(l) < penalised_link.size()) penalised_link[static_cast<std::size_t>(l)] = 1;
     const int goal_region = route_d.locate(goal);
     const int tip_region = route_d.locate(tip);
     if (goal_region < 0 || tip_region < 0 || body.first_region < 0) return std::nullopt;
@@ -258,7 +261,8 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
                 }
             }
             if (!(least <= reach)) continue;
-            const double c = here.cost + (m - here.at).norm() * (1.0 + 4.0 * tightness(least));
+            const double c = here.cost + (m - here.at).norm() * (1.0 + 4.0 * tightness(least)) +
+                             (penalised_link[static_cast<std::size_t>(l)] ? penalty : 0.0);
             const std::vector<int> k = key(next, region);
             const auto found = seen.find(k);
             if (found != seen.end() && states[found->second].cost <= c) continue;
@@ -468,13 +472,19 @@ Polygon disc(const Vec2& c, double r, const Bounds& bounds) {
 
 }  // namespace
 
-BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
-                     const std::vector<Vec2>& joints, RouteKind kind, double spacing) {
+namespace {
+
+// guide_body, and with `tried` its alternative: the links those routes crossed (in the
+// decomposition searched) cost half the reach more, and a route ending in one of their classes
+// is no alternative (std::nullopt, `global` untouched).
+std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                                         const std::vector<Vec2>& joints, RouteKind kind, double spacing,
+                                         const std::vector<BodyGuide>* tried) {
     BodyGuide guide;
-    if (!global.found() || joints.size() < 2) return guide;
+    if (!global.found() || joints.size() < 2) return tried ? std::nullopt : std::optional<BodyGuide>(guide);
     const Decomposition& d = global.decomposition;
     const std::optional<Channel> body = channel_of_polyline(d, joints);
-    if (!body) return guide;
+    if (!body) return tried ? std::nullopt : std::optional<BodyGuide>(guide);
     const Vec2 base = joints.front(), tip = joints.back();
     const Vec2 goal = global.route.points.back();
     const double reach = robot.reach();
@@ -483,20 +493,29 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
     // fold up and unfold again, which a long arm cannot do among obstacles.
     std::optional<Route> route;
     bool round_disc = false;  // the route was found on the decomposition with the disc
+    std::vector<int> steer_off[2];  // links of tried routes: [0] without the disc, [1] with it
+    if (tried)
+        for (const BodyGuide& t : *tried)
+            steer_off[t.round_disc ? 1 : 0].insert(steer_off[t.round_disc ? 1 : 0].end(), t.searched_links.begin(),
+                                                    t.searched_links.end());
+    const double penalty = tried ? 0.5 * reach : 0.0;
     const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
     if (core >= 0.5 * robot.mean_link()) {
         Workspace cored = workspace;
         cored.obstacles.push_back(disc(base, core, workspace.bounds));
         try {
             const Decomposition around = decompose(cored);
-            route = find_body_route(around, d, base, *body, tip, goal, reach);
+            route = find_body_route(around, d, base, *body, tip, goal, reach, 20000, steer_off[1], penalty);
             round_disc = route.has_value();
         } catch (const std::exception&) {
             route.reset();  // a degenerate clipped disc: route without it
         }
     }
-    if (!route) route = find_body_route(d, base, *body, tip, goal, reach);
+    if (!route) route = find_body_route(d, d, base, *body, tip, goal, reach, 20000, steer_off[0], penalty);
+    if (!route && tried) return std::nullopt;
     if (route) {
+        guide.searched_links = route->links;
+        guide.round_disc = round_disc;
         // Its links are those of d only when found without the disc.
         if (kind == RouteKind::optimised && !round_disc) detail::optimise_crossings(d, *route, kDefaultRouteMargin);
         // Links and regions of the decomposition the plan reports (the route may have been
@@ -507,10 +526,20 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
             route->regions.insert(route->regions.end(), crossed->regions.begin(), crossed->regions.end());
         }
         guide.body_route = true;
+        if (tried) {
+            // Its class with the tip on the goal: the body's channel followed by the route.
+            std::vector<Vec2> whole = joints;
+            whole.insert(whole.end(), route->points.begin() + 1, route->points.end());
+            const std::optional<Channel> end = channel_of_polyline(d, whole);
+            if (!end) return std::nullopt;
+            for (const BodyGuide& t : *tried)
+                if (t.goal_class == *end) return std::nullopt;
+        }
         global.route = std::move(*route);
         global.intermediate_goals = intermediate_goals(global.route, spacing);
     }
     const std::vector<Channel> channels = channels_along(d, *body, global.route, global.intermediate_goals);
+    guide.goal_class = channels.empty() ? *body : channels.back();
     const std::size_t n = channels.size();
     for (std::size_t j = 0; j < n; ++j) {
         const Vec2& ig = global.intermediate_goals[j];
@@ -527,6 +556,19 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
         guide.backbones.push_back(taut_path(d, channels[j], base, ig, kDefaultRouteMargin));
     }
     return guide;
+}
+
+}  // namespace
+
+BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing) {
+    return *guide_body_impl(global, workspace, robot, joints, kind, spacing, nullptr);
+}
+
+std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                                                const std::vector<Vec2>& joints, RouteKind kind, double spacing,
+                                                const std::vector<BodyGuide>& tried) {
+    return guide_body_impl(global, workspace, robot, joints, kind, spacing, &tried);
 }
 
 }  // namespace hgaplan

@@ -193,6 +193,11 @@ std::vector<OptionRecord> make_table() {
         "hga: when the chain from the start fails, search up to this many valid postures on the goal and plan "
         "chains back from them until one certified motion joins them to it; 0 = the paper's single chain (our "
         "extension, see below)"));
+    t.push_back(whole<Top<&P::routes>>(
+        "routes", S::planner, 1, 16, "hga: body routes of other classes to try when the chain fails (1 = one route)",
+        "hga with body_guidance: when the chain from the start fails, plan it again on body routes of other "
+        "homotopy classes, up to this many routes in all, before the goal postures; 1 = the one route (our "
+        "extension, see below)"));
     t.push_back(choice<Genetic<&G::collision_check>, CollisionCheck>(
         "collision_check", S::genetic, 2, "check the motion to each configuration too, or the configuration alone",
         "`\"motion\"`: the configuration and the certified straight motion to it; `\"configuration\"`: the paper's "

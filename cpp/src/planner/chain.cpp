@@ -516,20 +516,37 @@ ChainPlanner::ChainPlanner(const CollisionChecker& checker, const PlannerOptions
 ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vector<Vec2>& goals,
                               const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
                               const std::vector<double>* goal_configuration) {
+    ChainResult out = forward(start, goals, backbones, hooks, goal_configuration);
+    meet(out, goals, backbones, hooks, goal_configuration);
+    return out;
+}
+
+ChainResult ChainPlanner::forward(const std::vector<double>& start, const std::vector<Vec2>& goals,
+                                  const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
+                                  const std::vector<double>* goal_configuration) {
     ChainResult out;
     out.configs.push_back(start);
     GeneticSolver solver(checker_, options_.genetic, pool_);
     ForwardChain(solver, options_, goals, backbones, hooks, out).run();
-    if (goals.empty()) return out;
-    if (goal_configuration && out.status == PlanStatus::success && out.configs.back() != *goal_configuration) {
+    if (!goals.empty() && goal_configuration && out.status == PlanStatus::success &&
+        out.configs.back() != *goal_configuration) {
         // On the goal, but in another posture than the one asked for: the backward search
         // from that posture joins it (at once when one motion does).
         out.status = PlanStatus::goals_not_reached;
         out.reason = "the chain reached the goal in another posture than goal_configuration";
     }
-    const bool retry = out.status == PlanStatus::goals_not_reached || out.status == PlanStatus::no_valid_configuration;
-    if (!retry || (!goal_configuration && (options_.genetic.mode != GaMode::hga || options_.goal_postures == 0))) return out;
+    return out;
+}
 
+bool ChainPlanner::mendable(const ChainResult& chain) {
+    return chain.status == PlanStatus::goals_not_reached || chain.status == PlanStatus::no_valid_configuration;
+}
+
+void ChainPlanner::meet(ChainResult& out, const std::vector<Vec2>& goals,
+                        const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
+                        const std::vector<double>* goal_configuration) {
+    if (goals.empty() || !mendable(out)) return;
+    if (!goal_configuration && (options_.genetic.mode != GaMode::hga || options_.goal_postures == 0)) return;
     const std::string forward_reason = out.reason;
     std::string note;
     const bool stopped =
@@ -545,7 +562,6 @@ ChainResult ChainPlanner::run(const std::vector<double>& start, const std::vecto
         if (out.goal_postures == 0) out.status = PlanStatus::no_goal_posture;
         out.reason = forward_reason + "; " + note;
     }
-    return out;
 }
 
 }  // namespace hgaplan

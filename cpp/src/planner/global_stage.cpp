@@ -10,6 +10,33 @@ double resolved_ig_spacing(const PlannerOptions& options, const Robot& robot) {
     return options.global.ig_spacing.value_or(0.5 * robot.mean_link());
 }
 
+namespace {
+
+// The start posture's joint positions, base first.
+std::vector<Vec2> start_joints(const Scenario& scenario) {
+    const std::size_t k = scenario.robot.dof();
+    std::vector<double> xy(2 * (k + 1));
+    forward_into(scenario.robot, scenario.start.data(), xy.data());
+    std::vector<Vec2> joints;
+    for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
+    return joints;
+}
+
+}  // namespace
+
+std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
+                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried) {
+    if (!options.body_guidance || options.genetic.mode != GaMode::hga || !first.path.found()) return std::nullopt;
+    GlobalStage stage;
+    stage.path = first.path;
+    std::optional<BodyGuide> guide =
+        alternative_body_guide(stage.path, scenario.workspace, scenario.robot, start_joints(scenario),
+                               options.global.route, resolved_ig_spacing(options, scenario.robot), tried);
+    if (!guide) return std::nullopt;
+    stage.guide = std::move(*guide);
+    return stage;
+}
+
 GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options) {
     const Robot& robot = scenario.robot;
     const std::size_t k = robot.dof();
@@ -20,9 +47,7 @@ GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& op
     GlobalStage stage;
     stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing);
     if (options.body_guidance && options.genetic.mode == GaMode::hga) {
-        std::vector<Vec2> joints;
-        for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
-        stage.guide = guide_body(stage.path, scenario.workspace, robot, joints, options.global.route, spacing);
+        stage.guide = guide_body(stage.path, scenario.workspace, robot, start_joints(scenario), options.global.route, spacing);
     }
     return stage;
 }

@@ -26,6 +26,16 @@ using detail::Clock;
 using detail::fmt;
 using detail::seconds_since;
 
+// Adds the generations and evaluations of a dropped chain to `into`'s last row, so that the plan
+// counts all work done (none when `into` broke at IG 1: the start has no row of its own).
+void add_dropped_work(ChainResult& into, const ChainResult& dropped) {
+    if (into.per_goal.empty()) return;
+    for (const GoalStats& g : dropped.per_goal) {
+        into.per_goal.back().generations += g.generations;
+        into.per_goal.back().evaluations += g.evaluations;
+    }
+}
+
 }  // namespace
 
 // Why no certified motion can leave the start, or empty: conservative advancement steps by the
@@ -141,9 +151,54 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                    : event == ChainHooks::Event::generation ? Progress::Event::generation
                                                             : Progress::Event::goal_finished);
         };
-        ChainResult chain = ChainPlanner(checker, opts, *pool_).run(
-            scenario.start, plan.intermediate_goals, guide.backbones, hooks,
-            scenario.goal_configuration ? &*scenario.goal_configuration : nullptr);
+        const std::vector<double>* given = scenario.goal_configuration ? &*scenario.goal_configuration : nullptr;
+        ChainPlanner chains(checker, opts, *pool_);
+        // With a time limit and other routes to try, each forward chain has a share of the time:
+        // the route's until half the limit, the other routes' until three quarters, the backward
+        // search the rest. A chain stopped by its share ends as goals_not_reached.
+        const bool shares = opts.time_limit && opts.routes > 1 && opts.body_guidance && opts.genetic.mode == GaMode::hga;
+        auto forward_until = [&](double fraction, const GlobalStage& on) {
+            ChainHooks phase = hooks;
+            const double until = fraction * time_limit;
+            if (shares) phase.keep_going = [&hooks, &t0, until] { return hooks.keep_going() && seconds_since(t0) < until; };
+            ChainResult c = chains.forward(scenario.start, on.path.intermediate_goals, on.guide.backbones, phase, given);
+            if (shares && c.status == PlanStatus::time_limit && seconds_since(t0) < time_limit) {
+                c.status = PlanStatus::goals_not_reached;
+                const std::string limit = "time limit of " + fmt(time_limit) + " s reached";
+                const std::size_t at = c.reason.find(limit);
+                if (at != std::string::npos)
+                    c.reason.replace(at, limit.size(), "its share of the time limit (" + fmt(until) + " s) reached");
+            }
+            return c;
+        };
+        ChainResult chain = forward_until(0.5, stage);
+        // Other routes before the goal postures (our extension, PlannerOptions::routes): a chain
+        // mostly fails for its route's class, and a forward chain on another class is quick
+        // where it works.
+        std::vector<BodyGuide> tried{guide};
+        while (ChainPlanner::mendable(chain) && tried.size() < opts.routes && hooks.keep_going()) {
+            std::optional<GlobalStage> other = plan_alternative_stage(scenario, opts, stage, tried);
+            if (!other) break;
+            tried.push_back(other->guide);
+            if (!other->guide.unreachable.empty()) continue;
+            ChainResult c = forward_until(0.75, *other);
+            if (c.status == PlanStatus::success) {
+                add_dropped_work(c, chain);
+                chain = std::move(c);
+                plan.route = other->path.route.points;
+                plan.intermediate_goals = other->path.intermediate_goals;
+                break;
+            }
+            add_dropped_work(chain, c);
+            if (c.status == PlanStatus::time_limit) {
+                chain.status = PlanStatus::time_limit;
+                chain.reason += "; time limit of " + fmt(time_limit) + " s reached on route " +
+                                std::to_string(tried.size()) + " (another class of the body)";
+            }
+        }
+        if (ChainPlanner::mendable(chain)) chains.meet(chain, plan.intermediate_goals, guide.backbones, hooks, given);
+        if (!chain.reason.empty() && tried.size() > 1)
+            chain.reason += "; routes of " + std::to_string(tried.size()) + " classes of the body tried";
         configs = std::move(chain.configs);
         plan.per_goal = std::move(chain.per_goal);
         plan.metrics.backtracks = chain.backtracks;

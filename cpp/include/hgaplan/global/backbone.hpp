@@ -71,10 +71,13 @@ std::optional<Route> find_body_route(const Decomposition& d, const Vec2& base, c
 
 /// As above with the tip routed over the regions of `route_d` while the body's channels and
 /// backbones are those of `body_d` (the same free space, or less of it: route_d may hold extra
-/// obstacles the tip keeps out of). A state is a body channel with the tip's region.
+/// obstacles the tip keeps out of). A state is a body channel with the tip's region. Each
+/// crossing of a link of route_d listed in `penalised` costs `penalty` more (steering the search
+/// off routes already tried).
 std::optional<Route> find_body_route(const Decomposition& route_d, const Decomposition& body_d, const Vec2& base,
                                      const Channel& body, const Vec2& tip, const Vec2& goal, double reach,
-                                     std::size_t max_states = 20000);
+                                     std::size_t max_states = 20000, const std::vector<int>& penalised = {},
+                                     double penalty = 0.0);
 
 /// A posture along a backbone (base first, the tip's target last), follow-the-leader from the
 /// tip: the tip on the backbone's end, each joint before it on the backbone one link length
@@ -113,6 +116,12 @@ struct BodyGuide {
     bool body_route = false;
     /// Empty, or why the plan cannot succeed: the first IG no posture of its class reaches.
     std::string unreachable;
+    /// The body's class with the tip on the goal: what tells two routes apart.
+    Channel goal_class;
+    /// The links the route crossed in the decomposition it was searched on (the one with the
+    /// disc about the base when round_disc): what alternative_body_guide steers off.
+    std::vector<int> searched_links;
+    bool round_disc = false;
 };
 
 /// Makes `global` (planned on `workspace`) body-aware for an arm starting at joint positions
@@ -126,5 +135,15 @@ struct BodyGuide {
 /// still checks the tip route's IGs).
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                      const std::vector<Vec2>& joints, RouteKind kind, double spacing);
+
+/// Another body route than those of `tried` (guides from guide_body or from this function; our
+/// extension, PlannerOptions::routes): the same search, with every link their routes crossed
+/// costing half the reach more, so that it leaves their homotopy classes where another class
+/// reaches the goal. Fills `global` and returns the guide as guide_body does, or std::nullopt
+/// (leaving `global` as it was) when no body route is found or the one found ends in a class a
+/// tried route ends in.
+std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
+                                                const std::vector<Vec2>& joints, RouteKind kind, double spacing,
+                                                const std::vector<BodyGuide>& tried);
 
 }  // namespace hgaplan

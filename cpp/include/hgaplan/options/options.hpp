@@ -45,6 +45,12 @@ struct PlannerOptions {
     /// start, as RRTConnect joins its two trees (see hgaplan/planner/chain.hpp). 0 .. 1000;
     /// 0 = the paper's single chain. Our extension.
     std::size_t goal_postures = 4;
+    /// (routes) hga with body_guidance only: when the chain from the start fails, it is planned
+    /// again on body routes of other homotopy classes (alternative_body_guide), up to this many
+    /// routes in all, before the goal postures are searched for. 1 .. 16; 1 = the one route. A
+    /// failed chain mostly failed for its class (the body on the wrong side of an obstacle),
+    /// which no re-solve along the same route changes. Our extension.
+    std::size_t routes = 2;
     /// (time_limit) Wall-clock limit of a whole plan, seconds, > 0; unset: none.
     std::optional<double> time_limit;
 

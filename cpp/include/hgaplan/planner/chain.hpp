@@ -67,6 +67,18 @@ public:
                     const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
                     const std::vector<double>* goal_configuration = nullptr);
 
+    /// run() in two halves, so that the planner can try other routes between them: the chain
+    /// from the start (on the goal in another posture than goal_configuration: goals_not_reached)...
+    ChainResult forward(const std::vector<double>& start, const std::vector<Vec2>& goals,
+                        const std::vector<std::vector<Vec2>>& backbones, const ChainHooks& hooks,
+                        const std::vector<double>* goal_configuration = nullptr);
+    /// ...whether its failure is one another chain may mend (an IG not reached, not the time
+    /// limit)...
+    static bool mendable(const ChainResult& chain);
+    /// ...and the backward search on it (a no-op when the options leave it out).
+    void meet(ChainResult& chain, const std::vector<Vec2>& goals, const std::vector<std::vector<Vec2>>& backbones,
+              const ChainHooks& hooks, const std::vector<double>* goal_configuration = nullptr);
+
 private:
     const CollisionChecker& checker_;
     PlannerOptions options_;

@@ -7,6 +7,9 @@
 #include "hgaplan/options/options.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include <optional>
+#include <vector>
+
 namespace hgaplan {
 
 /// What the global stage hands the local one.
@@ -22,6 +25,12 @@ struct GlobalStage {
 /// configuration, plan_global_path, and, with body_guidance in hga mode, guide_body from the
 /// start posture's joints.
 GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options);
+
+/// A global stage on another body route than those of `tried` (see alternative_body_guide; our
+/// extension, PlannerOptions::routes), on `first`'s decomposition; std::nullopt when there is
+/// none (also without body guidance).
+std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
+                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried);
 
 /// The IG spacing a plan of `robot` with `options` uses: options.global.ig_spacing, or half the
 /// mean link length.
