@@ -134,6 +134,12 @@ def test_general_suite_writes_its_report(tmp_path):
     report = (out / "general.md").read_text()
     assert "| wall-contact | 1 (" in report and "| gap | 1 (" in report
     assert report.splitlines()[4].startswith("| class | instances (solved by any) | hga | hga-tip")
+    # A merged document says where its runs came from, after the header.
+    doc["note"] = "The rrtconnect runs come from an earlier run."
+    (out / "merged.json").write_text(json.dumps(doc))
+    assert bench.main(["--suite", "general", "--report-from", str(out / "merged.json"),
+                       "--report", str(out / "merged.md")]) == 0
+    assert (out / "merged.md").read_text().splitlines()[4] == doc["note"]
 
 
 def test_bad_suite_is_an_error(capsys):

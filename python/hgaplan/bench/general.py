@@ -93,7 +93,8 @@ def _general_pictures(runs: list[dict], folder: Path) -> dict:
 
 
 def write_general_report(doc: dict, report: Path, pictures: bool = True) -> Path:
-    """Writes the general suite's report from its runs document (general.json)."""
+    """Writes the general suite's report from its runs document (general.json; an optional "note"
+    says where its runs came from when they were merged from several runs)."""
     runs, s = doc["runs"], doc["settings"]
     info = doc["machine"]
     lines = ["# The general scene suite", "",
@@ -102,7 +103,10 @@ def write_general_report(doc: dict, report: Path, pictures: bool = True) -> Path
              f"{fmt((info.get('load_average') or [math.nan])[0], 2)}, commit {info.get('commit') or '?'}). Scenes: "
              f"`hgaplan.scenes.SUITE_CLASSES`, {s['instances']} instance(s) a class, {s['seeds']} seed(s) a "
              f"planner, {s['limit']:g} s a run; every planner uses hgaplan's collision checker and certified "
-             "motion check.", ""] + general_report(runs, s["limit"])
+             "motion check.", ""]
+    if doc.get("note"):  # where the runs came from, when they were merged from several runs
+        lines += [doc["note"], ""]
+    lines += general_report(runs, s["limit"])
     found = _general_pictures(runs, report.parent / report.stem) if pictures else {}  # pictures beside it
     if found:
         lines += ["", "## Typical hga plans", "",
