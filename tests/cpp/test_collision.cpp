@@ -4,9 +4,13 @@
 #include "hgaplan/genetic/random.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
+#include "../../cpp/src/collision/fast_trig.hpp"  // the filter's sin and cos (private to the library)
+
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -229,4 +233,141 @@ TEST_CASE("the grid and strip broadphases give the all-pairs answers (segments a
     // The sample is informative: many collisions, many of them self-collisions.
     CHECK(total_hits > total / 4);
     CHECK(total_self > 200);
+}
+
+TEST_CASE("fast_sincos stays well within the error the filter assumes") {
+    // The filter's proof rests on |fast_sincos - libm| <= trig_error; measure the real error.
+    std::mt19937_64 gen(11);
+    double worst = 0.0;
+    for (const double range : {1.0, 4.0, 40.0, 400.0, 1e5}) {
+        std::uniform_real_distribution<double> x_of(-range, range);
+        for (int n = 0; n < 200000; ++n) {
+            const double x = x_of(gen);
+            double s, c;
+            detail::fast_sincos(x, s, c);
+            worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+        }
+    }
+    // Multiples of pi/2 and their neighbours, where the quadrant changes.
+    for (int m = -2000; m <= 2000; ++m) {
+        for (const double off : {-1e-12, 0.0, 1e-12}) {
+            const double x = m * 1.5707963267948966 + off;
+            double s, c;
+            detail::fast_sincos(x, s, c);
+            worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+        }
+    }
+    CHECK(worst < detail::trig_error / 16);
+}
+
+namespace {
+
+// Configurations from gentle curves to tight folds, some outside the limits, one array per joint.
+std::vector<double> soa_configurations(std::size_t k, std::size_t count, std::uint64_t seed) {
+    Rng rng(seed);
+    std::vector<double> q(k * count);
+    for (std::size_t n = 0; n < count; ++n) {
+        const double spread = n % 3 == 0 ? 0.05 : (n % 3 == 1 ? 0.5 : 2.5);
+        for (std::size_t i = 0; i < k; ++i) q[i * count + n] = 0.1 + spread * (2 * rng.uniform() - 1);
+        if (n % 17 == 5) q[(n % k) * count + n] = 3.5;  // beyond the limits (+-3.2)
+    }
+    return q;
+}
+
+}  // namespace
+
+TEST_CASE("the batch check gives collides()'s answers bit for bit (3 to 120 links, segments and bars)") {
+    int hits = 0, total = 0;
+    for (const std::size_t pieces : {std::size_t{3}, std::size_t{40}, std::size_t{300}}) {
+        const Workspace w = scattered(pieces + 7, pieces);
+        for (const std::size_t k : {std::size_t{3}, std::size_t{6}, std::size_t{13}, std::size_t{50}, std::size_t{120}}) {
+            for (const double width : {0.0, 0.02}) {
+                Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+                r.width = width;
+                r.limits.assign(k, JointLimit{-3.2, 3.2});
+                const CollisionChecker checker(w, r);
+                const std::size_t count = 1003;  // not a multiple of the lanes
+                const std::vector<double> soa = soa_configurations(k, count, k * 31 + pieces);
+                std::vector<std::uint8_t> out(count, 7);
+                checker.collides_batch(soa.data(), count, out.data());
+                std::vector<double> q(k);
+                for (std::size_t n = 0; n < count; ++n) {
+                    for (std::size_t i = 0; i < k; ++i) q[i] = soa[i * count + n];
+                    const bool expected = collides_reference(checker, q.data());
+                    REQUIRE(checker.collides(q.data()) == expected);
+                    REQUIRE(out[n] == static_cast<std::uint8_t>(expected));
+                    hits += expected;
+                }
+                total += static_cast<int>(count);
+            }
+        }
+    }
+    CHECK(hits > total / 4);
+    CHECK(hits < 3 * total / 4);
+}
+
+TEST_CASE("the filter decides only what the exact check decides the same way, and hands over grazing contacts") {
+    // Exact touching (the tip on the square's edge) and a near miss far beyond the filter's
+    // error bound: the filter must leave the first to the exact check and prove the second.
+    const Workspace w = box_world();
+    const double q[2] = {0.0, 0.0};
+    const CollisionChecker touching(w, line_arm(2, 1.0));
+    CHECK(collides_filter_verdict(touching, q) == 2);
+    CHECK(touching.collides(q));
+    Robot shorter = line_arm(2, 1.0);
+    shorter.links[1] = 1.0 - 1e-9;
+    const CollisionChecker near(w, shorter);
+    CHECK(filter_position_error(near) < 1e-12);
+    CHECK(collides_filter_verdict(near, q) == 0);
+    CHECK_FALSE(near.collides(q));
+    Robot bar = line_arm(2, 1.0);
+    bar.width = 0.1;
+    CHECK(collides_filter_verdict(CollisionChecker(w, bar), q) == 3);
+
+    // Configurations on the boundary between free and colliding, found by bisection to the
+    // last bit along random joint-space lines: the filter's verdicts, where it gives one, must
+    // be the exact check's, and most such configurations must be handed over.
+    int decided = 0, handed_over = 0, total = 0;
+    for (const std::size_t pieces : {std::size_t{3}, std::size_t{40}}) {
+        const Workspace sw = scattered(pieces + 3, pieces);
+        for (const std::size_t k : {std::size_t{5}, std::size_t{24}, std::size_t{80}}) {
+            const Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+            const CollisionChecker checker(sw, r);
+            Rng rng(k + pieces);
+            std::vector<double> q0(k), q1(k), qt(k);
+            for (int line = 0; line < 150; ++line) {
+                for (std::size_t i = 0; i < k; ++i) {
+                    q0[i] = 0.1 * (2 * rng.uniform() - 1);
+                    q1[i] = q0[i] + 1.5 * (2 * rng.uniform() - 1) / std::sqrt(static_cast<double>(k));
+                }
+                if (collides_reference(checker, q0.data()) || !collides_reference(checker, q1.data())) continue;
+                double lo = 0.0, hi = 1.0;
+                for (int it = 0; it < 60; ++it) {
+                    const double mid = 0.5 * (lo + hi);
+                    for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + mid * (q1[i] - q0[i]);
+                    (collides_reference(checker, qt.data()) ? hi : lo) = mid;
+                }
+                // On the boundary, then 1e-14 to 1e-8 of the line away from it on either side.
+                for (const double off : {0.0, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-8}) {
+                    for (const double t : {lo - off, hi + off}) {
+                        for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + t * (q1[i] - q0[i]);
+                        const bool expected = collides_reference(checker, qt.data());
+                        const int verdict = collides_filter_verdict(checker, qt.data());
+                        if (verdict == 0 || verdict == 1) {
+                            REQUIRE(verdict == static_cast<int>(expected));
+                            ++decided;
+                        } else if (off == 0.0) {
+                            ++handed_over;
+                        }
+                        REQUIRE(checker.collides(qt.data()) == expected);
+                        total += off == 0.0;
+                    }
+                }
+            }
+        }
+    }
+    CHECK(total > 200);
+    CHECK(handed_over > total / 2);  // the boundary is within the error bound: mostly handed over
+    CHECK(decided > 2 * total);      // and near it the filter decides
+    MESSAGE("boundary configurations: ", total, ", decided by the filter ", decided, ", handed over ", handed_over);
 }

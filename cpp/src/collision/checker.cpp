@@ -1,6 +1,8 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/reference.hpp"
 
+#include "filter.hpp"
+
 #include "hgaplan/geometry/polygon_ops.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -239,6 +241,8 @@ struct CollisionChecker::Impl {
     /// Up to this many pieces the configuration check scans their boxes instead of the grid.
     static constexpr std::size_t scan_threshold = 8;
     std::vector<Box> piece_boxes;
+    /// collides()'s fast path: approximate positions, every test with a proven margin (filter.hpp).
+    detail::PositionFilter filter;
 
     int cell_x(double x) const {
         return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1);
@@ -675,6 +679,15 @@ CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robo
         }
     }
     m.build_grid();
+    detail::PieceGrid grid;
+    grid.x0 = m.grid_x0;
+    grid.y0 = m.grid_y0;
+    grid.inv = m.grid_inv;
+    grid.nx = m.grid_nx;
+    grid.ny = m.grid_ny;
+    grid.start = m.cell_start;
+    grid.items = m.cell_items;
+    m.filter = detail::PositionFilter(robot, workspace.bounds, m.piece_rings, grid, Impl::scan_threshold);
     m.use_tree = m.pieces.size() > Impl::tree_threshold;
     if (m.use_tree) {
         const Bounds& b = workspace.bounds;
@@ -701,11 +714,52 @@ double CollisionChecker::tolerance() const { return impl_->tolerance; }
 bool CollisionChecker::collides_positions(const double* xy) const { return impl_->collides_fast(xy); }
 
 bool CollisionChecker::collides(const double* q) const {
-    const Robot& robot = impl_->robot;
+    const Impl& m = *impl_;
+    const Robot& robot = m.robot;
     if (!robot.within_limits(q)) return true;
     Scratch<double, 258> xy(2 * (robot.dof() + 1));
+    if (m.filter.enabled() && m.filter.positions(q, xy.data())) {
+        const detail::Verdict v = m.filter.classify(xy.data());
+        if (v != detail::Verdict::unsure) return v == detail::Verdict::hit;
+    }
     forward_into(robot, q, xy.data());
-    return impl_->collides_fast(xy.data());
+    return m.collides_fast(xy.data());
+}
+
+void CollisionChecker::collides_batch(const double* q_soa, std::size_t count, std::uint8_t* out) const {
+    const Impl& m = *impl_;
+    const Robot& robot = m.robot;
+    const std::size_t k = robot.dof(), stride = 2 * (k + 1);
+    constexpr std::size_t lanes = detail::PositionFilter::lanes;
+    Scratch<double, 258> q(k), xy(stride);
+    auto gather = [&](std::size_t n) {
+        for (std::size_t i = 0; i < k; ++i) q.data()[i] = q_soa[i * count + n];
+        return q.data();
+    };
+    std::size_t n = 0;
+    if (m.filter.enabled()) {
+        Scratch<double, 4 * 258> lane_xy(lanes * stride);
+        for (; n + lanes <= count; n += lanes) {
+            bool ok[lanes];
+            m.filter.positions_lanes(q_soa, count, n, lane_xy.data(), ok);
+            for (std::size_t l = 0; l < lanes; ++l) {
+                const double* ql = gather(n + l);
+                if (!robot.within_limits(ql)) {
+                    out[n + l] = 1;
+                    continue;
+                }
+                const detail::Verdict v =
+                    ok[l] ? m.filter.classify(lane_xy.data() + l * stride) : detail::Verdict::unsure;
+                if (v != detail::Verdict::unsure) {
+                    out[n + l] = v == detail::Verdict::hit;
+                    continue;
+                }
+                forward_into(robot, ql, xy.data());
+                out[n + l] = m.collides_fast(xy.data());
+            }
+        }
+    }
+    for (; n < count; ++n) out[n] = collides(gather(n));
 }
 
 Contact CollisionChecker::check(const double* q) const {
@@ -798,6 +852,16 @@ double link_pair_distance_reference(const CollisionChecker& checker, const doubl
     const double d = outline_distance_reference(sa.points.data(), sa.count, sb.points.data(), sb.count);
     return d <= checker.impl_->tolerance ? 0.0 : d;
 }
+
+int collides_filter_verdict(const CollisionChecker& checker, const double* q) {
+    const CollisionChecker::Impl& m = *checker.impl_;
+    if (!m.filter.enabled()) return 3;
+    std::vector<double> xy(2 * (m.robot.dof() + 1));
+    if (!m.filter.positions(q, xy.data())) return 2;
+    return static_cast<int>(m.filter.classify(xy.data()));
+}
+
+double filter_position_error(const CollisionChecker& checker) { return checker.impl_->filter.position_error(); }
 
 bool collides_positions_self_first(const CollisionChecker& checker, const double* xy) {
     return checker.impl_->collides_fast(xy, true);

@@ -13,6 +13,7 @@
 #include "hgaplan/geometry/workspace.hpp"
 #include "hgaplan/robot/robot.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,12 @@ public:
     /// True when configuration q (k angles) leaves its joint limits, leaves the bounds, touches
     /// an obstacle, or (with self-collision on) crosses a non-adjacent link. Allocation free.
     bool collides(const double* q) const;
+    /// collides() for `count` configurations stored one array per joint: joint i of
+    /// configuration n is q_soa[i * count + n]; out[n] = 1 when it collides. The forward
+    /// kinematics runs over lanes of configurations side by side (issue 11). The same answers as
+    /// collides(), bit for bit; one thread (split the columns to use more: each answer depends on
+    /// its own configuration only). Allocation free for arms of up to 128 links.
+    void collides_batch(const double* q_soa, std::size_t count, std::uint8_t* out) const;
     /// The same test on joint positions from forward_into (2(k+1) doubles); limits not checked.
     bool collides_positions(const double* xy) const;
     /// Like collides(), but says what is hit (the first hit found: limits, walls, obstacles, self).
@@ -87,6 +94,8 @@ public:
 
 private:
     friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
+    friend int collides_filter_verdict(const CollisionChecker& checker, const double* q);
+    friend double filter_position_error(const CollisionChecker& checker);
     friend bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
     friend double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
     friend double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a,

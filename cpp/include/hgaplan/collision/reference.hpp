@@ -18,6 +18,13 @@ bool collides_positions_self_first(const CollisionChecker& checker, const double
 /// The previous CollisionChecker::collides (limits, forward kinematics, then as above).
 bool collides_reference(const CollisionChecker& checker, const double* q);
 
+/// collides()'s fast path alone (filter.hpp), for tests: 0 when it proves the configuration free,
+/// 1 when it proves a collision, 2 when it leaves the answer to the exact check, 3 when the
+/// scene does not use it (bars). Limits not checked.
+int collides_filter_verdict(const CollisionChecker& checker, const double* q);
+/// The filter's bound on the distance between its joint positions and forward_into's.
+double filter_position_error(const CollisionChecker& checker);
+
 /// The previous CollisionChecker::link_clearance and link_pair_distance (the same values; they
 /// visited pieces in tree order and took square roots per edge pair).
 double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
