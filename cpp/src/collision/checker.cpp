@@ -740,11 +740,10 @@ void CollisionChecker::collides_batch(const double* q_soa, std::size_t count, st
     if (m.filter.enabled()) {
         Scratch<double, 4 * 258> lane_xy(lanes * stride);
         for (; n + lanes <= count; n += lanes) {
-            bool ok[lanes];
-            m.filter.positions_lanes(q_soa, count, n, lane_xy.data(), ok);
+            bool ok[lanes], within[lanes];
+            m.filter.positions_lanes(q_soa, count, n, lane_xy.data(), ok, within);
             for (std::size_t l = 0; l < lanes; ++l) {
-                const double* ql = gather(n + l);
-                if (!robot.within_limits(ql)) {
+                if (!within[l]) {
                     out[n + l] = 1;
                     continue;
                 }
@@ -754,6 +753,7 @@ void CollisionChecker::collides_batch(const double* q_soa, std::size_t count, st
                     out[n + l] = v == detail::Verdict::hit;
                     continue;
                 }
+                const double* ql = gather(n + l);
                 forward_into(robot, ql, xy.data());
                 out[n + l] = m.collides_fast(xy.data());
             }

@@ -7,17 +7,20 @@
 /// - reduction r = x - n pi/2 with pi/2 split in a 33-bit head and a tail: n * head is exact
 ///   (|n| < 2^20), x - n * head is exact (Sterbenz), so r is off by at most 2^-53 (|r| + 6.1e-11 |n|)
 ///   + 3.6e-27 |n|, below 1.2e-16 (|r| <= pi/4 + 1e-11);
-/// - Taylor polynomials of degree 17 (sin) and 18 (cos) on |r| <= 0.8: truncation below 1e-19;
-///   Horner's rounding a few units in the last place: 1e-15 in all is a generous bound.
-/// Against a libm whose sin and cos are within 1 ulp, the results are within 1.3e-15; the filter
-/// assumes trig_error (64 ulp of 1), and tests/cpp/test_collision.cpp measures the real one.
+/// - Taylor polynomials of degree 13 (sin) and 14 (cos) on |r| <= 0.8: truncation below
+///   0.8^15 / 15! = 2.7e-14 (the next term; the series alternates with falling terms), and
+///   Horner's rounding a few units in the last place.
+/// Against a libm whose sin and cos are within 1 ulp, the results are within 3e-14; the filter
+/// assumes trig_error, 30 times that (the positions need not be close, only provably close:
+/// the error only widens the band of grazing configurations handed to the exact check), and
+/// tests/cpp/test_collision.cpp measures the real error.
 #include <cstdint>
 #include <cstring>
 
 namespace hgaplan::detail {
 
 /// Bound on |fast_sincos - libm| that the filter assumes, for |x| <= trig_max_argument.
-inline constexpr double trig_error = 0x1p-46;
+inline constexpr double trig_error = 0x1p-40;
 inline constexpr double trig_max_argument = 1e5;
 
 /// sin(x) and cos(x), |x| <= trig_max_argument (larger arguments give garbage, not a trap), for
@@ -37,11 +40,11 @@ inline void fast_sincos_of(F x, F& s, F& c) {
     quadrant &= 3;  // n mod 4, also for negative n (2^51 is 0 mod 4)
     const F r = (x - n * pio2_head) - n * pio2_tail;
     const F r2 = r * r;
-    // Taylor coefficients 1/k!, alternating.
+    // Taylor coefficients 1/k!, alternating (few enough terms for the error above: speed).
     const F ps = -1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 +
-                 r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)))))));
+                 r2 * (1.0 / 6227020800.0)))));
     const F pc = 1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 +
-                 r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))));
+                 r2 * (-1.0 / 87178291200.0)))));
     const F sr = r + r * r2 * ps;
     const F cr = 1.0 - 0.5 * r2 + r2 * r2 * pc;
     // Quadrant n: (cos, sin) = (cr, sr), (-sr, cr), (-cr, -sr), (sr, -cr): swap on odd n, then

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+
 namespace hgaplan::detail {
 namespace {
 
@@ -13,6 +14,16 @@ constexpr double unit_roundoff = 0x1p-53;
 /// covers a contracted multiply-add).
 constexpr double dot_rounding = 2.5 * unit_roundoff;
 constexpr std::size_t chunk = 8;
+
+// The forward kinematics is compiled twice on x86-64 Linux, for AVX2 and for the baseline, and
+// the loader picks one for the machine (GCC's target_clones): the wheel stays portable and AVX2
+// machines do four lanes per instruction instead of two. FMA stays off: not needed, and the
+// error bound does not depend on it either way.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define HGAPLAN_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HGAPLAN_VECTOR_CLONES
+#endif
 
 double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
 double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
@@ -46,6 +57,10 @@ PositionFilter::PositionFilter(const Robot& robot, const Bounds& bounds, const s
                                const PieceGrid& grid, std::size_t scan_threshold)
     : self_(robot.self_collision), k_(robot.dof()), scan_threshold_(scan_threshold), base_x_(robot.base.x()),
       base_y_(robot.base.y()), links_(robot.links), grid_(grid) {
+    for (const JointLimit& l : robot.limits) {
+        limits_.push_back(l.lo);
+        limits_.push_back(l.hi);
+    }
     if (robot.width > 0.0 || k_ == 0) return;
     // M bounds every coordinate the check meets: joints (within reach of the base), bounds, pieces.
     double reach = 0.0;
@@ -115,7 +130,7 @@ PositionFilter::PositionFilter(const Robot& robot, const Bounds& bounds, const s
     enabled_ = std::isfinite(axis_c0_piece_) && std::isfinite(axis_c0_pair_) && std::isfinite(axis_c1_);
 }
 
-bool PositionFilter::positions(const double* q, double* xy) const {
+HGAPLAN_VECTOR_CLONES bool PositionFilter::positions(const double* q, double* xy) const {
     const std::size_t k = k_;
     Buffer<double, 3 * 128> buffer(3 * k);
     double* h = buffer.data();
@@ -147,36 +162,44 @@ bool PositionFilter::positions(const double* q, double* xy) const {
     return true;
 }
 
-void PositionFilter::positions_lanes(const double* q_soa, std::size_t count, std::size_t first, double* xy,
-                                     bool* ok) const {
+HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, std::size_t count, std::size_t first,
+                                                           double* xy, bool* ok, bool* within) const {
     const std::size_t k = k_, stride = 2 * (k + 1);
-    double h[lanes], x[lanes], y[lanes], worst[lanes];
-    for (std::size_t l = 0; l < lanes; ++l) {
-        h[l] = 0.0;
-        worst[l] = 0.0;
-        x[l] = base_x_;
-        y[l] = base_y_;
-        xy[l * stride] = x[l];
-        xy[l * stride + k + 1] = y[l];
-    }
-    // One link at a time over the lanes: the lanes' dependency chains run side by side.
+    // As positions(), with four lanes in place of four links: headings, then sin and cos of all
+    // of them (independent, so they pipeline), then the running sums.
+    Buffer<double, 3 * 4 * 128> buffer(3 * lanes * k);
+    double* h = buffer.data();
+    double* c = h + lanes * k;
+    double* s = c + lanes * k;
+    double heading[lanes] = {}, worst[lanes] = {};
+    bool inside[lanes];
+    for (std::size_t l = 0; l < lanes; ++l) inside[l] = true;
     for (std::size_t i = 0; i < k; ++i) {
         const double* qi = q_soa + i * count + first;
-        const double len = links_[i];
-        double c[lanes], s[lanes];
+        const double lo = limits_[2 * i], hi = limits_[2 * i + 1];
         for (std::size_t l = 0; l < lanes; ++l) {
-            h[l] += qi[l];
-            worst[l] = std::max(worst[l], std::abs(h[l]));
-        }
-        fast_sincos4(h, s, c);
-        for (std::size_t l = 0; l < lanes; ++l) {
-            x[l] += len * c[l];
-            y[l] += len * s[l];
-            xy[l * stride + i + 1] = x[l];
-            xy[l * stride + k + 2 + i] = y[l];
+            inside[l] &= qi[l] >= lo && qi[l] <= hi;  // as Robot::within_limits (NaN is outside)
+            heading[l] += qi[l];
+            h[lanes * i + l] = heading[l];
+            worst[l] = std::max(worst[l], std::abs(heading[l]));
         }
     }
-    for (std::size_t l = 0; l < lanes; ++l) ok[l] = worst[l] <= trig_max_argument;
+    for (std::size_t i = 0; i < k; ++i) fast_sincos4(h + lanes * i, s + lanes * i, c + lanes * i);
+    for (std::size_t l = 0; l < lanes; ++l) {
+        double* px = xy + l * stride;
+        double* py = px + k + 1;
+        double x = base_x_, y = base_y_;
+        px[0] = x;
+        py[0] = y;
+        for (std::size_t i = 0; i < k; ++i) {
+            x += links_[i] * c[lanes * i + l];
+            y += links_[i] * s[lanes * i + l];
+            px[i + 1] = x;
+            py[i + 1] = y;
+        }
+        ok[l] = worst[l] <= trig_max_argument;
+        within[l] = inside[l];
+    }
 }
 
 Verdict PositionFilter::segment_piece(double ax, double ay, double bx, double by, const FPiece& p) const {
@@ -219,47 +242,11 @@ Verdict PositionFilter::segments(const double* a, const double* b) const {
     return unsure ? Verdict::unsure : Verdict::hit;
 }
 
-#if HGAPLAN_FAST_TRIG_VECTORS
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // the vector helpers below are inlined: no call passes one
-#endif
 /// A chunk's box and monotone bits from joints i0..i1 (links i0..i1-1).
 PositionFilter::Chunk PositionFilter::chunk_of(const double* px, const double* py, std::size_t i0, std::size_t i1) const {
     const double e2 = 2.0 * slack_;
     double x0 = px[i0], x1 = x0, y0 = py[i0], y1 = y0;
     double dxlo = std::numeric_limits<double>::infinity(), dxhi = -dxlo, dylo = dxlo, dyhi = -dxlo;
-#if HGAPLAN_FAST_TRIG_VECTORS
-    if (i1 - i0 == chunk) {
-        // Eight links as two vectors of four: starts a, ends b.
-        f64x4 ax0, ax1, bx0, bx1, ay0, ay1, by0, by1;
-        std::memcpy(&ax0, px + i0, sizeof ax0);
-        std::memcpy(&ax1, px + i0 + 4, sizeof ax1);
-        std::memcpy(&bx0, px + i0 + 1, sizeof bx0);
-        std::memcpy(&bx1, px + i0 + 5, sizeof bx1);
-        std::memcpy(&ay0, py + i0, sizeof ay0);
-        std::memcpy(&ay1, py + i0 + 4, sizeof ay1);
-        std::memcpy(&by0, py + i0 + 1, sizeof by0);
-        std::memcpy(&by1, py + i0 + 5, sizeof by1);
-        auto vmin = [](f64x4 a, f64x4 b) { return a < b ? a : b; };
-        auto vmax = [](f64x4 a, f64x4 b) { return a > b ? a : b; };
-        const f64x4 dx0 = bx0 - ax0, dx1 = bx1 - ax1, dy0 = by0 - ay0, dy1 = by1 - ay1;
-        const f64x4 xlo = vmin(vmin(ax0, ax1), vmin(bx0, bx1)), xhi = vmax(vmax(ax0, ax1), vmax(bx0, bx1));
-        const f64x4 ylo = vmin(vmin(ay0, ay1), vmin(by0, by1)), yhi = vmax(vmax(ay0, ay1), vmax(by0, by1));
-        const f64x4 dxl = vmin(dx0, dx1), dxh = vmax(dx0, dx1), dyl = vmin(dy0, dy1), dyh = vmax(dy0, dy1);
-        for (int l = 0; l < 4; ++l) {
-            x0 = std::min(x0, xlo[l]);
-            x1 = std::max(x1, xhi[l]);
-            y0 = std::min(y0, ylo[l]);
-            y1 = std::max(y1, yhi[l]);
-            dxlo = std::min(dxlo, dxl[l]);
-            dxhi = std::max(dxhi, dxh[l]);
-            dylo = std::min(dylo, dyl[l]);
-            dyhi = std::max(dyhi, dyh[l]);
-        }
-        return {x0, y0, x1, y1,
-                static_cast<unsigned>((dxlo > e2) | ((dxhi < -e2) << 1) | ((dylo > e2) << 2) | ((dyhi < -e2) << 3))};
-    }
-#endif
     for (std::size_t i = i0; i < i1; ++i) {
         const double x = px[i + 1], y = py[i + 1];
         x0 = std::min(x0, x);
@@ -275,10 +262,6 @@ PositionFilter::Chunk PositionFilter::chunk_of(const double* px, const double* p
     return {x0, y0, x1, y1,
             static_cast<unsigned>((dxlo > e2) | ((dxhi < -e2) << 1) | ((dylo > e2) << 2) | ((dyhi < -e2) << 3))};
 }
-
-#if HGAPLAN_FAST_TRIG_VECTORS
-#pragma GCC diagnostic pop
-#endif
 
 Verdict PositionFilter::classify(const double* xy) const {
     const std::size_t k = k_;

@@ -66,8 +66,9 @@ public:
     /// The same for `lanes` configurations at once, column `first` onward of q_soa (joint i of
     /// configuration n at q_soa[i * count + n]); lane l's positions go to xy + l * 2(k+1), laid out
     /// as by positions().
-    /// ok[l] as positions() returns.
-    void positions_lanes(const double* q_soa, std::size_t count, std::size_t first, double* xy, bool* ok) const;
+    /// ok[l] as positions() returns; within[l] as Robot::within_limits.
+    void positions_lanes(const double* q_soa, std::size_t count, std::size_t first, double* xy, bool* ok,
+                         bool* within) const;
 
     /// The configuration check's answer on forward_into's positions, from approximate ones.
     Verdict classify(const double* xy) const;
@@ -93,6 +94,7 @@ private:
     std::size_t scan_threshold_ = 8;
     double base_x_ = 0.0, base_y_ = 0.0;
     std::vector<double> links_;
+    std::vector<double> limits_;  // lo, hi per joint
     double error_ = 0.0;   // E
     double slack_ = 0.0;   // E plus the rounding of one box comparison
     double axis_c0_piece_ = 0.0, axis_c0_pair_ = 0.0, axis_c1_ = 0.0;  // axis margins: c0 + c1 |d|_1
