@@ -716,11 +716,16 @@ bool CollisionChecker::collides_positions(const double* xy) const { return impl_
 bool CollisionChecker::collides(const double* q) const {
     const Impl& m = *impl_;
     const Robot& robot = m.robot;
-    if (!robot.within_limits(q)) return true;
-    Scratch<double, 258> xy(2 * (robot.dof() + 1));
-    if (m.filter.enabled() && m.filter.positions(q, xy.data())) {
-        const detail::Verdict v = m.filter.classify(xy.data());
-        if (v != detail::Verdict::unsure) return v == detail::Verdict::hit;
+    Scratch<double, 338> xy(m.filter.enabled() ? m.filter.frame_size() : 2 * (robot.dof() + 1));
+    if (m.filter.enabled()) {
+        const detail::FrameStatus status = m.filter.positions(q, xy.data());
+        if (status == detail::FrameStatus::outside_limits) return true;
+        if (status == detail::FrameStatus::ok) {
+            const detail::Verdict v = m.filter.classify(xy.data());
+            if (v != detail::Verdict::unsure) return v == detail::Verdict::hit;
+        }
+    } else if (!robot.within_limits(q)) {
+        return true;
     }
     forward_into(robot, q, xy.data());
     return m.collides_fast(xy.data());
@@ -738,17 +743,18 @@ void CollisionChecker::collides_batch(const double* q_soa, std::size_t count, st
     };
     std::size_t n = 0;
     if (m.filter.enabled()) {
-        Scratch<double, 4 * 258> lane_xy(lanes * stride);
+        const std::size_t frame = m.filter.frame_size();
+        Scratch<double, 4 * 338> frames(lanes * frame);
         for (; n + lanes <= count; n += lanes) {
-            bool ok[lanes], within[lanes];
-            m.filter.positions_lanes(q_soa, count, n, lane_xy.data(), ok, within);
+            detail::FrameStatus status[lanes];
+            m.filter.positions_lanes(q_soa, count, n, frames.data(), status);
             for (std::size_t l = 0; l < lanes; ++l) {
-                if (!within[l]) {
+                if (status[l] == detail::FrameStatus::outside_limits) {
                     out[n + l] = 1;
                     continue;
                 }
-                const detail::Verdict v =
-                    ok[l] ? m.filter.classify(lane_xy.data() + l * stride) : detail::Verdict::unsure;
+                const detail::Verdict v = status[l] == detail::FrameStatus::ok ? m.filter.classify(frames.data() + l * frame)
+                                                                              : detail::Verdict::unsure;
                 if (v != detail::Verdict::unsure) {
                     out[n + l] = v == detail::Verdict::hit;
                     continue;
@@ -856,9 +862,9 @@ double link_pair_distance_reference(const CollisionChecker& checker, const doubl
 int collides_filter_verdict(const CollisionChecker& checker, const double* q) {
     const CollisionChecker::Impl& m = *checker.impl_;
     if (!m.filter.enabled()) return 3;
-    std::vector<double> xy(2 * (m.robot.dof() + 1));
-    if (!m.filter.positions(q, xy.data())) return 2;
-    return static_cast<int>(m.filter.classify(xy.data()));
+    std::vector<double> frame(m.filter.frame_size());
+    if (m.filter.positions(q, frame.data()) != detail::FrameStatus::ok) return 2;
+    return static_cast<int>(m.filter.classify(frame.data()));
 }
 
 double filter_position_error(const CollisionChecker& checker) { return checker.impl_->filter.position_error(); }

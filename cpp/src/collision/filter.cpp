@@ -13,7 +13,7 @@ constexpr double unit_roundoff = 0x1p-53;
 /// Bound on the relative rounding of a two-term dot product (gamma_2 with room to spare; it also
 /// covers a contracted multiply-add).
 constexpr double dot_rounding = 2.5 * unit_roundoff;
-constexpr std::size_t chunk = 8;
+constexpr std::size_t chunk = PositionFilter::chunk;
 
 // The forward kinematics is compiled twice on x86-64 Linux, for AVX2 and for the baseline, and
 // the loader picks one for the machine (GCC's target_clones): the wheel stays portable and AVX2
@@ -130,41 +130,77 @@ PositionFilter::PositionFilter(const Robot& robot, const Bounds& bounds, const s
     enabled_ = std::isfinite(axis_c0_piece_) && std::isfinite(axis_c0_pair_) && std::isfinite(axis_c1_);
 }
 
-HGAPLAN_VECTOR_CLONES bool PositionFilter::positions(const double* q, double* xy) const {
+/// The running sums x += l cos, y += l sin (as forward_into's, over approximate cosines), and the
+/// chunks' boxes and monotone bits on the way: the sums are a chain of dependent additions, and
+/// the bookkeeping fills the cycles the chain leaves idle.
+void PositionFilter::running_sums(const double* c, const double* s, std::size_t step, double* frame) const {
+    const std::size_t k = k_;
+    const double e2 = 2.0 * slack_;
+    double* px = frame;
+    double* py = frame + k + 1;
+    double* cd = frame + 2 * (k + 1);
+    double x = base_x_, y = base_y_;
+    px[0] = x;
+    py[0] = y;
+    for (std::size_t i0 = 0; i0 < k; i0 += chunk) {
+        const std::size_t i1 = std::min(k, i0 + chunk);
+        double x0 = x, x1 = x, y0 = y, y1 = y;
+        double dxlo = std::numeric_limits<double>::infinity(), dxhi = -dxlo, dylo = dxlo, dyhi = -dxlo;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const double xn = x + links_[i] * c[i * step];
+            const double yn = y + links_[i] * s[i * step];
+            const double dx = xn - x, dy = yn - y;
+            x0 = std::min(x0, xn);
+            x1 = std::max(x1, xn);
+            y0 = std::min(y0, yn);
+            y1 = std::max(y1, yn);
+            dxlo = std::min(dxlo, dx);
+            dxhi = std::max(dxhi, dx);
+            dylo = std::min(dylo, dy);
+            dyhi = std::max(dyhi, dy);
+            x = xn;
+            y = yn;
+            px[i + 1] = x;
+            py[i + 1] = y;
+        }
+        const unsigned monotone = (dxlo > e2) | ((dxhi < -e2) << 1) | ((dylo > e2) << 2) | ((dyhi < -e2) << 3);
+        cd[0] = x0;
+        cd[1] = y0;
+        cd[2] = x1;
+        cd[3] = y1;
+        cd[4] = static_cast<double>(monotone);
+        cd += 5;
+    }
+}
+
+HGAPLAN_VECTOR_CLONES FrameStatus PositionFilter::positions(const double* q, double* frame) const {
     const std::size_t k = k_;
     Buffer<double, 3 * 128> buffer(3 * k);
     double* h = buffer.data();
     double* c = h + k;
     double* s = c + k;
-    // The headings exactly as forward_into sums them.
+    // The headings exactly as forward_into sums them; the limits as Robot::within_limits.
     double heading = 0.0, worst = 0.0;
+    bool inside = true;
     for (std::size_t i = 0; i < k; ++i) {
+        inside &= q[i] >= limits_[2 * i] && q[i] <= limits_[2 * i + 1];  // NaN is outside
         heading += q[i];
         h[i] = heading;
         worst = std::max(worst, std::abs(heading));
     }
-    if (!(worst <= trig_max_argument)) return false;
+    if (!inside) return FrameStatus::outside_limits;
+    if (!(worst <= trig_max_argument)) return FrameStatus::out_of_range;
     // Four at a time in vector types (the compiler did not vectorise the plain loop).
     std::size_t i = 0;
     for (; i + 4 <= k; i += 4) fast_sincos4(h + i, s + i, c + i);
     for (; i < k; ++i) fast_sincos(h[i], s[i], c[i]);
-    double* px = xy;
-    double* py = xy + k + 1;
-    double x = base_x_, y = base_y_;
-    px[0] = x;
-    py[0] = y;
-    for (i = 0; i < k; ++i) {
-        x += links_[i] * c[i];
-        y += links_[i] * s[i];
-        px[i + 1] = x;
-        py[i + 1] = y;
-    }
-    return true;
+    running_sums(c, s, 1, frame);
+    return FrameStatus::ok;
 }
 
 HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, std::size_t count, std::size_t first,
-                                                           double* xy, bool* ok, bool* within) const {
-    const std::size_t k = k_, stride = 2 * (k + 1);
+                                                           double* frames, FrameStatus* status) const {
+    const std::size_t k = k_;
     // As positions(), with four lanes in place of four links: headings, then sin and cos of all
     // of them (independent, so they pipeline), then the running sums.
     Buffer<double, 3 * 4 * 128> buffer(3 * lanes * k);
@@ -178,7 +214,7 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
         const double* qi = q_soa + i * count + first;
         const double lo = limits_[2 * i], hi = limits_[2 * i + 1];
         for (std::size_t l = 0; l < lanes; ++l) {
-            inside[l] &= qi[l] >= lo && qi[l] <= hi;  // as Robot::within_limits (NaN is outside)
+            inside[l] &= qi[l] >= lo && qi[l] <= hi;
             heading[l] += qi[l];
             h[lanes * i + l] = heading[l];
             worst[l] = std::max(worst[l], std::abs(heading[l]));
@@ -186,19 +222,9 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
     }
     for (std::size_t i = 0; i < k; ++i) fast_sincos4(h + lanes * i, s + lanes * i, c + lanes * i);
     for (std::size_t l = 0; l < lanes; ++l) {
-        double* px = xy + l * stride;
-        double* py = px + k + 1;
-        double x = base_x_, y = base_y_;
-        px[0] = x;
-        py[0] = y;
-        for (std::size_t i = 0; i < k; ++i) {
-            x += links_[i] * c[lanes * i + l];
-            y += links_[i] * s[lanes * i + l];
-            px[i + 1] = x;
-            py[i + 1] = y;
-        }
-        ok[l] = worst[l] <= trig_max_argument;
-        within[l] = inside[l];
+        status[l] = !inside[l] ? FrameStatus::outside_limits
+                               : (worst[l] <= trig_max_argument ? FrameStatus::ok : FrameStatus::out_of_range);
+        if (status[l] == FrameStatus::ok) running_sums(c + l, s + l, lanes, frames + l * frame_size());
     }
 }
 
@@ -242,27 +268,6 @@ Verdict PositionFilter::segments(const double* a, const double* b) const {
     return unsure ? Verdict::unsure : Verdict::hit;
 }
 
-/// A chunk's box and monotone bits from joints i0..i1 (links i0..i1-1).
-PositionFilter::Chunk PositionFilter::chunk_of(const double* px, const double* py, std::size_t i0, std::size_t i1) const {
-    const double e2 = 2.0 * slack_;
-    double x0 = px[i0], x1 = x0, y0 = py[i0], y1 = y0;
-    double dxlo = std::numeric_limits<double>::infinity(), dxhi = -dxlo, dylo = dxlo, dyhi = -dxlo;
-    for (std::size_t i = i0; i < i1; ++i) {
-        const double x = px[i + 1], y = py[i + 1];
-        x0 = std::min(x0, x);
-        x1 = std::max(x1, x);
-        y0 = std::min(y0, y);
-        y1 = std::max(y1, y);
-        const double dx = x - px[i], dy = y - py[i];
-        dxlo = std::min(dxlo, dx);
-        dxhi = std::max(dxhi, dx);
-        dylo = std::min(dylo, dy);
-        dyhi = std::max(dyhi, dy);
-    }
-    return {x0, y0, x1, y1,
-            static_cast<unsigned>((dxlo > e2) | ((dxhi < -e2) << 1) | ((dylo > e2) << 2) | ((dyhi < -e2) << 3))};
-}
-
 Verdict PositionFilter::classify(const double* xy) const {
     const std::size_t k = k_;
     const double e = slack_, e2 = 2.0 * e;
@@ -274,8 +279,9 @@ Verdict PositionFilter::classify(const double* xy) const {
     // Walls: a segment leaves the bounds exactly when one of its joints does; the chunks' boxes
     // hold every joint.
     bool out = false, unsure = false;
-    for (std::size_t c = 0; c < chunks; ++c) {
-        const Chunk b = ch[c] = chunk_of(px, py, c * chunk, std::min(k, c * chunk + chunk));
+    const double* cd = xy + 2 * (k + 1);
+    for (std::size_t c = 0; c < chunks; ++c, cd += 5) {
+        const Chunk b = ch[c] = {cd[0], cd[1], cd[2], cd[3], static_cast<unsigned>(cd[4])};
         out |= (b.xmin < wall_out_[0]) | (b.ymin < wall_out_[1]) | (b.xmax > wall_out_[2]) | (b.ymax > wall_out_[3]);
         unsure |= (b.xmin < wall_in_[0]) | (b.ymin < wall_in_[1]) | (b.xmax > wall_in_[2]) | (b.ymax > wall_in_[3]);
     }

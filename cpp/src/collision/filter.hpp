@@ -32,6 +32,7 @@
 namespace hgaplan::detail {
 
 enum class Verdict { free, hit, unsure };
+enum class FrameStatus { ok, outside_limits, out_of_range };
 
 /// The configuration check's uniform grid over the pieces' boxes (see checker.cpp): cells found
 /// by one monotone formula, cell -> pieces in CSR form.
@@ -46,6 +47,8 @@ struct PieceGrid {
 /// Thread safety: const members may be called from many threads at once.
 class PositionFilter {
 public:
+    /// Links per chunk (see above).
+    static constexpr std::size_t chunk = 8;
     /// Lanes of the batch forward kinematics.
     static constexpr std::size_t lanes = 4;
 
@@ -60,18 +63,19 @@ public:
     /// Bound on |x - forward_into's x| per coordinate, and the margin the box tests use.
     double position_error() const { return error_; }
 
-    /// Approximate joint positions of q: k+1 x's, then k+1 y's (not forward_into's layout); false
-    /// when a heading is beyond fast_sincos's range (then use the exact path).
-    bool positions(const double* q, double* xy) const;
+    /// Doubles in a frame: the approximate joint positions (k+1 x's, then k+1 y's: not
+    /// forward_into's layout), then per chunk of 8 links its box and monotone bits (5 doubles).
+    std::size_t frame_size() const { return 2 * (k_ + 1) + 5 * ((k_ + chunk - 1) / chunk); }
+    /// The frame of q, unless q leaves its joint limits (Robot::within_limits) or a heading is
+    /// beyond fast_sincos's range (then use the exact path).
+    FrameStatus positions(const double* q, double* frame) const;
     /// The same for `lanes` configurations at once, column `first` onward of q_soa (joint i of
-    /// configuration n at q_soa[i * count + n]); lane l's positions go to xy + l * 2(k+1), laid out
-    /// as by positions().
-    /// ok[l] as positions() returns; within[l] as Robot::within_limits.
-    void positions_lanes(const double* q_soa, std::size_t count, std::size_t first, double* xy, bool* ok,
-                         bool* within) const;
+    /// configuration n at q_soa[i * count + n]); lane l's frame goes to frames + l * frame_size().
+    void positions_lanes(const double* q_soa, std::size_t count, std::size_t first, double* frames,
+                         FrameStatus* status) const;
 
     /// The configuration check's answer on forward_into's positions, from approximate ones.
-    Verdict classify(const double* xy) const;
+    Verdict classify(const double* frame) const;
 
 private:
     struct FPiece {
@@ -84,7 +88,7 @@ private:
         unsigned monotone;  // bits: every link advances in +x, -x, +y, -y (certainly)
     };
 
-    Chunk chunk_of(const double* px, const double* py, std::size_t i0, std::size_t i1) const;
+    void running_sums(const double* c, const double* s, std::size_t step, double* frame) const;
     Verdict segment_piece(double ax, double ay, double bx, double by, const FPiece& p) const;
     Verdict segments(const double* a, const double* b) const;
 
