@@ -46,12 +46,14 @@ MotionFn motion_fn(bool reference) { return reference ? &check_motion_reference 
 
 void init_collision(py::module_& m) {
     m.def("check_motion", [](const ScenarioHandle& h, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                             const Eigen::Ref<const Eigen::VectorXd>& q1, std::size_t max_queries, bool reference) {
+                             const Eigen::Ref<const Eigen::VectorXd>& q1, std::size_t max_queries, bool reference,
+                             bool directional) {
         check_size(h, q0.size(), "q0");
         check_size(h, q1.size(), "q1");
         const Eigen::VectorXd a = q0, b = q1;
         MotionCheckOptions options;
         options.max_queries = max_queries;
+        options.directional = directional;
         const MotionResult r = motion_fn(reference)(*h.checker, a.data(), b.data(), options, nullptr, nullptr);
         py::dict out;
         out["status"] = status_name(r.status);
@@ -62,13 +64,15 @@ void init_collision(py::module_& m) {
         out["other"] = r.contact.other;
         return out;
     }, py::arg("scenario"), py::arg("q0"), py::arg("q1"), py::arg("max_queries") = 20000, py::arg("reference") = false,
+       py::arg("directional") = true,
        R"pbdoc(The certified straight joint-space motion check from q0 to q1: a dict with status
 ("free", "contact" or "budget"), t, queries, and the contact's kind, link and other.
-reference=True runs the check as it was before issue 11.)pbdoc");
+reference=True runs the check as it was before issue 11; directional=False the check without
+its directional step (MotionCheckOptions::directional).)pbdoc");
 
     m.def("check_motions_batch", [](const ScenarioHandle& h, const Eigen::Ref<const Eigen::VectorXd>& q0,
                                     const Eigen::Ref<const RowMatrix>& Q1, bool reference, bool shared_start,
-                                    std::size_t max_queries, std::size_t max_probes) {
+                                    std::size_t max_queries, std::size_t max_probes, bool directional) {
         check_size(h, q0.size(), "q0");
         check_size(h, Q1.cols(), "Q1");
         const Eigen::VectorXd a = q0;
@@ -79,6 +83,7 @@ reference=True runs the check as it was before issue 11.)pbdoc");
             MotionCheckOptions options;
             options.max_queries = max_queries;
             options.max_probes = max_probes;
+            options.directional = directional;
             MotionScratch scratch;
             MotionStart start;
             if (shared_start && h.scenario.robot.within_limits(a.data()))
@@ -93,9 +98,36 @@ reference=True runs the check as it was before issue 11.)pbdoc");
         }
         return py::make_tuple(status, queries);
     }, py::arg("scenario"), py::arg("q0"), py::arg("Q1"), py::arg("reference") = false, py::arg("shared_start") = true,
-       py::arg("max_queries") = 20000, py::arg("max_probes") = 2,
+       py::arg("max_queries") = 20000, py::arg("max_probes") = 2, py::arg("directional") = true,
        R"pbdoc(check_motion from q0 to each row of Q1, as the GA does it (one prepare_motion_start for
 q0 when shared_start): (status, queries), status 0 free, 1 contact, 2 budget. GIL released.)pbdoc");
+
+    m.def("collides_soa_blocks", [](const ScenarioHandle& h, py::array_t<double, py::array::c_style> blocks,
+                                    unsigned threads) {
+        if (blocks.ndim() != 3) throw ScenarioError("blocks: needs shape (blocks, k, B)");
+        check_size(h, blocks.shape(1), "blocks");
+        if (threads < 1) throw ScenarioError("threads: must be at least 1, got 0");
+        const std::size_t nb = static_cast<std::size_t>(blocks.shape(0)), k = static_cast<std::size_t>(blocks.shape(1));
+        const std::size_t per = static_cast<std::size_t>(blocks.shape(2));
+        py::array_t<std::uint8_t> out(static_cast<py::ssize_t>(nb * per));
+        const double* in = blocks.data();
+        std::uint8_t* o = out.mutable_data();
+        py::gil_scoped_release release;
+        // Whole blocks per thread: each answer depends only on its configuration.
+        std::vector<std::thread> pool;
+        const std::size_t share = (nb + threads - 1) / threads;
+        for (unsigned w = 0; w < threads; ++w) {
+            const std::size_t b0 = std::min(nb, w * share), b1 = std::min(nb, b0 + share);
+            pool.emplace_back([&, b0, b1] {
+                for (std::size_t b = b0; b < b1; ++b) h.checker->collides_batch(in + b * k * per, per, o + b * per);
+            });
+        }
+        for (std::thread& t : pool) t.join();
+        return out;
+    }, py::arg("scenario"), py::arg("blocks"), py::arg("threads") = 1,
+       R"pbdoc(CollisionChecker::collides_batch on each block of a (blocks, k, B) array, block b holding B
+configurations one row per joint (as a population stored joint-major): (blocks * B,) uint8, on
+`threads` threads (whole blocks each). The benchmark's batch column.)pbdoc");
 
     m.def("plain_segment_tests", [](const Eigen::Ref<const RowMatrix>& S) {
         if (S.cols() != 8) throw ScenarioError("S: needs 8 columns (ax ay bx by cx cy dx dy)");

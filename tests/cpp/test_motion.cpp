@@ -5,7 +5,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace hgaplan;
@@ -218,5 +220,105 @@ TEST_CASE("a shared start (with its blocks of pairs) gives the answers of a fres
         }
         CHECK(sampled_hits > 10);
         CHECK(free_motions > 30);
+    }
+}
+
+TEST_CASE("the directional step: a link turning away from an obstacle it grazes is freed in a few queries") {
+    // A box whose lower edge is 1e-3 above a 2-long link lying along +x; the link turns away
+    // (down) at 0.5 rad per unit t, its tip at 1 per unit t. Without the direction the check
+    // advances from a clearance of 1e-3 at that speed; with it, only the acceleration limits.
+    Workspace ws = box(5.0);
+    ws.obstacles.push_back({"lid", {{1.0, 1e-3}, {1.8, 1e-3}, {1.8, 1.0}, {1.0, 1.0}}});
+    const CollisionChecker checker(ws, make_arm({2.0}));
+    const double q0[] = {0.0}, away[] = {-0.5};
+    MotionCheckOptions directional, plain;
+    directional.max_probes = plain.max_probes = 0;  // the certificate alone
+    plain.directional = false;
+    const MotionResult with = check_motion(checker, q0, away, directional);
+    const MotionResult without = check_motion(checker, q0, away, plain);
+    MESSAGE("queries with the direction ", with.queries, ", without ", without.queries);
+    CHECK(with.free());
+    CHECK(without.free());
+    CHECK(with.queries <= 3);
+    CHECK(without.queries >= with.queries + 5);
+    // Turning toward it, the same start is a contact for both, where the link meets the box's
+    // corner (1.8, 1e-3).
+    const double toward[] = {0.5};
+    for (const MotionCheckOptions& options : {directional, plain}) {
+        const MotionResult hit = check_motion(checker, q0, toward, options);
+        CHECK(hit.status == MotionStatus::contact);
+        CHECK(hit.t == doctest::Approx(std::atan2(1e-3, 1.8) / 0.5).epsilon(1e-3));
+    }
+}
+
+TEST_CASE("motions that start grazing an obstacle agree with dense sampling, with and without the direction") {
+    // Starts found by bisection toward a colliding pose, backed off by 1e-4 to 1e-2 of the line,
+    // then a short step away, along or toward the contact: where the directional step matters.
+    for (double width : {0.0, 0.1}) {
+        Workspace ws = box(6.0);
+        Rng scene_rng(7);
+        while (ws.obstacles.size() < 25) {
+            const double cx = scene_rng.uniform(-5, 5), cy = scene_rng.uniform(-5, 5), r = scene_rng.uniform(0.1, 0.5);
+            if (std::hypot(cx, cy) < r + 0.4) continue;
+            Polygon p;
+            p.name = "O" + std::to_string(ws.obstacles.size());
+            const int n = 3 + static_cast<int>(ws.obstacles.size() % 5);
+            for (int i = 0; i < n; ++i)
+                p.vertices.emplace_back(cx + r * std::cos(6.283185307179586 * i / n), cy + r * std::sin(6.283185307179586 * i / n));
+            ws.obstacles.push_back(std::move(p));
+        }
+        const std::size_t k = 12;
+        const Robot robot = make_arm(std::vector<double>(k, 0.4), width);
+        const CollisionChecker checker(ws, robot);
+        MotionCheckOptions plain;
+        plain.directional = false;
+        Rng rng(width > 0 ? 19 : 17);
+        std::vector<double> qa(k), qb(k), q0(k), q1(k), q(k);
+        int motions = 0, hits = 0, freed = 0, freed_plain = 0;
+        std::size_t queries = 0, queries_plain = 0;
+        while (motions < 150) {
+            for (std::size_t i = 0; i < k; ++i) {
+                qa[i] = rng.uniform(-0.3, 0.3) + (i == 0 ? rng.uniform(-3.1, 3.1) : 0.0);
+                qb[i] = qa[i] + rng.uniform(-0.5, 0.5);
+            }
+            if (checker.collides(qa.data()) || !checker.collides(qb.data())) continue;
+            double lo = 0.0, hi = 1.0;
+            for (int it = 0; it < 40; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                for (std::size_t i = 0; i < k; ++i) q[i] = qa[i] + mid * (qb[i] - qa[i]);
+                (checker.collides(q.data()) ? hi : lo) = mid;
+            }
+            const double back = std::pow(10.0, rng.uniform(-4.0, -2.0));
+            const double push = rng.uniform(-0.1, 0.1);  // < 0 away, > 0 toward the contact
+            const double spread = rng.uniform() < 0.5 ? 0.02 : 0.3;  // a step, or a sweep past it
+            for (std::size_t i = 0; i < k; ++i) {
+                q0[i] = qa[i] + (lo - back) * (qb[i] - qa[i]);
+                q1[i] = q0[i] + push * (qb[i] - qa[i]) + rng.uniform(-spread, spread);
+            }
+            if (checker.collides(q0.data()) || checker.collides(q1.data())) continue;
+            ++motions;
+            const MotionResult r = check_motion(checker, q0.data(), q1.data());
+            const MotionResult p = check_motion(checker, q0.data(), q1.data(), plain);
+            bool hit = false;
+            for (int s = 0; s <= 4000 && !hit; ++s) {
+                for (std::size_t i = 0; i < k; ++i) q[i] = q0[i] + s / 4000.0 * (q1[i] - q0[i]);
+                hit = checker.collides(q.data());
+            }
+            hits += hit;
+            if (hit) {
+                REQUIRE_FALSE(r.free());
+                REQUIRE_FALSE(p.free());
+            }
+            freed += r.free();
+            freed_plain += p.free();
+            queries += r.queries;
+            queries_plain += p.queries;
+        }
+        MESSAGE("width ", width, ": ", motions, " motions, ", hits, " sampled hits, free ", freed, " (", freed_plain,
+                " without the direction), queries ", queries, " (", queries_plain, ")");
+        CHECK(hits > 5);  // the sample is informative: some motions do collide
+        CHECK(freed > 50);
+        CHECK(freed >= freed_plain);
+        CHECK(queries < queries_plain);
     }
 }

@@ -17,6 +17,8 @@
 namespace hgaplan {
 namespace {
 
+double infinity() { return std::numeric_limits<double>::infinity(); }
+
 struct Box {
     double xmin, ymin, xmax, ymax;
     bool overlaps(const Box& o) const { return xmin <= o.xmax && o.xmin <= xmax && ymin <= o.ymax && o.ymin <= ymax; }
@@ -632,6 +634,80 @@ struct CollisionChecker::Impl {
         for_candidates(s.box.inflated(best), [&](std::size_t i) { return visit(i); });
         return best <= tolerance ? 0.0 : best;
     }
+    /// link_clearance for the directional motion step (CollisionChecker::link_clearance_directional).
+    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius) const {
+        LinkClearance out;
+        const LinkShape s = link_shape(xy, link, half_width);
+        const double wall = link_wall_distance(s, link, true);
+        if (wall <= 0.0) return out;
+        // Pieces whose box is r or more away cannot matter: they are at least r away.
+        const double r = std::min(wall, radius);
+        double d1 = infinity(), d2 = infinity();
+        std::size_t p1 = pieces.size();
+        const bool clear = for_candidates(s.box.inflated(r), [&](std::size_t i) {
+            const Piece& p = pieces[i];
+            const double bd = p.box.distance(s.box);
+            if (bd >= r || bd >= d2) return true;  // neither the nearest nor the second within r
+            if (link_hits_piece(s, p)) return false;
+            const double d = outline_distance(s.points.data(), s.count, p.vertices.data(),
+                                              static_cast<int>(p.vertices.size()));
+            if (d < d1) {
+                d2 = d1;
+                d1 = d;
+                p1 = i;
+            } else {
+                d2 = std::min(d2, d);
+            }
+            return true;
+        });
+        if (!clear) return out;
+        const double distance = std::min({wall, d1, r});
+        if (distance <= tolerance) return out;
+        out.distance = distance;
+        out.others = std::min({wall, d2, r});
+        if (p1 == pieces.size() || d1 >= r) return out;
+        // The nearest piece's half-plane: of the axes that could separate (the piece's edge
+        // normals, the link's normals both ways, and the closest vertex pair), the one with the
+        // widest gap. Any unit direction is sound; the widest makes the longest steps.
+        const Piece& p = pieces[p1];
+        const int nv = static_cast<int>(p.vertices.size());
+        double best_gap = -infinity();
+        auto consider = [&](Vec2 n) {
+            const double len = n.norm();
+            if (!(len > 0.0)) return;
+            n /= len;
+            double lo = n.dot(s.points[0]), hi = n.dot(p.vertices[0]);
+            for (int i = 1; i < s.count; ++i) lo = std::min(lo, n.dot(s.points[i]));
+            for (int v = 1; v < nv; ++v) hi = std::max(hi, n.dot(p.vertices[v]));
+            if (lo - hi > best_gap) {
+                best_gap = lo - hi;
+                out.normal = n;
+                out.support = hi;
+            }
+        };
+        for (int e = 0; e < nv; ++e) consider(p.normals[e]);
+        const int link_axes = s.count == 2 ? 1 : 2;
+        for (int a = 0; a < link_axes; ++a) {
+            const Vec2 d = s.points[a + 1] - s.points[a];
+            consider(Vec2(-d.y(), d.x()));
+            consider(Vec2(d.y(), -d.x()));
+        }
+        double closest = infinity();
+        Vec2 pair = Vec2::Zero();
+        for (int i = 0; i < s.count; ++i) {
+            for (int v = 0; v < nv; ++v) {
+                const Vec2 d = s.points[i] - p.vertices[v];
+                if (d.squaredNorm() < closest) {
+                    closest = d.squaredNorm();
+                    pair = d;
+                }
+            }
+        }
+        consider(pair);
+        out.has_plane = best_gap > 0.0;
+        return out;
+    }
+
     /// The pre-issue-11 link_clearance (reference.hpp).
     double link_clearance_reference(const double* xy, std::size_t link, bool moving_points_only) const {
         const LinkShape s = link_shape(xy, link, half_width);
@@ -803,6 +879,10 @@ double CollisionChecker::clearance(const double* q) const {
 
 double CollisionChecker::link_clearance(const double* xy, std::size_t link) const {
     return impl_->link_clearance(xy, link, true);
+}
+
+LinkClearance CollisionChecker::link_clearance_directional(const double* xy, std::size_t link, double radius) const {
+    return impl_->link_clearance_directional(xy, link, radius);
 }
 
 double CollisionChecker::link_wall_distance(const double* xy, std::size_t link) const {

@@ -153,6 +153,8 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     }
     start.distance.resize(k + s.pair_a.size());
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
+    start.planes.resize(k);
+    for (std::size_t j = 0; j < k; ++j) start.planes[j] = checker.link_clearance_directional(xy.data(), j, infinity);
     for (std::size_t p = 0; p < s.pair_a.size(); ++p)
         start.distance[k + p] = checker.link_pair_distance(xy.data(), static_cast<std::size_t>(s.pair_a[p]),
                                                            static_cast<std::size_t>(s.pair_b[p]));
@@ -261,6 +263,70 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         return V > 0.0 ? d / V : infinity;
     };
 
+    // The directional step (issue 11) of link j from the nearest piece's half-plane
+    // {x : n . x <= support}: a vertex e of the link (its ends, or a bar's corners; every point
+    // of the link is a fixed convex combination of them) keeps n . e(t + h) >= n . e(t) +
+    // h n . e'(t) - A_j h^2 / 2, so the link stays beyond the half-plane while every vertex's
+    // g + w h - A h^2 / 2 > 0 (g its gap, w its speed along n). A link moving away or along the
+    // piece (w >= 0) is held back only by its acceleration: a grazing link no longer needs
+    // log(final / initial gap) steps. The other pieces and the walls take the sharp step from
+    // their own (larger) distance. Margins: 2 tolerances on the gaps (rounding of positions and
+    // support), the velocity sums' rounding on w, 1e-9 on A and on the step.
+    auto plane_step = [&](std::size_t j, const LinkClearance& lc) {
+        const double* xy = s.xy.data();
+        const double* v = s.vel.data();
+        const double up = s.rate_up[j];
+        const double A = (s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12)) * (1.0 + 1e-9);
+        const double margin_w = s.sharp_margin[j + 1] + half_width * up * 1e-12;
+        const double nx = lc.normal.x(), ny = lc.normal.y();
+        double h = infinity;
+        auto vertex = [&](double px, double py, double vx, double vy) {
+            const double g = nx * px + ny * py - lc.support - 2.0 * checker.tolerance();
+            const double w = nx * vx + ny * vy - margin_w - 1e-12 * (std::fabs(vx) + std::fabs(vy));
+            if (!(g > 0.0)) {
+                h = 0.0;
+                return;
+            }
+            double he;
+            if (A > 0.0) {
+                const double root = std::sqrt(w * w + 2.0 * A * g);
+                he = w >= 0.0 ? (w + root) / A : 2.0 * g / (root - w);
+            } else {
+                he = w >= 0.0 ? infinity : g / -w;
+            }
+            h = std::min(h, he);
+        };
+        const double ax = xy[2 * j], ay = xy[2 * j + 1], bx = xy[2 * j + 2], by = xy[2 * j + 3];
+        const double vax = v[2 * j], vay = v[2 * j + 1], vbx = v[2 * j + 2], vby = v[2 * j + 3];
+        if (half_width == 0.0) {
+            vertex(ax, ay, vax, vay);
+            vertex(bx, by, vbx, vby);
+        } else {
+            // Corners e +- w/2 perp(u) as link_shape builds them; perp(u) turns at the link's
+            // heading rate, so their velocity is e' -+ w/2 dH_j u.
+            const double len = std::hypot(bx - ax, by - ay);
+            if (!(len > 0.0)) return 0.0;
+            const double ux = (bx - ax) / len, uy = (by - ay) / len;
+            const double ox = -uy * half_width, oy = ux * half_width;
+            const double turn = half_width * s.heading_rate[j];
+            for (const double sign : {-1.0, 1.0}) {
+                vertex(ax + sign * ox, ay + sign * oy, vax - sign * turn * ux, vay - sign * turn * uy);
+                vertex(bx + sign * ox, by + sign * oy, vbx - sign * turn * ux, vby - sign * turn * uy);
+            }
+        }
+        return h * (1.0 - 1e-9);
+    };
+    // How far link j's points can move over a step of h (the distance that certifies h).
+    auto sharp_reach = [&](std::size_t j, double h) {
+        const double* v = s.vel.data();
+        const double up = s.rate_up[j];
+        const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
+        const double V =
+            std::max(v0, v1) * (1.0 + 1e-12) + half_width * up * (1.0 + 1e-12) + s.sharp_margin[j + 1];
+        const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
+        return (V * h + 0.5 * A * h * h) * 1.01;
+    };
+
     // The quadratic safe step (arms up to quadratic_links): tail(j, i) = sum_{i <= m <= j}
     // |dq_m| G(m, j), G(m, j) = sum_{m < l <= j} R(l, j) |dq_l| being the rate at which the
     // distance from joint m to link j can grow. Row j is filled the first time it is needed.
@@ -359,6 +425,17 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
         return checker.link_pair_distance(s.xy.data(), a, b);
     };
+    // A link's clearance at t with its nearest piece's half-plane (for directional_step); pieces
+    // farther than what certifies the rest of the motion are not measured.
+    auto measure_link = [&](std::size_t c, double t_now) {
+        ++result.queries;
+        fk.upto(c);
+        return checker.link_clearance_directional(s.xy.data(), c, std::max(sharp_reach(c, 1.0 - t_now), 4.0 * tol));
+    };
+    // The directional step: the nearest piece by plane_step, everything else by the sharp step.
+    auto directional_step = [&](std::size_t c, const LinkClearance& lc) {
+        return lc.has_plane ? std::min(plane_step(c, lc), sharp_step(c, lc.others)) : 0.0;
+    };
     auto fail = [&](double t, std::size_t c) {
         result.status = MotionStatus::contact;
         result.t = t;
@@ -400,23 +477,30 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     auto& heap = s.heap;
     heap.clear();
     bool out_of_budget = false;
-    auto consider = [&](std::size_t c, double d) {
+    auto consider = [&](std::size_t c, double d, const LinkClearance* plane) {
         if (!(d > tol)) return false;
         double h = safe_step(c, d, false);
         if (h < 1.0) {
             fk.upto(c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]));
             h = safe_step(c, d, true);
+            if (h < 1.0 && plane) h = std::max(h, directional_step(c, *plane));
         }
         if (h < 1.0) heap.emplace_back(h, c);
         return true;
     };
+    const bool start_planes = have_start && options.directional && start->planes.size() == k;
     for (std::size_t j = 0; j < k; ++j) {
         if (!have_start && result.queries >= options.max_queries) {
             out_of_budget = true;
             break;
         }
+        if (!have_start && options.directional) {
+            const LinkClearance lc = measure_link(j, 0.0);
+            if (!consider(j, lc.distance, &lc)) return fail(0.0, j);
+            continue;
+        }
         const double d = have_start ? start->distance[j] : measure(j, 0.0);
-        if (!consider(j, d)) return fail(0.0, j);
+        if (!consider(j, d, start_planes ? &start->planes[j] : nullptr)) return fail(0.0, j);
     }
     if (robot.self_collision && !out_of_budget && !have_blocks) {
         // No prepared start: q0's link boxes, and boxes of fixed blocks of 16 links. A block whose
@@ -467,7 +551,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                     break;
                 }
                 const double d = have_start ? start->distance[c] : measure(c, 0.0);
-                if (!consider(c, d)) return fail(0.0, c);
+                if (!consider(c, d, nullptr)) return fail(0.0, c);
                 ++b;
             }
         }
@@ -502,7 +586,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                             }
                             d = measure(c, 0.0);
                         }
-                        if (!consider(c, d)) return fail(0.0, c);
+                        if (!consider(c, d, nullptr)) return fail(0.0, c);
                     }
                 }
             }
@@ -568,11 +652,21 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 result.t = t;
                 return result;
             }
-            const double d = measure(c, t);
-            if (!(d > tol)) return fail(t, c);
+            double step;
+            if (c < k && options.directional) {
+                // Links against obstacles: the nearest piece as a half-plane (plane_step).
+                const LinkClearance lc = measure_link(c, t);
+                if (!(lc.distance > tol)) return fail(t, c);
+                step = safe_step(c, lc.distance, true);
+                if (step < 1.0 - t) step = std::max(step, directional_step(c, lc));
+            } else {
+                const double d = measure(c, t);
+                if (!(d > tol)) return fail(t, c);
+                step = safe_step(c, d, true);
+            }
             // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
             // the constraint is measured again and the budget ends it).
-            const double h = t + safe_step(c, d, true);
+            const double h = t + step;
             if (h < 1.0) {
                 heap.emplace_back(h, c);
                 std::push_heap(heap.begin(), heap.end(), later);

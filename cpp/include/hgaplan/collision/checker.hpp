@@ -32,6 +32,20 @@ struct Contact {
     bool collides() const { return kind != Kind::none; }
 };
 
+/// link_clearance with what a directional motion step needs (see link_clearance_directional).
+struct LinkClearance {
+    /// As link_clearance, but at most the radius asked for; 0 in contact.
+    double distance = 0.0;
+    /// A lower bound on the distance to the walls and to every piece but the nearest (at most
+    /// the radius).
+    double others = 0.0;
+    /// When has_plane: the nearest piece lies in the half-plane {x : normal . x <= support}
+    /// (normal of unit length), and the link beyond it, in {x : normal . x > support}.
+    Vec2 normal = Vec2::Zero();
+    double support = 0.0;
+    bool has_plane = false;
+};
+
 /// Thread safety: every const member may be called from many threads at once.
 class CollisionChecker {
 public:
@@ -72,6 +86,10 @@ public:
     /// while its far end does), so a base on a wall does not stop every motion. clearance() counts
     /// the base.
     double link_clearance(const double* xy, std::size_t link) const;
+    /// link_clearance split for the motion check's directional step (issue 11): the nearest
+    /// piece as a half-plane, everything else as one distance. Pieces `radius` or more away are
+    /// not measured (the caller needs no more).
+    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius) const;
     /// The walls' part of link_clearance: the distance from link `link` to the workspace bounds
     /// alone, with the same fixed-base exception; 0 on or beyond a wall.
     double link_wall_distance(const double* xy, std::size_t link) const;

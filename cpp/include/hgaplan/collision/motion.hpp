@@ -18,6 +18,10 @@
 ///   joints, and its acceleration, at most A_j = sum_{l<=j} L_l dH_l^2 at every t: over h no
 ///   point moves more than |v| h + A_j h^2 / 2. On a coordinated motion (a damped-least-squares
 ///   step) the terms of v cancel and this step is several times the others.
+/// - (links against obstacles, issue 11) from the nearest piece's half-plane {n . x <= s}: every
+///   vertex e of the link keeps n . e(t + h) >= n . e(t) + h n . e'(t) - A_j h^2 / 2, so a link
+///   that moves away from or along its nearest piece is held back only by its acceleration; the
+///   walls and the other pieces take the step above from their own distance.
 /// So a thin obstacle cannot slip between two samples: the certificate covers every t in [0, 1],
 /// up to floating-point rounding of the distances and positions (below the checker's tolerance,
 /// which is why a clearance at or below it counts as contact).
@@ -50,6 +54,10 @@ struct MotionCheckOptions {
     /// 0 skips them: the certificate alone finds every contact too. Measured on one-IG-step
     /// motions (benchmarks/bench_collision.py), more than 2 no longer pay for themselves.
     std::size_t max_probes = 2;
+    /// Links against obstacles step from the nearest piece's half-plane and the approach speed
+    /// toward it, not the speed (issue 11; see check_motion). false: the step before it, for
+    /// comparison. Either way the motion is proven free.
+    bool directional = true;
 };
 
 /// Outcome of check_motion.
@@ -93,6 +101,9 @@ struct MotionStart {
     /// The same over blocks of `pair_quad` far links, for the blocks that fail as a whole.
     std::vector<double> pair_quad_min;
     static constexpr std::size_t pair_quad = 4;
+    /// Per link, link_clearance_directional at q (the nearest piece's half-plane, for the
+    /// directional step from t = 0); may be left empty.
+    std::vector<LinkClearance> planes;
     /// q's joint positions (as from forward_into); may be left empty.
     std::vector<double> xy;
     /// cos and sin of q's link headings (the running sums of q); may be left empty.
