@@ -3,13 +3,15 @@
     python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300]
         [--evaluations N] [--motions M] [--repeats R] [--skip-configurations] [--skip-motions]
 
-Configuration checks: hgaplan's checker as it is (``collides_batch``) against the checker as it
-was before issue 11 (``_core.collides_reference_batch``) on the same configurations (the report's
-scenes and perturbations of the start pose: a mix of valid and colliding). Beside them: the other
-early-out order (self-collision before obstacles, ``collides_order_batch``), 2 threads
-(``collides_batch_threads``), the ns per link-piece pair, a plain segment-crossing test, and
-whether all of them gave the same answers. There is no batch (SoA) path yet, so no scalar-vs-
-batch column.
+Configuration checks, on the same configurations (the report's scenes and perturbations of the
+start pose: a mix of valid and colliding): "old" is the checker as it was before issue 11
+(``_core.collides_reference_batch``); "exact" the exact path of today's checker, forward_into's
+positions and the broadphases (``collides_order_batch(..., False)``, what collides() was before
+the filter); "new" collides() per configuration (the filter, exact path for what it cannot
+decide); "batch" CollisionChecker::collides_batch on blocks of 256 configurations stored one
+row per joint, as a GA population would be (``_core.collides_soa_blocks``, the blocks prepared
+outside the timing); then new and batch on 2 threads. Beside them the ns per link-piece pair, a
+plain segment-crossing test, and whether all of them gave the same answers.
 
 Certified motion checks, three families from a valid pose q0 near the start: "step", q1 = q0
 plus a damped-least-squares step that moves the tip by the planner's default IG spacing (half
@@ -18,9 +20,11 @@ the mean link length) toward a random point; "mutated", the same plus GeneticSol
 log-uniform between the step that moves the tip by one goal tolerance and 0.15 rad); "random",
 q1 = q0 + N(0, 1/sqrt(k)) per joint (long sweeps, many of them colliding). Every q1 is a valid
 configuration (the GA checks that first). As the GA does, the motions of a row share one
-prepare_motion_start(q0); "no start" is the new check without it (as OMPL's motion validator and
-the planner's re-check call it). Queries per motion count distance queries and probes; "sharper
-/ looser" counts motions the new check frees and the old rejected, and the other way round.
+prepare_motion_start(q0). "old" is the check before issue 11, "plain" today's check without
+its directional step (MotionCheckOptions::directional = false), "new" with it, "no start" new
+without the prepared start (as OMPL's motion validator and the planner's re-check call it).
+Queries per motion count distance queries and probes; "freed" counts motions the new check
+frees and the old (/ plain) rejected, "lost" the other way round.
 
 Each row's functions run in turn within every repeat and the figures are medians, so a shared
 machine's load falls on old and new alike: compare ratios within a run.
@@ -98,39 +102,56 @@ def plain_segment_ns(n: int = 2_000_000) -> float:
     return 1e9 * t / n
 
 
+def soa_blocks(Q: np.ndarray, block: int = 256) -> np.ndarray:
+    """Q (n, k) as (blocks, k, block), one row per joint; the last block padded with copies of
+    the last configuration (their answers are dropped)."""
+    n, k = Q.shape
+    nb = -(-n // block)
+    padded = np.vstack([Q, np.repeat(Q[-1:], nb * block - n, axis=0)])
+    return np.ascontiguousarray(padded.reshape(nb, block, k).transpose(0, 2, 1))
+
+
 def configuration_rows(links, obstacles, evaluations, repeats, seg_ns):
     print(f"\nConfiguration checks, one thread unless said (plain segment-crossing test: {seg_ns:.1f} ns)")
-    print(f"{'links':>5}{'obst':>6}{'pieces':>7}{'colliding':>10}{'old /s':>12}{'new /s':>12}{'new/old':>8}"
-          f"{'self 1st /s':>12}{'2 thr /s':>12}{'ns/pair old':>12}{'ns/pair new':>12}{'same':>5}")
+    print(f"{'links':>5}{'obst':>6}{'pieces':>7}{'colliding':>10}{'old /s':>11}{'exact /s':>11}{'new /s':>11}"
+          f"{'batch /s':>11}{'new/exact':>10}{'batch/new':>10}{'new 2thr':>11}{'batch 2thr':>11}"
+          f"{'ns/pair old':>12}{'new':>6}{'batch':>6}{'same':>5}")
     rows = []
     for k in links:
         for o in obstacles:
             s = scene(k, o)
             n = max(2000, evaluations * 6 // k)
             Q = start_perturbations(s, n, np.random.default_rng(0))
+            blocks = soa_blocks(Q)
             new = s.collides_batch(Q)
             same = bool(np.array_equal(new, _core.collides_reference_batch(s, Q))
-                        and np.array_equal(new, _core.collides_order_batch(s, Q, True))
+                        and np.array_equal(new, _core.collides_order_batch(s, Q, False))
+                        and np.array_equal(new, _core.collides_soa_blocks(s, blocks)[:n].astype(bool))
+                        and np.array_equal(new, _core.collides_soa_blocks(s, blocks, 2)[:n].astype(bool))
                         and np.array_equal(new, _core.collides_batch_threads(s, Q, 2)))
-            t_old, t_new, t_self, t_two = paired_medians(
-                [lambda: _core.collides_reference_batch(s, Q), lambda: s.collides_batch(Q),
-                 lambda: _core.collides_order_batch(s, Q, True),
-                 lambda: _core.collides_batch_threads(s, Q, 2)], repeats)
+            t_old, t_exact, t_new, t_batch, t_new2, t_batch2 = paired_medians(
+                [lambda: _core.collides_reference_batch(s, Q), lambda: _core.collides_order_batch(s, Q, False),
+                 lambda: s.collides_batch(Q), lambda: _core.collides_soa_blocks(s, blocks),
+                 lambda: _core.collides_batch_threads(s, Q, 2), lambda: _core.collides_soa_blocks(s, blocks, 2)],
+                repeats)
+            nb = blocks.shape[0] * blocks.shape[2]  # the batch also checks the padding
+            r = dict(old=n / t_old, exact=n / t_exact, new=n / t_new, batch=nb / t_batch,
+                     new_two_threads=n / t_new2, batch_two_threads=nb / t_batch2)
             pairs = k * len(s.pieces)
-            r_new, r_old = n / t_new, n / t_old
             rows.append(dict(links=k, obstacles=len(s.obstacles), pieces=len(s.pieces),
-                             colliding=float(new.mean()), old=r_old, new=r_new, self_first=n / t_self, two_threads=n / t_two, same=same))
-            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r_old:>12,.0f}"
-                  f"{r_new:>12,.0f}{r_new / r_old:>7.1f}x{n / t_self:>12,.0f}{n / t_two:>12,.0f}"
-                  f"{1e9 / (r_old * pairs):>12.2f}"
-                  f"{1e9 / (r_new * pairs):>12.2f}{'yes' if same else 'NO':>5}")
+                             colliding=float(new.mean()), same=same, **r))
+            print(f"{k:>5}{len(s.obstacles):>6}{len(s.pieces):>7}{new.mean():>10.0%}{r['old']:>11,.0f}"
+                  f"{r['exact']:>11,.0f}{r['new']:>11,.0f}{r['batch']:>11,.0f}{r['new'] / r['exact']:>9.2f}x"
+                  f"{r['batch'] / r['new']:>9.2f}x{r['new_two_threads']:>11,.0f}{r['batch_two_threads']:>11,.0f}"
+                  f"{1e9 / (r['old'] * pairs):>12.2f}{1e9 / (r['new'] * pairs):>6.2f}{1e9 / (r['batch'] * pairs):>6.2f}"
+                  f"{'yes' if same else 'NO':>5}")
     return rows
 
 
 def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "random")):
     print("\nCertified motion checks of one IG step, one thread (shared prepare_motion_start)")
-    print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'new /s':>11}{'new/old':>9}"
-          f"{'q/motion old':>14}{'q/motion new':>14}{'us/q old':>10}{'us/q new':>10}{'no start':>11}  sharper / looser")
+    print(f"{'links':>5}{'obst':>6}{'kind':>9}{'free':>6}{'old /s':>11}{'plain /s':>11}{'new /s':>11}{'new/plain':>10}"
+          f"{'no start':>11}{'q old':>8}{'q plain':>8}{'q new':>7}{'us/q new':>9}  freed / lost vs old, vs plain")
     rows = []
     for k in links:
         for o in obstacles:
@@ -141,26 +162,31 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
                     print(f"{k:>5}{len(s.obstacles):>6}{kind:>9}  (fewer than 10 valid targets: skipped)")
                     continue
                 st_new, q_new = _core.check_motions_batch(s, q0, Q1)
+                st_plain, q_plain = _core.check_motions_batch(s, q0, Q1, directional=False)
                 st_old, q_old = _core.check_motions_batch(s, q0, Q1, reference=True)
-                t_old, t_new, t_alone = paired_medians(
+                t_old, t_plain, t_new, t_alone = paired_medians(
                     [lambda: _core.check_motions_batch(s, q0, Q1, reference=True),
+                     lambda: _core.check_motions_batch(s, q0, Q1, directional=False),
                      lambda: _core.check_motions_batch(s, q0, Q1),
                      lambda: _core.check_motions_batch(s, q0, Q1, shared_start=False)], repeats)
                 n = len(Q1)
-                sharper = int(np.sum((st_new == 0) & (st_old != 0)))
-                worse = int(np.sum((st_new != 0) & (st_old == 0)))
+
+                def freed(a, b):
+                    return int(np.sum((a == 0) & (b != 0))), int(np.sum((a != 0) & (b == 0)))
+
                 row = dict(links=k, obstacles=len(s.obstacles), kind=kind, motions=n,
-                           free=float(np.mean(st_new == 0)), old=n / t_old, new=n / t_new, no_start=n / t_alone,
-                           queries_old=float(q_old.mean()), queries_new=float(q_new.mean()),
-                           us_per_query_old=1e6 * t_old / max(1, q_old.sum()),
-                           us_per_query_new=1e6 * t_new / max(1, q_new.sum()), sharper=sharper, worse=worse)
+                           free=float(np.mean(st_new == 0)), old=n / t_old, plain=n / t_plain, new=n / t_new,
+                           no_start=n / t_alone, queries_old=float(q_old.mean()),
+                           queries_plain=float(q_plain.mean()), queries_new=float(q_new.mean()),
+                           us_per_query_new=1e6 * t_new / max(1, q_new.sum()),
+                           vs_old=freed(st_new, st_old), vs_plain=freed(st_new, st_plain))
                 rows.append(row)
                 per_query_new = f"{row['us_per_query_new']:.3f}" if row["queries_new"] >= 0.5 else "-"
-                print(f"{k:>5}{len(s.obstacles):>6}{row['kind']:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
-                      f"{row['new']:>11,.0f}{row['new'] / row['old']:>8.1f}x{row['queries_old']:>14.1f}"
-                      f"{row['queries_new']:>14.1f}{row['us_per_query_old']:>10.3f}"
-                      f"{per_query_new:>10}{row['no_start']:>11,.0f}"
-                      f"{sharper:>7} / {worse}")
+                print(f"{k:>5}{len(s.obstacles):>6}{kind:>9}{row['free']:>6.0%}{row['old']:>11,.0f}"
+                      f"{row['plain']:>11,.0f}{row['new']:>11,.0f}{row['new'] / row['plain']:>9.1f}x"
+                      f"{row['no_start']:>11,.0f}{row['queries_old']:>8.1f}{row['queries_plain']:>8.1f}"
+                      f"{row['queries_new']:>7.1f}{per_query_new:>9}"
+                      f"  {row['vs_old'][0]} / {row['vs_old'][1]}, {row['vs_plain'][0]} / {row['vs_plain'][1]}")
     return rows
 
 
@@ -175,11 +201,13 @@ def main() -> None:
     parser.add_argument("--skip-configurations", action="store_true")
     parser.add_argument("--skip-motions", action="store_true")
     args = parser.parse_args()
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     seg_ns = plain_segment_ns()
     if not args.skip_configurations:
         configuration_rows(args.links, args.obstacles, args.evaluations, args.repeats, seg_ns)
     if not args.skip_motions:
         motion_rows(args.links, args.obstacles, args.motions, args.repeats)
+    print(f"\nload average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":

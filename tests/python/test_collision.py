@@ -224,6 +224,89 @@ def test_motion_batch_with_a_shared_start_matches_single_checks():
     assert (queries >= 0).all()
 
 
+def soa_blocks(Q, block):
+    """(n, k) configurations as (blocks, k, block), one row per joint, padded with the last one."""
+    n, k = Q.shape
+    nb = -(-n // block)
+    padded = np.vstack([Q, np.repeat(Q[-1:], nb * block - n, axis=0)])
+    return np.ascontiguousarray(padded.reshape(nb, block, k).transpose(0, 2, 1))
+
+
+@pytest.mark.parametrize("links, width", [(3, 0.0), (7, 0.1), (24, 0.0), (50, 0.0), (120, 0.0), (60, 0.05)])
+def test_batch_and_filter_give_the_all_pairs_answers(links, width):
+    """collides_batch (lanes of configurations stored one row per joint) and collides() (the
+    filtered fast path) against the pre-issue-11 all-pairs check, bit for bit, gentle to folded,
+    limits crossed, on 1 and 3 threads."""
+    s = hgaplan.load_scenario(random_scene(links, links, 40, width=width, nonconvex=True))
+    rng = np.random.default_rng(links)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    Q = np.vstack([s.start + rng.normal(0, spread / np.sqrt(links), size=(700, links))
+                   for spread in (0.1, 1.0, 6.0)])
+    Q[::37, 0] = hi[0] + 0.1  # outside the limits
+    expected = _core.collides_reference_batch(s, Q)
+    assert 0.1 < expected.mean() < 0.9
+    np.testing.assert_array_equal(s.collides_batch(Q), expected)
+    for block in (4, 13, 256):
+        blocks = soa_blocks(Q, block)
+        for threads in (1, 3):
+            got = _core.collides_soa_blocks(s, blocks, threads)[: len(Q)].astype(bool)
+            np.testing.assert_array_equal(got, expected)
+
+
+GRAZING_SCENES = {
+    "twenty-links-thirty-obstacles": random_scene(5, 20, 30),
+    "bars-among-l-shapes": random_scene(8, 8, 60, width=0.15, nonconvex=True),
+    "fifty-links": random_scene(9, 50, 40),
+}
+
+
+@pytest.mark.parametrize("name", GRAZING_SCENES)
+def test_directional_step_on_grazing_motions_agrees_with_shapely(name):
+    """Motions that start grazing an obstacle (bisected toward a colliding pose, then backed off
+    by 1e-4 to 1e-2 of the line) and step away, along or toward it: where the directional step
+    certifies more than conservative advancement did. No motion that shapely sees collide at one
+    of 2000 samples is certified free, with or without the direction; the directional check
+    frees at least the motions the plain one does, with fewer queries."""
+    s = hgaplan.load_scenario(GRAZING_SCENES[name])
+    ref = Reference(s)
+    rng = np.random.default_rng(17)
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    k = s.dof
+    counts = dict(motions=0, sampled=0, free=0, plain_free=0, freed=0, queries=0, plain_queries=0)
+    while counts["motions"] < 100:
+        qa = np.clip(s.start + rng.normal(0, 0.8 / np.sqrt(k), k), lo, hi)
+        qb = np.clip(qa + rng.normal(0, 1.5 / np.sqrt(k), k), lo, hi)
+        if s.collides(qa) or not s.collides(qb):
+            continue
+        a, b = 0.0, 1.0
+        for _ in range(40):
+            mid = 0.5 * (a + b)
+            a, b = (a, mid) if s.collides(qa + mid * (qb - qa)) else (mid, b)
+        q0 = qa + (a - 10 ** rng.uniform(-4, -2)) * (qb - qa)
+        spread = rng.choice([0.02, 0.3, 1.0]) / np.sqrt(k)  # a step, or sweeps past the contact
+        q1 = np.clip(q0 + rng.uniform(-0.1, 0.1) * (qb - qa) + rng.normal(0, spread, k), lo, hi)
+        if s.collides(q0) or s.collides(q1):
+            continue
+        counts["motions"] += 1
+        new = _core.check_motion(s, q0, q1)
+        plain = _core.check_motion(s, q0, q1, directional=False)
+        hit = bool(sampled_hits(ref, s, q0, q1, 2000).any())
+        counts["sampled"] += hit
+        counts["free"] += new["status"] == "free"
+        counts["plain_free"] += plain["status"] == "free"
+        counts["queries"] += new["queries"]
+        counts["plain_queries"] += plain["queries"]
+        if hit:
+            assert new["status"] != "free", (q0.tolist(), q1.tolist())
+            assert plain["status"] != "free"
+        if new["status"] == "free" and plain["status"] != "free":
+            counts["freed"] += 1
+    print(name, counts)
+    assert counts["sampled"] >= 2, counts  # some motions do collide
+    assert counts["free"] >= counts["plain_free"], counts
+    assert counts["queries"] < counts["plain_queries"], counts
+
+
 def test_configuration_answers_do_not_depend_on_the_thread_count():
     s = hgaplan.load_scenario(random_scene(6, 40, 60, nonconvex=True))
     rng = np.random.default_rng(8)
