@@ -333,6 +333,12 @@ TEST_CASE("the filter decides only what the exact check decides the same way, an
         for (const std::size_t k : {std::size_t{5}, std::size_t{24}, std::size_t{80}}) {
             const Robot r = line_arm(k, 4.0 / static_cast<double>(k));
             const CollisionChecker checker(sw, r);
+            // Short arms among many pieces keep the exact path (checker.cpp says why).
+            if (k < 12 && pieces > 8) {
+                std::vector<double> zero(k, 0.0);
+                CHECK(collides_filter_verdict(checker, zero.data()) == 3);
+                continue;
+            }
             Rng rng(k + pieces);
             std::vector<double> q0(k), q1(k), qt(k);
             for (int line = 0; line < 150; ++line) {
@@ -366,7 +372,7 @@ TEST_CASE("the filter decides only what the exact check decides the same way, an
             }
         }
     }
-    CHECK(total > 200);
+    CHECK(total > 150);
     CHECK(handed_over > total / 2);  // the boundary is within the error bound: mostly handed over
     CHECK(decided > total);  // and near it the filter decides
     MESSAGE("boundary configurations: ", total, ", decided by the filter ", decided, ", handed over ", handed_over);

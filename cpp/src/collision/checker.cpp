@@ -665,11 +665,19 @@ struct CollisionChecker::Impl {
         if (distance <= tolerance) return out;
         out.distance = distance;
         out.others = std::min({wall, d2, r});
-        if (p1 == pieces.size() || d1 >= r) return out;
-        // The nearest piece's half-plane: of the axes that could separate (the piece's edge
-        // normals, the link's normals both ways, and the closest vertex pair), the one with the
-        // widest gap. Any unit direction is sound; the widest makes the longest steps.
-        const Piece& p = pieces[p1];
+        if (p1 < pieces.size() && d1 < r) out.piece = static_cast<int>(p1);
+        return out;
+    }
+
+    /// The half-plane of piece out.piece for link_clearance_directional's answer (see there).
+    void nearest_half_plane(const double* xy, std::size_t link, LinkClearance& out) const {
+        out.has_plane = false;
+        if (out.piece < 0 || static_cast<std::size_t>(out.piece) >= pieces.size()) return;
+        const LinkShape s = link_shape(xy, link, half_width);
+        // Of the axes that could separate (the piece's edge normals, the link's normals both
+        // ways, and the closest vertex pair), the one with the widest gap. Any unit direction
+        // is sound; the widest makes the longest steps.
+        const Piece& p = pieces[static_cast<std::size_t>(out.piece)];
         const int nv = static_cast<int>(p.vertices.size());
         double best_gap = -infinity();
         auto consider = [&](Vec2 n) {
@@ -705,7 +713,6 @@ struct CollisionChecker::Impl {
         }
         consider(pair);
         out.has_plane = best_gap > 0.0;
-        return out;
     }
 
     /// The pre-issue-11 link_clearance (reference.hpp).
@@ -763,7 +770,11 @@ CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robo
     grid.ny = m.grid_ny;
     grid.start = m.cell_start;
     grid.items = m.cell_items;
-    m.filter = detail::PositionFilter(robot, workspace.bounds, m.piece_rings, grid, Impl::scan_threshold);
+    // Measured (benchmarks/bench_collision.py): the filter pays on arms of 12 links or more, and
+    // on short arms among few pieces (no grid); short arms among many pieces gain nothing from
+    // its chunks and pay for its margins (0.85x at 6 links among 30), so they keep the exact path.
+    if (robot.dof() >= 12 || m.pieces.size() <= Impl::scan_threshold)
+        m.filter = detail::PositionFilter(robot, workspace.bounds, m.piece_rings, grid, Impl::scan_threshold);
     m.use_tree = m.pieces.size() > Impl::tree_threshold;
     if (m.use_tree) {
         const Bounds& b = workspace.bounds;
@@ -881,8 +892,15 @@ double CollisionChecker::link_clearance(const double* xy, std::size_t link) cons
     return impl_->link_clearance(xy, link, true);
 }
 
-LinkClearance CollisionChecker::link_clearance_directional(const double* xy, std::size_t link, double radius) const {
-    return impl_->link_clearance_directional(xy, link, radius);
+LinkClearance CollisionChecker::link_clearance_directional(const double* xy, std::size_t link, double radius,
+                                                           bool with_plane) const {
+    LinkClearance out = impl_->link_clearance_directional(xy, link, radius);
+    if (with_plane) impl_->nearest_half_plane(xy, link, out);
+    return out;
+}
+
+void CollisionChecker::nearest_half_plane(const double* xy, std::size_t link, LinkClearance& clearance) const {
+    impl_->nearest_half_plane(xy, link, clearance);
 }
 
 double CollisionChecker::link_wall_distance(const double* xy, std::size_t link) const {

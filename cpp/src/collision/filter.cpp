@@ -305,6 +305,28 @@ Verdict PositionFilter::classify(const double* xy) const {
         }
         return false;
     };
+    // The pieces filed in the cells a box (grown by e) meets, each once (up to 32 remembered).
+    auto grid_pass = [&](double x0, double y0, double x1, double y1, std::size_t i0, std::size_t i1) {
+        const int cx0 = grid_.cell_x(x0 - e), cx1 = grid_.cell_x(x1 + e);
+        const int cy0 = grid_.cell_y(y0 - e), cy1 = grid_.cell_y(y1 + e);
+        std::array<int, 32> seen;
+        std::size_t n_seen = 0;
+        for (int cy = cy0; cy <= cy1; ++cy) {
+            for (int cx = cx0; cx <= cx1; ++cx) {
+                const std::size_t cell = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_.nx) +
+                                         static_cast<std::size_t>(cx);
+                for (int n = grid_.start[cell]; n < grid_.start[cell + 1]; ++n) {
+                    const int piece = grid_.items[static_cast<std::size_t>(n)];
+                    if (std::find(seen.begin(), seen.begin() + n_seen, piece) != seen.begin() + n_seen) continue;
+                    if (n_seen < seen.size()) seen[n_seen++] = piece;
+                    const FPiece& p = pieces_[static_cast<std::size_t>(piece)];
+                    if (x0 - e > p.xmax || p.xmin > x1 + e || y0 - e > p.ymax || p.ymin > y1 + e) continue;
+                    if (link_against(i0, i1, p)) return true;
+                }
+            }
+        }
+        return false;
+    };
     for (std::size_t c = 0; c < chunks; ++c) {
         const Chunk& b = ch[c];
         const std::size_t i0 = c * chunk, i1 = std::min(k, i0 + chunk);
@@ -316,24 +338,19 @@ Verdict PositionFilter::classify(const double* xy) const {
                 if (near_chunk(p) && link_against(i0, i1, p)) return Verdict::hit;
             continue;
         }
-        // Pieces met in several cells are tested once (up to 32 remembered).
-        std::array<int, 32> seen;
-        std::size_t n_seen = 0;
-        const int cx0 = grid_.cell_x(b.xmin - e), cx1 = grid_.cell_x(b.xmax + e);
-        const int cy0 = grid_.cell_y(b.ymin - e), cy1 = grid_.cell_y(b.ymax + e);
-        for (int cy = cy0; cy <= cy1; ++cy) {
-            for (int cx = cx0; cx <= cx1; ++cx) {
-                const std::size_t cell = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_.nx) +
-                                         static_cast<std::size_t>(cx);
-                for (int n = grid_.start[cell]; n < grid_.start[cell + 1]; ++n) {
-                    const int piece = grid_.items[static_cast<std::size_t>(n)];
-                    if (std::find(seen.begin(), seen.begin() + n_seen, piece) != seen.begin() + n_seen) continue;
-                    if (n_seen < seen.size()) seen[n_seen++] = piece;
-                    const FPiece& p = pieces_[static_cast<std::size_t>(piece)];
-                    if (near_chunk(p) && link_against(i0, i1, p)) return Verdict::hit;
-                }
+        // A chunk that spans more than a few cells (long links among small pieces) would meet
+        // pieces near none of its links: then link by link.
+        const int span = (grid_.cell_x(b.xmax + e) - grid_.cell_x(b.xmin - e) + 1) *
+                         (grid_.cell_y(b.ymax + e) - grid_.cell_y(b.ymin - e) + 1);
+        if (span > 4) {
+            for (std::size_t i = i0; i < i1; ++i) {
+                if (grid_pass(std::min(px[i], px[i + 1]), std::min(py[i], py[i + 1]), std::max(px[i], px[i + 1]),
+                              std::max(py[i], py[i + 1]), i, i + 1))
+                    return Verdict::hit;
             }
+            continue;
         }
+        if (grid_pass(b.xmin, b.ymin, b.xmax, b.ymax, i0, i1)) return Verdict::hit;
     }
 
     if (!self_ || k < 3) return unsure ? Verdict::unsure : Verdict::free;

@@ -430,10 +430,13 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     auto measure_link = [&](std::size_t c, double t_now) {
         ++result.queries;
         fk.upto(c);
-        return checker.link_clearance_directional(s.xy.data(), c, std::max(sharp_reach(c, 1.0 - t_now), 4.0 * tol));
+        return checker.link_clearance_directional(s.xy.data(), c, std::max(sharp_reach(c, 1.0 - t_now), 4.0 * tol),
+                                                  false);
     };
-    // The directional step: the nearest piece by plane_step, everything else by the sharp step.
-    auto directional_step = [&](std::size_t c, const LinkClearance& lc) {
+    // The directional step: the nearest piece by plane_step, everything else by the sharp step
+    // (the half-plane is found only now, when the other steps fall short).
+    auto directional_step = [&](std::size_t c, LinkClearance& lc) {
+        if (!lc.has_plane) checker.nearest_half_plane(s.xy.data(), c, lc);
         return lc.has_plane ? std::min(plane_step(c, lc), sharp_step(c, lc.others)) : 0.0;
     };
     auto fail = [&](double t, std::size_t c) {
@@ -477,7 +480,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     auto& heap = s.heap;
     heap.clear();
     bool out_of_budget = false;
-    auto consider = [&](std::size_t c, double d, const LinkClearance* plane) {
+    auto consider = [&](std::size_t c, double d, LinkClearance* plane) {
         if (!(d > tol)) return false;
         double h = safe_step(c, d, false);
         if (h < 1.0) {
@@ -495,12 +498,14 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             break;
         }
         if (!have_start && options.directional) {
-            const LinkClearance lc = measure_link(j, 0.0);
+            LinkClearance lc = measure_link(j, 0.0);
             if (!consider(j, lc.distance, &lc)) return fail(0.0, j);
             continue;
         }
         const double d = have_start ? start->distance[j] : measure(j, 0.0);
-        if (!consider(j, d, start_planes ? &start->planes[j] : nullptr)) return fail(0.0, j);
+        LinkClearance plane;
+        if (start_planes) plane = start->planes[j];
+        if (!consider(j, d, start_planes ? &plane : nullptr)) return fail(0.0, j);
     }
     if (robot.self_collision && !out_of_budget && !have_blocks) {
         // No prepared start: q0's link boxes, and boxes of fixed blocks of 16 links. A block whose
@@ -655,7 +660,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             double step;
             if (c < k && options.directional) {
                 // Links against obstacles: the nearest piece as a half-plane (plane_step).
-                const LinkClearance lc = measure_link(c, t);
+                LinkClearance lc = measure_link(c, t);
                 if (!(lc.distance > tol)) return fail(t, c);
                 step = safe_step(c, lc.distance, true);
                 if (step < 1.0 - t) step = std::max(step, directional_step(c, lc));

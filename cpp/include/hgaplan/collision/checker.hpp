@@ -44,6 +44,9 @@ struct LinkClearance {
     Vec2 normal = Vec2::Zero();
     double support = 0.0;
     bool has_plane = false;
+    /// The nearest piece (an index into pieces()), or -1 when nothing but walls is nearer than
+    /// the radius.
+    int piece = -1;
 };
 
 /// Thread safety: every const member may be called from many threads at once.
@@ -87,9 +90,13 @@ public:
     /// the base.
     double link_clearance(const double* xy, std::size_t link) const;
     /// link_clearance split for the motion check's directional step (issue 11): the nearest
-    /// piece as a half-plane, everything else as one distance. Pieces `radius` or more away are
-    /// not measured (the caller needs no more).
-    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius) const;
+    /// piece, everything else as one distance, and with `with_plane` the nearest piece's
+    /// half-plane. Pieces `radius` or more away are not measured (the caller needs no more).
+    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius,
+                                             bool with_plane = true) const;
+    /// Fills in the half-plane of clearance.piece (from link_clearance_directional at the same xy
+    /// and link) when it was asked for without: it costs about a third of the query.
+    void nearest_half_plane(const double* xy, std::size_t link, LinkClearance& clearance) const;
     /// The walls' part of link_clearance: the distance from link `link` to the workspace bounds
     /// alone, with the same fixed-base exception; 0 on or beyond a wall.
     double link_wall_distance(const double* xy, std::size_t link) const;

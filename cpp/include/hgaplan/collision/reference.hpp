@@ -20,7 +20,7 @@ bool collides_reference(const CollisionChecker& checker, const double* q);
 
 /// collides()'s fast path alone (filter.hpp), for tests: 0 when it proves the configuration free,
 /// 1 when it proves a collision, 2 when it leaves the answer to the exact check, 3 when the
-/// scene does not use it (bars). Limits not checked.
+/// scene does not use it (bars; arms under 12 links among more than 8 pieces). Limits not checked.
 int collides_filter_verdict(const CollisionChecker& checker, const double* q);
 /// The filter's bound on the distance between its joint positions and forward_into's.
 double filter_position_error(const CollisionChecker& checker);
