@@ -1,7 +1,8 @@
 """Collision checks per second, old (before issue 11) against new in the same run.
 
     python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300]
-        [--evaluations N] [--motions M] [--repeats R] [--skip-configurations] [--skip-motions]
+        [--evaluations N] [--motions M] [--repeats R] [--kinds step mutated random]
+        [--skip-configurations] [--skip-motions]
 
 Configuration checks, on the same configurations (the report's scenes and perturbations of the
 start pose: a mix of valid and colliding): "old" is the checker as it was before issue 11
@@ -198,6 +199,8 @@ def main() -> None:
                         help="configurations at 6 links (fewer for longer arms)")
     parser.add_argument("--motions", type=int, default=300, help="motions per row")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--kinds", nargs="+", default=["step", "mutated", "random"],
+                        help="motion families (random: long sweeps, the slowest rows)")
     parser.add_argument("--skip-configurations", action="store_true")
     parser.add_argument("--skip-motions", action="store_true")
     args = parser.parse_args()
@@ -206,7 +209,7 @@ def main() -> None:
     if not args.skip_configurations:
         configuration_rows(args.links, args.obstacles, args.evaluations, args.repeats, seg_ns)
     if not args.skip_motions:
-        motion_rows(args.links, args.obstacles, args.motions, args.repeats)
+        motion_rows(args.links, args.obstacles, args.motions, args.repeats, tuple(args.kinds))
     print(f"\nload average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 

@@ -485,8 +485,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         double h = safe_step(c, d, false);
         if (h < 1.0) {
             fk.upto(c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]));
-            h = safe_step(c, d, true);
+            // The O(1) steps first: the quadratic one sums over the chain (a square root a joint).
+            if (c < k) h = std::max(h, sharp_step(c, d));
             if (h < 1.0 && plane) h = std::max(h, directional_step(c, *plane));
+            if (h < 1.0) h = std::max(h, safe_step(c, d, true));
         }
         if (h < 1.0) heap.emplace_back(h, c);
         return true;
@@ -662,8 +664,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 // Links against obstacles: the nearest piece as a half-plane (plane_step).
                 LinkClearance lc = measure_link(c, t);
                 if (!(lc.distance > tol)) return fail(t, c);
-                step = safe_step(c, lc.distance, true);
+                // The O(1) steps first, the quadratic one (a sum over the chain) only if short.
+                step = std::max(safe_step(c, lc.distance, false), sharp_step(c, lc.distance));
                 if (step < 1.0 - t) step = std::max(step, directional_step(c, lc));
+                if (step < 1.0 - t) step = std::max(step, safe_step(c, lc.distance, true));
             } else {
                 const double d = measure(c, t);
                 if (!(d > tol)) return fail(t, c);
