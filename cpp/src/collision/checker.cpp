@@ -1,6 +1,8 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/reference.hpp"
 
+#include "filter.hpp"
+
 #include "hgaplan/geometry/polygon_ops.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 
@@ -14,6 +16,8 @@
 
 namespace hgaplan {
 namespace {
+
+double infinity() { return std::numeric_limits<double>::infinity(); }
 
 struct Box {
     double xmin, ymin, xmax, ymax;
@@ -239,6 +243,8 @@ struct CollisionChecker::Impl {
     /// Up to this many pieces the configuration check scans their boxes instead of the grid.
     static constexpr std::size_t scan_threshold = 8;
     std::vector<Box> piece_boxes;
+    /// collides()'s fast path: approximate positions, every test with a proven margin (filter.hpp).
+    detail::PositionFilter filter;
 
     int cell_x(double x) const {
         return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1);
@@ -628,6 +634,87 @@ struct CollisionChecker::Impl {
         for_candidates(s.box.inflated(best), [&](std::size_t i) { return visit(i); });
         return best <= tolerance ? 0.0 : best;
     }
+    /// link_clearance for the directional motion step (CollisionChecker::link_clearance_directional).
+    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius) const {
+        LinkClearance out;
+        const LinkShape s = link_shape(xy, link, half_width);
+        const double wall = link_wall_distance(s, link, true);
+        if (wall <= 0.0) return out;
+        // Pieces whose box is r or more away cannot matter: they are at least r away.
+        const double r = std::min(wall, radius);
+        double d1 = infinity(), d2 = infinity();
+        std::size_t p1 = pieces.size();
+        const bool clear = for_candidates(s.box.inflated(r), [&](std::size_t i) {
+            const Piece& p = pieces[i];
+            const double bd = p.box.distance(s.box);
+            if (bd >= r || bd >= d2) return true;  // neither the nearest nor the second within r
+            if (link_hits_piece(s, p)) return false;
+            const double d = outline_distance(s.points.data(), s.count, p.vertices.data(),
+                                              static_cast<int>(p.vertices.size()));
+            if (d < d1) {
+                d2 = d1;
+                d1 = d;
+                p1 = i;
+            } else {
+                d2 = std::min(d2, d);
+            }
+            return true;
+        });
+        if (!clear) return out;
+        const double distance = std::min({wall, d1, r});
+        if (distance <= tolerance) return out;
+        out.distance = distance;
+        out.others = std::min({wall, d2, r});
+        if (p1 < pieces.size() && d1 < r) out.piece = static_cast<int>(p1);
+        return out;
+    }
+
+    /// The half-plane of piece out.piece for link_clearance_directional's answer (see there).
+    void nearest_half_plane(const double* xy, std::size_t link, LinkClearance& out) const {
+        out.has_plane = false;
+        if (out.piece < 0 || static_cast<std::size_t>(out.piece) >= pieces.size()) return;
+        const LinkShape s = link_shape(xy, link, half_width);
+        // Of the axes that could separate (the piece's edge normals, the link's normals both
+        // ways, and the closest vertex pair), the one with the widest gap. Any unit direction
+        // is sound; the widest makes the longest steps.
+        const Piece& p = pieces[static_cast<std::size_t>(out.piece)];
+        const int nv = static_cast<int>(p.vertices.size());
+        double best_gap = -infinity();
+        auto consider = [&](Vec2 n) {
+            const double len = n.norm();
+            if (!(len > 0.0)) return;
+            n /= len;
+            double lo = n.dot(s.points[0]), hi = n.dot(p.vertices[0]);
+            for (int i = 1; i < s.count; ++i) lo = std::min(lo, n.dot(s.points[i]));
+            for (int v = 1; v < nv; ++v) hi = std::max(hi, n.dot(p.vertices[v]));
+            if (lo - hi > best_gap) {
+                best_gap = lo - hi;
+                out.normal = n;
+                out.support = hi;
+            }
+        };
+        for (int e = 0; e < nv; ++e) consider(p.normals[e]);
+        const int link_axes = s.count == 2 ? 1 : 2;
+        for (int a = 0; a < link_axes; ++a) {
+            const Vec2 d = s.points[a + 1] - s.points[a];
+            consider(Vec2(-d.y(), d.x()));
+            consider(Vec2(d.y(), -d.x()));
+        }
+        double closest = infinity();
+        Vec2 pair = Vec2::Zero();
+        for (int i = 0; i < s.count; ++i) {
+            for (int v = 0; v < nv; ++v) {
+                const Vec2 d = s.points[i] - p.vertices[v];
+                if (d.squaredNorm() < closest) {
+                    closest = d.squaredNorm();
+                    pair = d;
+                }
+            }
+        }
+        consider(pair);
+        out.has_plane = best_gap > 0.0;
+    }
+
     /// The pre-issue-11 link_clearance (reference.hpp).
     double link_clearance_reference(const double* xy, std::size_t link, bool moving_points_only) const {
         const LinkShape s = link_shape(xy, link, half_width);
@@ -675,6 +762,19 @@ CollisionChecker::CollisionChecker(const Workspace& workspace, const Robot& robo
         }
     }
     m.build_grid();
+    detail::PieceGrid grid;
+    grid.x0 = m.grid_x0;
+    grid.y0 = m.grid_y0;
+    grid.inv = m.grid_inv;
+    grid.nx = m.grid_nx;
+    grid.ny = m.grid_ny;
+    grid.start = m.cell_start;
+    grid.items = m.cell_items;
+    // Measured (benchmarks/bench_collision.py): the filter pays on arms of 12 links or more, and
+    // on short arms among few pieces (no grid); short arms among many pieces gain nothing from
+    // its chunks and pay for its margins (0.85x at 6 links among 30), so they keep the exact path.
+    if (robot.dof() >= 12 || m.pieces.size() <= Impl::scan_threshold)
+        m.filter = detail::PositionFilter(robot, workspace.bounds, m.piece_rings, grid, Impl::scan_threshold);
     m.use_tree = m.pieces.size() > Impl::tree_threshold;
     if (m.use_tree) {
         const Bounds& b = workspace.bounds;
@@ -701,11 +801,58 @@ double CollisionChecker::tolerance() const { return impl_->tolerance; }
 bool CollisionChecker::collides_positions(const double* xy) const { return impl_->collides_fast(xy); }
 
 bool CollisionChecker::collides(const double* q) const {
-    const Robot& robot = impl_->robot;
-    if (!robot.within_limits(q)) return true;
-    Scratch<double, 258> xy(2 * (robot.dof() + 1));
+    const Impl& m = *impl_;
+    const Robot& robot = m.robot;
+    Scratch<double, 338> xy(m.filter.enabled() ? m.filter.frame_size() : 2 * (robot.dof() + 1));
+    if (m.filter.enabled()) {
+        const detail::FrameStatus status = m.filter.positions(q, xy.data());
+        if (status == detail::FrameStatus::outside_limits) return true;
+        if (status == detail::FrameStatus::ok) {
+            const detail::Verdict v = m.filter.classify(xy.data());
+            if (v != detail::Verdict::unsure) return v == detail::Verdict::hit;
+        }
+    } else if (!robot.within_limits(q)) {
+        return true;
+    }
     forward_into(robot, q, xy.data());
-    return impl_->collides_fast(xy.data());
+    return m.collides_fast(xy.data());
+}
+
+void CollisionChecker::collides_batch(const double* q_soa, std::size_t count, std::uint8_t* out) const {
+    const Impl& m = *impl_;
+    const Robot& robot = m.robot;
+    const std::size_t k = robot.dof(), stride = 2 * (k + 1);
+    constexpr std::size_t lanes = detail::PositionFilter::lanes;
+    Scratch<double, 258> q(k), xy(stride);
+    auto gather = [&](std::size_t n) {
+        for (std::size_t i = 0; i < k; ++i) q.data()[i] = q_soa[i * count + n];
+        return q.data();
+    };
+    std::size_t n = 0;
+    if (m.filter.enabled()) {
+        const std::size_t frame = m.filter.frame_size();
+        Scratch<double, 4 * 338> frames(lanes * frame);
+        for (; n + lanes <= count; n += lanes) {
+            detail::FrameStatus status[lanes];
+            m.filter.positions_lanes(q_soa, count, n, frames.data(), status);
+            for (std::size_t l = 0; l < lanes; ++l) {
+                if (status[l] == detail::FrameStatus::outside_limits) {
+                    out[n + l] = 1;
+                    continue;
+                }
+                const detail::Verdict v = status[l] == detail::FrameStatus::ok ? m.filter.classify(frames.data() + l * frame)
+                                                                              : detail::Verdict::unsure;
+                if (v != detail::Verdict::unsure) {
+                    out[n + l] = v == detail::Verdict::hit;
+                    continue;
+                }
+                const double* ql = gather(n + l);
+                forward_into(robot, ql, xy.data());
+                out[n + l] = m.collides_fast(xy.data());
+            }
+        }
+    }
+    for (; n < count; ++n) out[n] = collides(gather(n));
 }
 
 Contact CollisionChecker::check(const double* q) const {
@@ -743,6 +890,17 @@ double CollisionChecker::clearance(const double* q) const {
 
 double CollisionChecker::link_clearance(const double* xy, std::size_t link) const {
     return impl_->link_clearance(xy, link, true);
+}
+
+LinkClearance CollisionChecker::link_clearance_directional(const double* xy, std::size_t link, double radius,
+                                                           bool with_plane) const {
+    LinkClearance out = impl_->link_clearance_directional(xy, link, radius);
+    if (with_plane) impl_->nearest_half_plane(xy, link, out);
+    return out;
+}
+
+void CollisionChecker::nearest_half_plane(const double* xy, std::size_t link, LinkClearance& clearance) const {
+    impl_->nearest_half_plane(xy, link, clearance);
 }
 
 double CollisionChecker::link_wall_distance(const double* xy, std::size_t link) const {
@@ -798,6 +956,16 @@ double link_pair_distance_reference(const CollisionChecker& checker, const doubl
     const double d = outline_distance_reference(sa.points.data(), sa.count, sb.points.data(), sb.count);
     return d <= checker.impl_->tolerance ? 0.0 : d;
 }
+
+int collides_filter_verdict(const CollisionChecker& checker, const double* q) {
+    const CollisionChecker::Impl& m = *checker.impl_;
+    if (!m.filter.enabled()) return 3;
+    std::vector<double> frame(m.filter.frame_size());
+    if (m.filter.positions(q, frame.data()) != detail::FrameStatus::ok) return 2;
+    return static_cast<int>(m.filter.classify(frame.data()));
+}
+
+double filter_position_error(const CollisionChecker& checker) { return checker.impl_->filter.position_error(); }
 
 bool collides_positions_self_first(const CollisionChecker& checker, const double* xy) {
     return checker.impl_->collides_fast(xy, true);

@@ -13,6 +13,7 @@
 #include "hgaplan/geometry/workspace.hpp"
 #include "hgaplan/robot/robot.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,23 @@ struct Contact {
     int other = -1;
 
     bool collides() const { return kind != Kind::none; }
+};
+
+/// link_clearance with what a directional motion step needs (see link_clearance_directional).
+struct LinkClearance {
+    /// As link_clearance, but at most the radius asked for; 0 in contact.
+    double distance = 0.0;
+    /// A lower bound on the distance to the walls and to every piece but the nearest (at most
+    /// the radius).
+    double others = 0.0;
+    /// When has_plane: the nearest piece lies in the half-plane {x : normal . x <= support}
+    /// (normal of unit length), and the link beyond it, in {x : normal . x > support}.
+    Vec2 normal = Vec2::Zero();
+    double support = 0.0;
+    bool has_plane = false;
+    /// The nearest piece (an index into pieces()), or -1 when nothing but walls is nearer than
+    /// the radius.
+    int piece = -1;
 };
 
 /// Thread safety: every const member may be called from many threads at once.
@@ -49,6 +67,12 @@ public:
     /// True when configuration q (k angles) leaves its joint limits, leaves the bounds, touches
     /// an obstacle, or (with self-collision on) crosses a non-adjacent link. Allocation free.
     bool collides(const double* q) const;
+    /// collides() for `count` configurations stored one array per joint: joint i of
+    /// configuration n is q_soa[i * count + n]; out[n] = 1 when it collides. The forward
+    /// kinematics runs over lanes of configurations side by side (issue 11). The same answers as
+    /// collides(), bit for bit; one thread (split the columns to use more: each answer depends on
+    /// its own configuration only). Allocation free for arms of up to 128 links.
+    void collides_batch(const double* q_soa, std::size_t count, std::uint8_t* out) const;
     /// The same test on joint positions from forward_into (2(k+1) doubles); limits not checked.
     bool collides_positions(const double* xy) const;
     /// Like collides(), but says what is hit (the first hit found: limits, walls, obstacles, self).
@@ -65,6 +89,14 @@ public:
     /// while its far end does), so a base on a wall does not stop every motion. clearance() counts
     /// the base.
     double link_clearance(const double* xy, std::size_t link) const;
+    /// link_clearance split for the motion check's directional step (issue 11): the nearest
+    /// piece, everything else as one distance, and with `with_plane` the nearest piece's
+    /// half-plane. Pieces `radius` or more away are not measured (the caller needs no more).
+    LinkClearance link_clearance_directional(const double* xy, std::size_t link, double radius,
+                                             bool with_plane = true) const;
+    /// Fills in the half-plane of clearance.piece (from link_clearance_directional at the same xy
+    /// and link) when it was asked for without: it costs about a third of the query.
+    void nearest_half_plane(const double* xy, std::size_t link, LinkClearance& clearance) const;
     /// The walls' part of link_clearance: the distance from link `link` to the workspace bounds
     /// alone, with the same fixed-base exception; 0 on or beyond a wall.
     double link_wall_distance(const double* xy, std::size_t link) const;
@@ -87,6 +119,8 @@ public:
 
 private:
     friend bool collides_positions_reference(const CollisionChecker& checker, const double* xy);
+    friend int collides_filter_verdict(const CollisionChecker& checker, const double* q);
+    friend double filter_position_error(const CollisionChecker& checker);
     friend bool collides_positions_self_first(const CollisionChecker& checker, const double* xy);
     friend double link_clearance_reference(const CollisionChecker& checker, const double* xy, std::size_t link);
     friend double link_pair_distance_reference(const CollisionChecker& checker, const double* xy, std::size_t a,
