@@ -406,16 +406,23 @@ def plan_global_path(bounds: collections.abc.Sequence[typing.SupportsFloat | typ
     """
     The global planner on raw geometry (see decompose()).
     """
-def check_motion(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], max_queries: typing.SupportsInt = 20000, reference: bool = False) -> dict:
+def check_motion(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], max_queries: typing.SupportsInt = 20000, reference: bool = False, directional: bool = True) -> dict:
     """
     The certified straight joint-space motion check from q0 to q1: a dict with status
     ("free", "contact" or "budget"), t, queries, and the contact's kind, link and other.
-    reference=True runs the check as it was before issue 11.
+    reference=True runs the check as it was before issue 11; directional=False the check without
+    its directional step (MotionCheckOptions::directional).
     """
-def check_motions_batch(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], Q1: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], reference: bool = False, shared_start: bool = True, max_queries: typing.SupportsInt = 20000, max_probes: typing.SupportsInt = 2) -> tuple:
+def check_motions_batch(scenario: Scenario, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], Q1: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], reference: bool = False, shared_start: bool = True, max_queries: typing.SupportsInt = 20000, max_probes: typing.SupportsInt = 2, directional: bool = True) -> tuple:
     """
     check_motion from q0 to each row of Q1, as the GA does it (one prepare_motion_start for
     q0 when shared_start): (status, queries), status 0 free, 1 contact, 2 budget. GIL released.
+    """
+def collides_soa_blocks(scenario: Scenario, blocks: numpy.typing.NDArray[numpy.float64], threads: typing.SupportsInt = 1) -> numpy.typing.NDArray[numpy.uint8]:
+    """
+    CollisionChecker::collides_batch on each block of a (blocks, k, B) array, block b holding B
+    configurations one row per joint (as a population stored joint-major): (blocks * B,) uint8, on
+    `threads` threads (whole blocks each). The benchmark's batch column.
     """
 def collides_batch_threads(scenario: Scenario, Q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], threads: typing.SupportsInt) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
     """

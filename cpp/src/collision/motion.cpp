@@ -252,13 +252,18 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             s.sharp_margin[l + 1] = 1e-12 * size;
         }
     }
-    auto sharp_step = [&](std::size_t j, double d) {
+    // Link j's bounds (V, A): every point of it moves at most V h + A h^2 / 2 over a step of h.
+    auto sharp_bounds = [&](std::size_t j) {
         const double* v = s.vel.data();
         const double up = s.rate_up[j];
         const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
         const double V =
             std::max(v0, v1) * (1.0 + 1e-12) + half_width * up * (1.0 + 1e-12) + s.sharp_margin[j + 1];
         const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
+        return std::pair<double, double>(V, A);
+    };
+    auto sharp_step = [&](std::size_t j, double d) {
+        const auto [V, A] = sharp_bounds(j);
         if (A > 0.0) return 2.0 * d / (V + std::sqrt(V * V + 2.0 * A * d));
         return V > 0.0 ? d / V : infinity;
     };
@@ -318,12 +323,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     };
     // How far link j's points can move over a step of h (the distance that certifies h).
     auto sharp_reach = [&](std::size_t j, double h) {
-        const double* v = s.vel.data();
-        const double up = s.rate_up[j];
-        const double v0 = std::hypot(v[2 * j], v[2 * j + 1]), v1 = std::hypot(v[2 * j + 2], v[2 * j + 3]);
-        const double V =
-            std::max(v0, v1) * (1.0 + 1e-12) + half_width * up * (1.0 + 1e-12) + s.sharp_margin[j + 1];
-        const double A = s.sharp_acc[j + 1] + half_width * up * up * (1.0 + 1e-12);
+        const auto [V, A] = sharp_bounds(j);
         return (V * h + 0.5 * A * h * h) * 1.01;
     };
 

@@ -153,10 +153,15 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         };
         const std::vector<double>* given = scenario.goal_configuration ? &*scenario.goal_configuration : nullptr;
         ChainPlanner chains(checker, opts, *pool_);
-        // With a time limit and other routes to try, each forward chain has a share of the time:
+        // With a time limit and another route to try, each forward chain has a share of the time:
         // the route's until half the limit, the other routes' until three quarters, the backward
-        // search the rest. A chain stopped by its share ends as goals_not_reached.
-        const bool shares = opts.time_limit && opts.routes > 1 && opts.body_guidance && opts.genetic.mode == GaMode::hga;
+        // search the rest. A chain stopped by its share ends as goals_not_reached. The other
+        // route is looked for first, so that where there is none (a corridor) the chain keeps
+        // the whole limit: a long arm's chain can need most of it.
+        std::vector<BodyGuide> tried{guide};
+        std::optional<GlobalStage> next_route;
+        if (opts.time_limit && opts.routes > 1) next_route = plan_alternative_stage(scenario, opts, stage, tried);
+        const bool shares = next_route.has_value();
         auto forward_until = [&](double fraction, const GlobalStage& on) {
             ChainHooks phase = hooks;
             const double until = fraction * time_limit;
@@ -175,9 +180,10 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         // Other routes before the goal postures (our extension, PlannerOptions::routes): a chain
         // mostly fails for its route's class, and a forward chain on another class is quick
         // where it works.
-        std::vector<BodyGuide> tried{guide};
         while (ChainPlanner::mendable(chain) && tried.size() < opts.routes && hooks.keep_going()) {
-            std::optional<GlobalStage> other = plan_alternative_stage(scenario, opts, stage, tried);
+            std::optional<GlobalStage> other =
+                next_route ? std::move(next_route) : plan_alternative_stage(scenario, opts, stage, tried);
+            next_route.reset();
             if (!other) break;
             tried.push_back(other->guide);
             if (!other->guide.unreachable.empty()) continue;
