@@ -156,16 +156,28 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         // With a time limit and another route to try, each forward chain has a share of the time:
         // the route's until half the limit, the other routes' until three quarters, the backward
         // search the rest. A chain stopped by its share ends as goals_not_reached. The other
-        // route is looked for first, so that where there is none (a corridor) the chain keeps
-        // the whole limit: a long arm's chain can need most of it.
+        // route is looked for when the first chain reaches its share (not before: an easy plan
+        // would pay for the search), and where there is none (a corridor) the chain keeps the
+        // whole limit: a long arm's chain can need most of it.
         std::vector<BodyGuide> tried{guide};
         std::optional<GlobalStage> next_route;
-        if (opts.time_limit && opts.routes > 1) next_route = plan_alternative_stage(scenario, opts, stage, tried);
-        const bool shares = next_route.has_value();
+        bool looked = false;
+        auto other_route_exists = [&] {
+            if (!looked) {
+                looked = true;
+                next_route = plan_alternative_stage(scenario, opts, stage, tried);
+            }
+            return next_route.has_value();
+        };
+        const bool shares = opts.time_limit && opts.routes > 1;
         auto forward_until = [&](double fraction, const GlobalStage& on) {
             ChainHooks phase = hooks;
             const double until = fraction * time_limit;
-            if (shares) phase.keep_going = [&hooks, &t0, until] { return hooks.keep_going() && seconds_since(t0) < until; };
+            const bool first = &on == &stage;
+            if (shares)
+                phase.keep_going = [&hooks, &t0, &other_route_exists, until, first] {
+                    return hooks.keep_going() && (seconds_since(t0) < until || (first && !other_route_exists()));
+                };
             ChainResult c = chains.forward(scenario.start, on.path.intermediate_goals, on.guide.backbones, phase, given);
             if (shares && c.status == PlanStatus::time_limit && seconds_since(t0) < time_limit) {
                 c.status = PlanStatus::goals_not_reached;
@@ -181,8 +193,11 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         // mostly fails for its route's class, and a forward chain on another class is quick
         // where it works.
         while (ChainPlanner::mendable(chain) && tried.size() < opts.routes && hooks.keep_going()) {
-            std::optional<GlobalStage> other =
-                next_route ? std::move(next_route) : plan_alternative_stage(scenario, opts, stage, tried);
+            std::optional<GlobalStage> other;
+            if (tried.size() == 1 && looked)
+                other = std::move(next_route);  // the one looked for at the first chain's share
+            else
+                other = plan_alternative_stage(scenario, opts, stage, tried);
             next_route.reset();
             if (!other) break;
             tried.push_back(other->guide);
