@@ -217,7 +217,9 @@ void ForwardChain::run() {
                 i = failed;
             }
             out_.status = PlanStatus::time_limit;
-            out_.reason = "time limit of " + fmt(options_.time_limit.value_or(0.0)) + " s reached at IG " +
+            std::string limit = hooks_.stopped_by ? hooks_.stopped_by() : std::string();
+            if (limit.empty()) limit = "time limit of " + fmt(options_.time_limit.value_or(0.0)) + " s";
+            out_.reason = limit + " reached at IG " +
                           std::to_string(i + 1) + " of " + std::to_string(n);
         }
     }

@@ -174,18 +174,18 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
             ChainHooks phase = hooks;
             const double until = fraction * time_limit;
             const bool first = &on == &stage;
-            if (shares)
+            if (shares) {
                 phase.keep_going = [&hooks, &t0, &other_route_exists, until, first] {
                     return hooks.keep_going() && (seconds_since(t0) < until || (first && !other_route_exists()));
                 };
-            ChainResult c = chains.forward(scenario.start, on.path.intermediate_goals, on.guide.backbones, phase, given);
-            if (shares && c.status == PlanStatus::time_limit && seconds_since(t0) < time_limit) {
-                c.status = PlanStatus::goals_not_reached;
-                const std::string limit = "time limit of " + fmt(time_limit) + " s reached";
-                const std::size_t at = c.reason.find(limit);
-                if (at != std::string::npos)
-                    c.reason.replace(at, limit.size(), "its share of the time limit (" + fmt(until) + " s) reached");
+                phase.stopped_by = [&t0, time_limit, until] {
+                    return seconds_since(t0) < time_limit ? "its share of the time limit (" + fmt(until) + " s)"
+                                                          : std::string();
+                };
             }
+            ChainResult c = chains.forward(scenario.start, on.path.intermediate_goals, on.guide.backbones, phase, given);
+            if (shares && c.status == PlanStatus::time_limit && seconds_since(t0) < time_limit)
+                c.status = PlanStatus::goals_not_reached;
             return c;
         };
         ChainResult chain = forward_until(0.5, stage);

@@ -29,6 +29,9 @@ struct ChainHooks {
     /// Asked before each IG's run and before every generation: false stops the chain (the time
     /// limit). It may throw (cancellation); the exception leaves ChainPlanner::run.
     std::function<bool()> keep_going;
+    /// What stopped the chain when keep_going said false, as its reason names it ("its share of
+    /// the time limit (5 s)"); unset, or empty: "time limit of T s", the options' limit.
+    std::function<std::string()> stopped_by;
     /// An IG's run starts (best = null), before a generation, or ends (reached set).
     enum class Event { goal_started, generation, goal_finished };
     std::function<void(Event event, std::size_t goal, std::size_t generation, const Evaluation* best, bool reached)>
