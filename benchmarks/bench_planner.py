@@ -54,7 +54,7 @@ def run(scenario, **options):
 VARIANTS = {
     "hga": dict(mode="hga"),
     "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False, body_guidance=False,
-                      goal_postures=0),  # the paper's Step 0
+                      goal_postures=0, stall_window=0),  # the paper's Step 0
     "conventional": dict(mode="conventional"),
 }
 

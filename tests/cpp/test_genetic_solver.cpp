@@ -286,6 +286,39 @@ TEST_CASE("the hook sees every generation and can stop a run") {
     CHECK_THROWS_AS(solver.solve(q, [](std::size_t, const Evaluation&) -> bool { throw Cancelled(); }), Cancelled);
 }
 
+TEST_CASE("a stalled IG is given up after a window of generations; reached ones are untouched") {
+    const CollisionChecker checker(three_obstacles(), six_links());
+    ThreadPool pool(1);
+    GeneticOptions o;
+    o.goal_tolerance = 0.02;
+    const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
+    GoalQuery q;
+    q.target = Vec2(0.0, 6.9);  // beyond the reach of 6: the nearest valid tip stays 0.9 away
+    q.previous = start.data();
+    GeneticSolver solver(checker, o, pool);
+    GoalResult r = solver.solve(q);
+    CHECK(r.stalled);
+    CHECK_FALSE(r.reached);
+    CHECK_FALSE(r.stopped);
+    CHECK(r.generations >= o.stall_window);  // at least one window, 5 x 6 links < 50
+    CHECK(r.generations < o.max_generations);
+    CHECK(r.best_evaluation.distance > 0.8);
+    // Off (the paper's fixed budget): every generation runs.
+    o.stall_window = 0;
+    GeneticSolver fixed(checker, o, pool);
+    r = fixed.solve(q);
+    CHECK_FALSE(r.stalled);
+    CHECK(r.generations == o.max_generations);
+    // A chain whose IGs are all reached is the same with the rule on or off.
+    GeneticOptions on;
+    GeneticOptions off;
+    off.stall_window = 0;
+    const Chain a = run_chain(on);
+    const Chain b = run_chain(off);
+    for (const GoalResult& g : a.results) CHECK(g.reached);
+    CHECK(identical(a, b));
+}
+
 TEST_CASE("bad options are rejected naming the field") {
     GeneticOptions o;
     o.population = 1;

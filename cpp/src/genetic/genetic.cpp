@@ -27,6 +27,19 @@ double reflect_into(double x, double lo, double hi) {
     return std::clamp(lo + y, lo, hi);
 }
 
+// GeneticOptions::stall_window's rule after generation g = size - 1: no valid chromosome for two
+// windows, or, while more than three tolerances off the IG, a window that brought the nearest
+// valid one less than 2% nearer. Fitted on traces of the general suite's runs without it: IGs
+// that were reached later plateau close to the IG (the last tolerances) or for under a window;
+// the stuck ones sit at many tolerances for hundreds of generations.
+bool stalled_at(const std::vector<double>& best, std::size_t window, double tolerance) {
+    const std::size_t g = best.size() - 1;
+    if (g < window) return false;
+    const double now = best[g];
+    if (!std::isfinite(now)) return g >= 2 * window;
+    return now > 3.0 * tolerance && best[g - window] - now <= 0.02 * now;
+}
+
 }  // namespace
 
 bool ranks_before(const Evaluation& a, std::size_t index_a, const Evaluation& b, std::size_t index_b) {
@@ -363,8 +376,24 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
     const std::size_t children = n - kept;
     const std::size_t pairs = (children + 1) / 2;
     std::size_t chosen = 0;
+    // best_distance[g]: the nearest valid chromosome after generation g (infinite when none is
+    // valid), for the stall rule. Long arms improve in rarer steps (fewer offspring are valid),
+    // so their window grows with the links.
+    std::vector<double> best_distance;
+    const std::size_t window = options_.stall_window == 0 ? 0 : std::max(options_.stall_window, 5 * k_);
+    auto nearest_valid = [&] {
+        double d = std::numeric_limits<double>::infinity();
+        for (const Evaluation& e : evals_)
+            if (e.valid) d = std::min(d, e.distance);
+        return d;
+    };
+    if (window > 0) best_distance.push_back(nearest_valid());
     while (!reached_index(chosen)) {
         if (result.generations >= options_.max_generations) break;
+        if (window > 0 && stalled_at(best_distance, window, tolerance_)) {
+            result.stalled = true;
+            break;
+        }
         if (hook && !hook(result.generations + 1, evals_.front())) {
             result.stopped = true;
             break;
@@ -406,6 +435,7 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         pool_.parallel_for(pairs, std::max<std::size_t>(1, pairs / (4 * threads)), breed);
         result.evaluations += children;
         sort_population();
+        if (window > 0) best_distance.push_back(nearest_valid());
     }
 
     result.reached = reached_index(chosen);

@@ -202,6 +202,11 @@ std::vector<OptionRecord> make_table() {
         "collision_check", S::genetic, 2, "check the motion to each configuration too, or the configuration alone",
         "`\"motion\"`: the configuration and the certified straight motion to it; `\"configuration\"`: the paper's "
         "check"));
+    t.push_back(whole<Genetic<&G::stall_window>>(
+        "stall_window", S::genetic, 0, 100000000, "give an IG up when it stalls over this many generations (0 = never)",
+        "generations (at least 5 per link) over which a stalled IG is given up before `max_generations`: its "
+        "nearest valid chromosome, more than three tolerances off, came less than 2% nearer, or none was valid for "
+        "two windows; 0 = the paper's fixed budget (our extension)"));
     t.push_back(optional_real<Global<&GlobalOptions::ig_spacing>>(
         "ig_spacing", S::global, 0.0, true, "half the mean link length", "X", "spacing of the IGs along the route",
         "spacing of the IGs along the route"));

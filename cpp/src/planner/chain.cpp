@@ -232,8 +232,10 @@ void ForwardChain::run() {
             }
         }
         out_.status = PlanStatus::goals_not_reached;
+        const std::string budget = std::to_string(options_.genetic.max_generations) + " generations";
         out_.reason = std::to_string(missed) + " of " + std::to_string(n) + " IGs not reached within " +
-                      std::to_string(options_.genetic.max_generations) + " generations (first: IG " +
+                      (options_.genetic.stall_window > 0 ? budget + " or before their progress stalled" : budget) +
+                      " (first: IG " +
                       std::to_string(out_.goal_of_row[first] + 1) + ", distance " +
                       fmt(out_.per_goal[first].distance) + ")";
     }
@@ -359,7 +361,13 @@ std::optional<GoalResult> BackwardSearch::goal_posture(const ChainResult& forwar
     query.previous = forward.configs[prefix_].data();
     query.index = n - 1;
     query.attempt = goal_posture_attempt + 3 * a;
-    query.fresh = true;
+    // Every other search's new population is seeded like IG 1's from the start: the forward
+    // chain's last posture and perturbed copies of it, moved onto the goal. Without them a long
+    // arm's search had only the backbone fits (on clutter at 16 links all four searches found no
+    // posture); the others stay random, which a short arm's search needs.
+    const bool seeded = a % 2 == 0;
+    if (seeded) posture_solver_.reset();
+    query.fresh = !seeded;
     if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
     // Every other search is drawn toward a posture of the forward chain (its last reached row,
     // then rows further back): a goal posture in the chain's own class is one the chains can

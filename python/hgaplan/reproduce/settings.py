@@ -61,4 +61,4 @@ QUICK = Settings(
 #: Our extensions (seed_from_start, shift_inherited, backtracks; all on by default) are measured
 #: in benchmarks/bench_planner.py and docs/benchmarks.md, not here.
 PAPER_SEEDING = {"seed_from_start": False, "shift_inherited": False, "backtracks": 0, "body_guidance": False,
-                 "goal_postures": 0}
+                 "goal_postures": 0, "stall_window": 0}

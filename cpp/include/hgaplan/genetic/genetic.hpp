@@ -151,6 +151,8 @@ struct GoalResult {
     std::size_t evaluations = 0;
     /// The hook asked to stop (time limit, cancellation) before the IG was reached.
     bool stopped = false;
+    /// Given up before max_generations by GeneticOptions::stall_window (not reached, not stopped).
+    bool stalled = false;
 };
 
 /// Called on the solving thread before each generation (generation = 1, 2, ...) with the current

@@ -73,6 +73,12 @@ struct GeneticOptions {
     double approach_rate = 0.0;
     /// (collision_check) See CollisionCheck.
     CollisionCheck collision_check = CollisionCheck::motion;
+    /// (stall_window) An IG is given up before max_generations when it stalls: over a window of
+    /// max(stall_window, 5 x links) generations its nearest valid chromosome, still more than
+    /// three tolerances away, came less than 2% nearer, or no chromosome was valid for two
+    /// windows. Backtracking and the other searches get the generations left (our extension;
+    /// 0 = off, the paper's fixed budget), 0 .. 100000000.
+    std::size_t stall_window = 50;
 
     /// Checks every field against the option table's range.
     /// @throws ScenarioError naming the field ("planner.population") when a value is out of range.
