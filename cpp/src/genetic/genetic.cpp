@@ -27,6 +27,14 @@ double reflect_into(double x, double lo, double hi) {
     return std::clamp(lo + y, lo, hi);
 }
 
+// sum_i |a_i - b_i| over k joints, radians: the joint change, and the distance to a posture to
+// move toward or to avoid.
+double joint_distance(const double* a, const double* b, std::size_t k) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < k; ++i) sum += std::fabs(a[i] - b[i]);
+    return sum;
+}
+
 // GeneticOptions::stall_window's rule after generation g = size - 1: no valid chromosome for two
 // windows, or, while more than three tolerances off the IG, a window that brought the nearest
 // valid one less than 2% nearer. Fitted on traces of the general suite's runs without it: IGs
@@ -131,8 +139,7 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     xy.resize(2 * (k_ + 1));
     forward_into(robot, q, xy.data());
     e.distance = std::hypot(xy[2 * k_] - query.target.x(), xy[2 * k_ + 1] - query.target.y());
-    double change = 0.0;
-    for (std::size_t i = 0; i < k_; ++i) change += std::fabs(q[i] - query.previous[i]);
+    const double change = joint_distance(q, query.previous, k_);
     e.joint_change = change;
     if (query.backbone) {
         double body = 0.0;
@@ -140,11 +147,7 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
             body += distance_to_polyline(Vec2(xy[2 * j], xy[2 * j + 1]), *query.backbone);
         e.body = k_ > 1 ? body / static_cast<double>(k_ - 1) : 0.0;
     }
-    if (query.posture) {
-        double off = 0.0;
-        for (std::size_t i = 0; i < k_; ++i) off += std::fabs(q[i] - query.posture[i]);
-        e.posture = off / static_cast<double>(k_);
-    }
+    if (query.posture) e.posture = joint_distance(q, query.posture, k_) / static_cast<double>(k_);
     // The body and posture terms stay below one goal tolerance together, so they order
     // chromosomes on the IG (whose distances differ by less) without ever outweighing a tolerance
     // of distance to it.
@@ -155,9 +158,7 @@ Evaluation GeneticSolver::evaluate(const double* q, const GoalQuery& query, Moti
     e.valid = robot.within_limits(q) && !checker_.collides_positions(xy.data());
     if (e.valid && query.avoid) {
         for (const std::vector<double>& a : *query.avoid) {
-            double off = 0.0;
-            for (std::size_t i = 0; i < k_; ++i) off += std::fabs(q[i] - a[i]);
-            if (off < query.avoid_radius * static_cast<double>(k_)) {
+            if (joint_distance(q, a.data(), k_) < query.avoid_radius * static_cast<double>(k_)) {
                 e.valid = false;
                 break;
             }

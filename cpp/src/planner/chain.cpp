@@ -361,19 +361,19 @@ std::optional<GoalResult> BackwardSearch::goal_posture(const ChainResult& forwar
     query.previous = forward.configs[prefix_].data();
     query.index = n - 1;
     query.attempt = goal_posture_attempt + 3 * a;
-    // Every other search's new population is seeded like IG 1's from the start: the forward
-    // chain's last posture and perturbed copies of it, moved onto the goal. Without them a long
-    // arm's search had only the backbone fits (on clutter at 16 links all four searches found no
-    // posture); the others stay random, which a short arm's search needs.
-    const bool seeded = a % 2 == 0;
-    if (seeded) posture_solver_.reset();
-    query.fresh = !seeded;
+    // Every other search starts from the forward chain: its population is seeded like IG 1's
+    // from the start (the chain's last posture and perturbed copies of it, moved onto the goal),
+    // and it is drawn toward a posture of the chain (its last reached row, then rows further
+    // back), so that a goal posture in the chain's own class, one the chains can meet from, is
+    // found. Without the seeds a long arm's search had only the backbone fits (on clutter at 16
+    // links all four searches found no posture). The others are random and free, for a posture
+    // of another class, which a short arm's search needs.
+    const bool from_forward = a % 2 == 0;
+    if (from_forward) posture_solver_.reset();
+    query.fresh = !from_forward;
     if (n - 1 < backbones_.size()) query.backbone = &backbones_[n - 1];
-    // Every other search is drawn toward a posture of the forward chain (its last reached row,
-    // then rows further back): a goal posture in the chain's own class is one the chains can
-    // meet from. The others are free, for a posture of another class.
     const std::size_t pull = 4 * (a / 2);
-    if (a % 2 == 0 && pull <= prefix_) query.posture = forward.configs[prefix_ - pull].data();
+    if (from_forward && pull <= prefix_) query.posture = forward.configs[prefix_ - pull].data();
     // Never near a posture tried before: the fitted and blended seeds are deterministic, so
     // without this every attempt drawn the same way found the same posture and walked back the
     // same chain that did not meet (measured on the suite's clutter and wrap-around scenes).
