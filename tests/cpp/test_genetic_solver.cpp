@@ -28,6 +28,18 @@ Workspace three_obstacles() {
     return ws;
 }
 
+// The start posture of every test here: the arm nearly straight along the x axis, clear of the
+// three obstacles.
+const std::vector<double> start_posture{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
+
+// A query for `target` from the start posture.
+GoalQuery query_from_start(Vec2 target) {
+    GoalQuery q;
+    q.target = target;
+    q.previous = start_posture.data();
+    return q;
+}
+
 Robot six_links() {
     Robot r;
     r.links = {1, 1, 1, 1, 1, 1};
@@ -50,7 +62,7 @@ Chain run_chain(const GeneticOptions& options, std::size_t goals = 7, Vec2 to = 
     if (!o.goal_tolerance) o.goal_tolerance = 0.02;
     GeneticSolver solver(checker, o, pool);
     Chain chain;
-    chain.configs.push_back({0.3, 0.1, 0.1, 0.1, 0.1, 0.1});
+    chain.configs.push_back(start_posture);
     const Vec2 from = end_effector(robot, chain.configs[0].data());
     const Vec2 dir = (to - from).normalized();
     for (std::size_t i = 0; i < goals; ++i) {
@@ -141,10 +153,7 @@ TEST_CASE("hga seeds IG_i with the best of IG_{i-1}'s last generation, as they w
         o.shift_inherited = shift;
         o.goal_tolerance = 0.02;
         GeneticSolver solver(checker, o, pool);
-        const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
-        GoalQuery q;
-        q.target = Vec2(4.6, 2.9);
-        q.previous = start.data();
+        GoalQuery q = query_from_start(Vec2(4.6, 2.9));
         const GoalResult first = solver.solve(q);
         REQUIRE(first.reached);
         const std::vector<double> last = solver.genes();  // best first
@@ -228,10 +237,7 @@ TEST_CASE("an avoided posture is never the answer: the next one is at least the 
     GeneticOptions o;
     o.goal_tolerance = 0.02;
     GeneticSolver solver(checker, o, pool);
-    const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
-    GoalQuery q;
-    q.target = Vec2(2.5, 2.0);
-    q.previous = start.data();
+    GoalQuery q = query_from_start(Vec2(2.5, 2.0));
     q.fresh = true;
     std::vector<std::vector<double>> found;
     auto mean_gap = [](const std::vector<double>& a, const std::vector<double>& b) {
@@ -264,10 +270,7 @@ TEST_CASE("the hook sees every generation and can stop a run") {
     o.seed_from_start = false;  // a start copy moved by damped least squares would reach it
     o.max_generations = 50;
     GeneticSolver solver(checker, o, pool);
-    const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
-    GoalQuery q;
-    q.target = Vec2(3.0, 3.0);
-    q.previous = start.data();
+    GoalQuery q = query_from_start(Vec2(3.0, 3.0));
     std::size_t calls = 0;
     GoalResult r = solver.solve(q, [&](std::size_t generation, const Evaluation&) {
         CHECK(generation == ++calls);
@@ -291,10 +294,8 @@ TEST_CASE("a stalled IG is given up after a window of generations; reached ones 
     ThreadPool pool(1);
     GeneticOptions o;
     o.goal_tolerance = 0.02;
-    const std::vector<double> start{0.3, 0.1, 0.1, 0.1, 0.1, 0.1};
-    GoalQuery q;
-    q.target = Vec2(0.0, 6.9);  // beyond the reach of 6: the nearest valid tip stays 0.9 away
-    q.previous = start.data();
+    // Beyond the reach of 6: the nearest valid tip stays 0.9 away.
+    GoalQuery q = query_from_start(Vec2(0.0, 6.9));
     GeneticSolver solver(checker, o, pool);
     GoalResult r = solver.solve(q);
     CHECK(r.stalled);
