@@ -142,6 +142,22 @@ def test_general_suite_writes_its_report(tmp_path):
     assert (out / "merged.md").read_text().splitlines()[4] == doc["note"]
 
 
+def test_general_report_says_how_soon_failures_end():
+    from hgaplan.bench.general import general_report
+
+    def run(success, seconds, reason=""):
+        return {"family": "gap", "size": 0, "planner": "hga", "success": success, "seconds": seconds,
+                "reason": reason, "metrics": {"total_joint_change": 1.0}}
+
+    runs = [run(True, 0.5), run(False, 1.0, "3 of 9 IGs not reached"), run(False, 4.0, "time limit of 10 s reached"),
+            run(False, 2.0, "3 of 9 IGs not reached")]
+    lines = general_report(runs, 10.0)
+    assert "- gap: 2 IGs not reached, 1 time limit of 10 s reached" in lines
+    assert lines[-1] == "hga's 3 failed runs ended after a median 2 s (the slowest 4 s; each run had 10 s)."
+    # Without failures there is no such line.
+    assert not any("failed runs ended" in line for line in general_report([run(True, 0.5)], 10.0))
+
+
 def test_bad_suite_is_an_error(capsys):
     with pytest.raises(SystemExit):
         bench.main(["--suites", "nonsense"])

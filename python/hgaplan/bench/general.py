@@ -54,6 +54,11 @@ def general_report(runs: list[dict], limit: float) -> list[str]:
         lines += ["", "hga's failures by class and kind:", ""]
         for cls, kinds in failures.items():
             lines.append(f"- {cls}: " + ", ".join(f"{n} {k}" for k, n in sorted(kinds.items(), key=lambda x: -x[1])))
+        # How soon a failure ends: a plan that cannot succeed should not spend the whole limit.
+        ended = sorted(r["seconds"] for r in runs if r["label"] == "hga" and not r.get("success") and "seconds" in r)
+        if ended:
+            lines += ["", f"hga's {len(ended)} failed runs ended after a median {fmt(statistics.median(ended))} s "
+                          f"(the slowest {fmt(ended[-1])} s; each run had {limit:g} s)."]
     return lines
 
 
