@@ -149,12 +149,70 @@ def test_a_fitted_posture_follows_its_backbone():
     np.testing.assert_allclose(np.linalg.norm(directions, axis=1), doc["robot"]["links"])
 
 
+def cut_ray(doc, angle):
+    """The base joint's cut as guide_body lays it: from 0.35 of the first link out of the base."""
+    bx, by = doc["robot"].get("base", [0.0, 0.0])
+    near, far = 0.35 * doc["robot"]["links"][0], 100.0
+    return LineString([(bx + near * math.cos(angle), by + near * math.sin(angle)),
+                       (bx + far * math.cos(angle), by + far * math.sin(angle))])
+
+
+def with_planner(doc, **options):
+    return {**doc, "planner": {**doc.get("planner", {}), **options}}
+
+
+def test_body_routes_and_backbones_keep_off_the_base_joints_cut():
+    # wrap-around 1: the shortest body route sweeps the tip round under the base, across the
+    # direction -x that a first link limited to [-pi, pi] cannot turn through; with the cut the
+    # route goes the other way round the base, and no backbone crosses the cut either.
+    doc = scenes.SUITE_CLASSES["wrap-around"](1)
+    ray = cut_ray(doc, math.pi)
+    uncut, uncut_info = _core.body_global_path(hgaplan.load_scenario(with_planner(doc, base_cut=False)))
+    assert not uncut_info["cut"]
+    assert LineString(uncut.route.points).intersects(ray)
+    path, info = _core.body_global_path(hgaplan.load_scenario(doc))
+    assert info["cut"] and info["body_route"] and info["unreachable"] == ""
+    assert not LineString(path.route.points).intersects(ray)
+    assert not any(LineString(b).intersects(ray) for b in info["backbones"])
+    free = free_space(doc).buffer(1e-9)
+    assert free.contains(LineString(path.route.points))
+
+
+def test_the_cut_lies_in_the_middle_of_the_directions_the_first_link_cannot_point_in():
+    # The base joint limited to [0, pi]: the cut points down (3 pi / 2). Start and goal below the
+    # base, mirrored: the straight route runs under the base; with the cut it goes over it.
+    links = [0.6] * 6
+    start = [2.8, 0.2, 0.2, 0.2, 0.2, 0.2]
+    doc = {"workspace": {"bounds": [-5, -5, 5, 5]}, "obstacles": [],
+           "robot": {"links": links, "joint_limits": [[0.0, math.pi]] + [[-math.pi, math.pi]] * 5}, "start": start}
+    tip = plotting.arm_points(hgaplan.load_scenario({**doc, "goal": [1.0, 1.0]}), start)[-1]
+    assert tip[1] < -0.5
+    doc["goal"] = [-tip[0], tip[1]]
+    ray = cut_ray(doc, 1.5 * math.pi)
+    uncut, uncut_info = _core.body_global_path(hgaplan.load_scenario(with_planner(doc, base_cut=False)))
+    assert LineString(uncut.route.points).intersects(ray)
+    path, info = _core.body_global_path(hgaplan.load_scenario(doc))
+    assert info["cut"]
+    assert not LineString(path.route.points).intersects(ray)
+    # A base joint that may turn further than once has no cut.
+    wide = {**doc, "robot": {**doc["robot"], "joint_limits": [[-2 * math.pi, 2 * math.pi]] + [[-math.pi, math.pi]] * 5}}
+    assert not _core.body_global_path(hgaplan.load_scenario(wide))[1]["cut"]
+    # A start whose body lies across the cut is routed without it.
+    across = {**doc, "start": [0.3, -2.0, -0.8, -0.5, 0.0, 0.0]}
+    joints = plotting.arm_points(hgaplan.load_scenario(across), across["start"])
+    assert LineString(joints).intersects(ray)
+    path, info = _core.body_global_path(hgaplan.load_scenario(across))
+    assert not info["cut"] and info["body_route"]
+
+
 # Instances of the classes hga plans at seed 1 (the suite's success per class is measured by
 # `bench --suite general`, not asserted here).
 @pytest.mark.parametrize("name,instance", [("clutter-6", 1), ("clutter-6", 3), ("clutter-10", 0), ("clutter-16", 1),
                                            ("wrap-around", 0), ("wrap-around", 2), ("wall-contact", 0),
                                            ("wall-contact", 2), ("horn", 0), ("horn", 1), ("gap", 2), ("gap", 3),
-                                           ("reach-behind", 1), ("reach-behind", 3)])
+                                           ("reach-behind", 1), ("reach-behind", 3),
+                                           # Plan only with the base joint's cut (planner option base_cut).
+                                           ("wrap-around", 8), ("clutter-25", 6)])
 def test_suite_instances_plan_and_recheck(name, instance):
     doc = scenes.SUITE_CLASSES[name](instance)
     s = hgaplan.load_scenario(doc)
@@ -190,7 +248,9 @@ def test_other_body_routes_are_of_other_classes_in_free_space_and_reach():
 
 
 def test_a_plan_whose_first_route_fails_is_planned_on_another():
-    doc = scenes.SUITE_CLASSES["clutter-6"](0)
+    # clutter-6 0 without the base joint's cut: the first route sweeps the tip round the base
+    # across -x, and its chain fails (with the cut, the first route is the one that plans).
+    doc = with_planner(scenes.SUITE_CLASSES["clutter-6"](0), base_cut=False)
     s = hgaplan.load_scenario(doc)
     one = hgaplan.plan(s, seed=1, routes=1)
     assert not one.success

@@ -474,12 +474,41 @@ Polygon disc(const Vec2& c, double r, const Bounds& bounds) {
 
 namespace {
 
+// The base joint's cut (see guide_body): a slit of half-width 1e-3 of the reach from
+// 0.35 of the first link out of the base, through the wall, along the middle of the directions
+// the first link never points in. std::nullopt when the base joint's range exceeds one turn.
+std::optional<Polygon> base_cut(const Robot& robot, const Bounds& bounds) {
+    constexpr double two_pi = 2.0 * 3.14159265358979323846;
+    if (robot.limits.empty() || robot.links.empty()) return std::nullopt;
+    const JointLimit& limit = robot.limits.front();
+    const double range = limit.hi - limit.lo;
+    if (!(range <= two_pi * (1.0 + 1e-12))) return std::nullopt;
+    const double angle = limit.hi + 0.5 * (two_pi - range);
+    const Vec2 u(std::cos(angle), std::sin(angle));
+    const Vec2 n(-u.y(), u.x());
+    const Vec2& b = robot.base;
+    // Distance along u to the wall (the base is inside the bounds), then as far again as the
+    // slit is wide, so that it cuts the wall and leaves no sliver of free space at its end.
+    double far = std::numeric_limits<double>::infinity();
+    if (u.x() > 1e-12) far = std::min(far, (bounds.xmax - b.x()) / u.x());
+    if (u.x() < -1e-12) far = std::min(far, (bounds.xmin - b.x()) / u.x());
+    if (u.y() > 1e-12) far = std::min(far, (bounds.ymax - b.y()) / u.y());
+    if (u.y() < -1e-12) far = std::min(far, (bounds.ymin - b.y()) / u.y());
+    const double half = 1e-3 * robot.reach(), near = 0.35 * robot.links.front();
+    far += 2.0 * half;
+    if (!(far > near)) return std::nullopt;
+    Polygon slit;
+    slit.name = "base-cut";
+    slit.vertices = {b + near * u - half * n, b + far * u - half * n, b + far * u + half * n, b + near * u + half * n};
+    return slit;
+}
+
 // guide_body, and with `tried` its alternative: the links those routes crossed (in the
 // decomposition searched) cost half the reach more, and a route ending in one of their classes
 // is no alternative (std::nullopt, `global` untouched).
 std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                          const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                         const std::vector<BodyGuide>* tried) {
+                                         bool cut_base, const std::vector<BodyGuide>* tried) {
     BodyGuide guide;
     if (!global.found() || joints.size() < 2) return tried ? std::nullopt : std::optional<BodyGuide>(guide);
     const Decomposition& d = global.decomposition;
@@ -488,62 +517,115 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
     const Vec2 base = joints.front(), tip = joints.back();
     const Vec2 goal = global.route.points.back();
     const double reach = robot.reach();
-    // The tip is routed round a disc about the base (a quarter of the reach, less where the
-    // start's tip or the goal is nearer): a route through the base would have the whole arm
-    // fold up and unfold again, which a long arm cannot do among obstacles.
-    std::optional<Route> route;
-    bool round_disc = false;  // the route was found on the decomposition with the disc
-    std::vector<int> steer_off[2];  // links of tried routes: [0] without the disc, [1] with it
-    if (tried)
-        for (const BodyGuide& t : *tried)
-            steer_off[t.round_disc ? 1 : 0].insert(steer_off[t.round_disc ? 1 : 0].end(), t.searched_links.begin(),
-                                                    t.searched_links.end());
-    const double penalty = tried ? 0.5 * reach : 0.0;
+    // The searches, in order, until one finds a route: with the base joint's cut (when asked
+    // for and the start's body clears it), then without; each first round a disc about the base
+    // (a quarter of the reach, less where the start's tip or the goal is nearer), then without
+    // it. The disc has the tip go round the base instead of folding the arm up through it,
+    // which a long arm cannot do among obstacles. The cut keeps the tip from sweeping round
+    // the base past the one direction the first link cannot turn through.
+    struct Search {
+        bool round_disc = false;  // the tip's decomposition also has the disc (made when searched)
+        bool cut = false;
+        const Decomposition* body_d = nullptr;
+        Channel body;  // the start's body in body_d
+    };
+    std::optional<Decomposition> cut_d;
+    Workspace cut_ws = workspace;
+    std::vector<Search> searches;
     const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
-    if (core >= 0.5 * robot.mean_link()) {
-        Workspace cored = workspace;
-        cored.obstacles.push_back(disc(base, core, workspace.bounds));
-        try {
-            const Decomposition around = decompose(cored);
-            route = find_body_route(around, d, base, *body, tip, goal, reach, 20000, steer_off[1], penalty);
-            round_disc = route.has_value();
-        } catch (const std::exception&) {
-            route.reset();  // a degenerate clipped disc: route without it
+    auto add_searches = [&](bool cut, const Decomposition& body_d, const Channel& on) {
+        if (core >= 0.5 * robot.mean_link()) searches.push_back({true, cut, &body_d, on});
+        searches.push_back({false, cut, &body_d, on});
+    };
+    if (cut_base) {
+        if (const std::optional<Polygon> slit = base_cut(robot, workspace.bounds)) {
+            cut_ws.obstacles.push_back(*slit);
+            try {
+                cut_d = decompose(cut_ws);
+                if (const std::optional<Channel> on = channel_of_polyline(*cut_d, joints)) add_searches(true, *cut_d, *on);
+            } catch (const std::exception&) {
+                cut_d.reset();  // a degenerate cut: plan without it
+            }
         }
     }
-    if (!route) route = find_body_route(d, d, base, *body, tip, goal, reach, 20000, steer_off[0], penalty);
+    add_searches(false, d, *body);
+    // Links of the tried routes, per search: those of the tried routes searched the same way
+    // (the same decomposition, whose link indices they are).
+    std::vector<std::vector<int>> steer_off(searches.size());
+    if (tried)
+        for (std::size_t i = 0; i < searches.size(); ++i)
+            for (const BodyGuide& t : *tried)
+                if (t.cut == searches[i].cut && t.round_disc == searches[i].round_disc)
+                    steer_off[i].insert(steer_off[i].end(), t.searched_links.begin(), t.searched_links.end());
+    const double penalty = tried ? 0.5 * reach : 0.0;
+    std::optional<Route> route;
+    std::size_t found = searches.size();
+    for (std::size_t i = 0; i < searches.size() && !route; ++i) {
+        const Search& s = searches[i];
+        if (s.round_disc) {
+            Workspace cored = s.cut ? cut_ws : workspace;
+            cored.obstacles.push_back(disc(base, core, workspace.bounds));
+            try {
+                const Decomposition around = decompose(cored);
+                route = find_body_route(around, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
+            } catch (const std::exception&) {
+                route.reset();  // a degenerate clipped disc: the next search
+            }
+        } else {
+            route = find_body_route(*s.body_d, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
+        }
+        if (route) found = i;
+    }
     if (!route && tried) return std::nullopt;
+    // The body's channels and backbones are those of the decomposition the route's body was
+    // searched on: with the cut, a backbone does not cross it either.
+    const Decomposition& body_d = route ? *searches[found].body_d : d;
+    const Channel start_body = route ? searches[found].body : *body;
+    Route guide_route = global.route;
+    std::optional<Channel> end;
     if (route) {
         guide.searched_links = route->links;
-        guide.round_disc = round_disc;
-        // Its links are those of d only when found without the disc.
-        if (kind == RouteKind::optimised && !round_disc) detail::optimise_crossings(d, *route, kDefaultRouteMargin);
+        guide.cut = searches[found].cut;
+        guide.round_disc = searches[found].round_disc;
+        // Its links are those of d only when found on d itself.
+        if (kind == RouteKind::optimised && !guide.cut && !guide.round_disc)
+            detail::optimise_crossings(d, *route, kDefaultRouteMargin);
+        guide_route = *route;
         // Links and regions of the decomposition the plan reports (the route may have been
-        // found on the cored one): the crossings of its polyline, back-and-forth cancelled.
-        if (const std::optional<Channel> crossed = channel_of_polyline(d, route->points)) {
-            route->links = crossed->links;
-            route->regions = {crossed->first_region};
-            route->regions.insert(route->regions.end(), crossed->regions.begin(), crossed->regions.end());
-        }
+        // found on another one): the crossings of its polyline, back-and-forth cancelled. The
+        // guide's route gets those of body_d the same way.
+        auto relink = [](const Decomposition& on, Route& r) {
+            if (const std::optional<Channel> crossed = channel_of_polyline(on, r.points)) {
+                r.links = crossed->links;
+                r.regions = {crossed->first_region};
+                r.regions.insert(r.regions.end(), crossed->regions.begin(), crossed->regions.end());
+            }
+        };
+        relink(d, *route);
+        relink(body_d, guide_route);
         guide.body_route = true;
+        // Its class with the tip on the goal, on d: the body's channel followed by the route.
+        std::vector<Vec2> whole = joints;
+        whole.insert(whole.end(), route->points.begin() + 1, route->points.end());
+        end = channel_of_polyline(d, whole);
         if (tried) {
-            // Its class with the tip on the goal: the body's channel followed by the route.
-            std::vector<Vec2> whole = joints;
-            whole.insert(whole.end(), route->points.begin() + 1, route->points.end());
-            const std::optional<Channel> end = channel_of_polyline(d, whole);
             if (!end) return std::nullopt;
             for (const BodyGuide& t : *tried)
                 if (t.goal_class == *end) return std::nullopt;
         }
         global.route = std::move(*route);
         global.intermediate_goals = intermediate_goals(global.route, spacing);
+        guide_route.points = global.route.points;
     }
-    const std::vector<Channel> channels = channels_along(d, *body, global.route, global.intermediate_goals);
-    guide.goal_class = channels.empty() ? *body : channels.back();
+    const std::vector<Channel> channels = channels_along(body_d, start_body, guide_route, global.intermediate_goals);
+    if (&body_d == &d)
+        guide.goal_class = channels.empty() ? *body : channels.back();
+    else
+        guide.goal_class = end ? *end : *body;
     const std::size_t n = channels.size();
     for (std::size_t j = 0; j < n; ++j) {
         const Vec2& ig = global.intermediate_goals[j];
-        const double needed = path_length(taut_path(d, channels[j], base, ig, 0.0));
+        const double needed = path_length(taut_path(body_d, channels[j], base, ig, 0.0));
         guide.needed_reach.push_back(needed);
         if (needed > reach * (1.0 + 1e-12) && guide.unreachable.empty()) {
             std::ostringstream s;
@@ -553,7 +635,7 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
               << " long and the links reach " << reach;
             guide.unreachable = s.str();
         }
-        guide.backbones.push_back(taut_path(d, channels[j], base, ig, kDefaultRouteMargin));
+        guide.backbones.push_back(taut_path(body_d, channels[j], base, ig, kDefaultRouteMargin));
     }
     return guide;
 }
@@ -561,14 +643,14 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
 }  // namespace
 
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
-                     const std::vector<Vec2>& joints, RouteKind kind, double spacing) {
-    return *guide_body_impl(global, workspace, robot, joints, kind, spacing, nullptr);
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base) {
+    return *guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, nullptr);
 }
 
 std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                                 const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                                const std::vector<BodyGuide>& tried) {
-    return guide_body_impl(global, workspace, robot, joints, kind, spacing, &tried);
+                                                const std::vector<BodyGuide>& tried, bool cut_base) {
+    return guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, &tried);
 }
 
 }  // namespace hgaplan

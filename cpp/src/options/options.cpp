@@ -180,6 +180,12 @@ std::vector<OptionRecord> make_table() {
         "hga: plan for the whole arm, not only its tip: a route the body can follow within its reach, each IG's "
         "backbone as a fitness term and fitted seeds, and an IG no posture can reach fails at once; false = the "
         "paper's tip-only global planner (our extension, see below)"));
+    t.push_back(boolean<Top<&P::base_cut>>(
+        "base_cut", S::planner, "hga: body routes keep off the base joint's cut where they can",
+        "hga with body_guidance: the route and the body's backbones keep off a slit from the base along the "
+        "direction the first link can never point in (the middle of the directions outside its limits), where "
+        "such a route exists: a tip swept round the base past that direction leaves the arm wound round the base; "
+        "false = routes that ignore the base joint's range (our extension, see below)"));
     t.push_back(real<Genetic<&G::approach_rate>>(
         "approach_rate", S::genetic, 0.0, false, 1.0, "probability that an offspring is moved toward the IG (Jacobian)",
         "probability that an offspring is moved onto the IG by the same steps after mutation, both modes; 0 = the "

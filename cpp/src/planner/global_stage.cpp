@@ -31,7 +31,7 @@ std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, cons
     stage.path = first.path;
     std::optional<BodyGuide> guide =
         alternative_body_guide(stage.path, scenario.workspace, scenario.robot, start_joints(scenario),
-                               options.global.route, resolved_ig_spacing(options, scenario.robot), tried);
+                               options.global.route, resolved_ig_spacing(options, scenario.robot), tried, options.base_cut);
     if (!guide) return std::nullopt;
     stage.guide = std::move(*guide);
     return stage;
@@ -47,7 +47,8 @@ GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& op
     GlobalStage stage;
     stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing);
     if (options.body_guidance && options.genetic.mode == GaMode::hga) {
-        stage.guide = guide_body(stage.path, scenario.workspace, robot, start_joints(scenario), options.global.route, spacing);
+        stage.guide = guide_body(stage.path, scenario.workspace, robot, start_joints(scenario), options.global.route, spacing,
+                                 options.base_cut);
     }
     return stage;
 }

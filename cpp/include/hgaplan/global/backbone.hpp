@@ -118,10 +118,14 @@ struct BodyGuide {
     std::string unreachable;
     /// The body's class with the tip on the goal: what tells two routes apart.
     Channel goal_class;
-    /// The links the route crossed in the decomposition it was searched on (the one with the
-    /// disc about the base when round_disc): what alternative_body_guide steers off.
+    /// The links the route crossed in the decomposition it was searched on (with the disc about
+    /// the base when round_disc, with the base joint's cut when cut): what
+    /// alternative_body_guide steers off.
     std::vector<int> searched_links;
     bool round_disc = false;
+    /// The route, the body's channels and the backbones keep off the base joint's cut
+    /// (guide_body's cut_base).
+    bool cut = false;
 };
 
 /// Makes `global` (planned on `workspace`) body-aware for an arm starting at joint positions
@@ -130,11 +134,21 @@ struct BodyGuide {
 /// searched first on the free space less a disc about the base (a quarter of the reach, less
 /// where the start's tip or the goal is nearer), so that the tip goes round the base instead of
 /// folding the arm up through it; without that disc when it finds none. Its crossings are
-/// optimised (kind optimised) only when it was found without the disc. Leaves `global` as it
-/// is when the start's body is not in free space or no body route is found (the guide then
-/// still checks the tip route's IGs).
+/// optimised (kind optimised) only when it was found on `global`'s decomposition itself.
+/// Leaves `global` as it is when the start's body is not in free space or no body route is
+/// found (the guide then still checks the tip route's IGs).
+///
+/// With `cut_base` (PlannerOptions::base_cut), when the base joint's range is at most one turn,
+/// those searches are first made with the base joint's cut added as an obstacle, for the tip
+/// and for the body: a thin slit from near the base out through the wall, along the middle of
+/// the directions the first link can never point in ([-pi, pi]: along -x). The first link
+/// cannot turn through that direction, so a tip swept round the base across it leaves the body
+/// wound round the base by that much more, which an arm much longer than its first link cannot
+/// be; a route that keeps off the cut has the base turn the other way. It is a preference, not
+/// a constraint: the searches without the cut follow when those with it find no route (or the
+/// start's body lies across the cut), and the GA's postures may still cross it.
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
-                     const std::vector<Vec2>& joints, RouteKind kind, double spacing);
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base = true);
 
 /// Another body route than those of `tried` (guides from guide_body or from this function; our
 /// extension, PlannerOptions::routes): the same search, with every link their routes crossed
@@ -144,6 +158,6 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
 /// tried route ends in.
 std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                                 const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                                const std::vector<BodyGuide>& tried);
+                                                const std::vector<BodyGuide>& tried, bool cut_base = true);
 
 }  // namespace hgaplan

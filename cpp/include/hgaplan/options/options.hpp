@@ -32,6 +32,12 @@ struct PlannerOptions {
     /// guides the GA: a fitness term for the joints' distance from it and fitted seeds (see
     /// GoalQuery::backbone).
     bool body_guidance = true;
+    /// (base_cut) hga with body_guidance only: route the tip, and lay the body's backbones, off
+    /// the base joint's cut first, a slit from the base along the direction the first link can
+    /// never point in (see guide_body); only when no such route exists, across it. A tip swept
+    /// round the base past that direction leaves the body wound round the base, which a long
+    /// arm cannot be. false = routes that ignore the base joint's range. Our extension.
+    bool base_cut = true;
     /// (backtracks) Budget of backtracking steps per plan, 0 .. 100000; 0 = the paper's single
     /// pass. When an IG is not reached, the planner drops the previous IG's answer and solves
     /// that IG again from a fresh random population (another posture, say the other elbow
