@@ -309,13 +309,27 @@ whether the route is the body-aware one, "cut": whether it keeps off the base jo
 planner tries them (planner option routes): [(GlobalPath, info as body_global_path gives it)], the
 first body_global_path's, each next one alternative_body_guide's from those before it; fewer when
 no other class is found.)pbdoc");
-    m.def("fit_backbone", [](const ScenarioHandle& h, const Eigen::Ref<const PointArray>& backbone) {
-        std::vector<double> q(h.scenario.robot.dof());
-        fit_backbone(h.scenario.robot, to_points(backbone), q.data());
+    m.def("fit_backbone", [](const ScenarioHandle& h, const Eigen::Ref<const PointArray>& backbone,
+                             std::optional<std::vector<double>> previous, const std::string& slack) {
+        const Robot& robot = h.scenario.robot;
+        static const std::pair<const char*, Slack> slacks[] = {{"arc", Slack::arc}, {"arc_flipped", Slack::arc_flipped},
+                                                               {"keep", Slack::keep}, {"zigzag", Slack::zigzag},
+                                                               {"shrink", Slack::shrink}};
+        const auto found = std::find_if(std::begin(slacks), std::end(slacks), [&](const auto& s) { return slack == s.first; });
+        if (found == std::end(slacks))
+            throw ScenarioError("slack: \"" + slack + "\" is none of arc, arc_flipped, keep, zigzag, shrink");
+        if (previous && previous->size() != robot.dof())
+            throw ScenarioError("previous: " + std::to_string(previous->size()) + " joint angles for an arm of " +
+                                std::to_string(robot.dof()) + " joints");
+        std::vector<double> q(robot.dof());
+        fit_backbone(robot, to_points(backbone), q.data(), previous ? previous->data() : nullptr, found->second);
         return q;
-    }, py::arg("scenario"), py::arg("backbone"), R"pbdoc(A posture of the scenario's arm along a backbone
-polyline (base first), follow-the-leader from the tip, the slack as an arc near the base (see
-fit_backbone in backbone.hpp); relative joint angles.)pbdoc");
+    }, py::arg("scenario"), py::arg("backbone"), py::arg("previous") = py::none(), py::arg("slack") = "arc",
+          R"pbdoc(A posture of the scenario's arm along a backbone polyline (base first), follow-the-leader
+from the tip, the slack (the links the backbone leaves over near the base) as `slack` has it: "arc"
+(bulging to the side `previous` turns to), "arc_flipped", "keep" (previous's angles), "zigzag", or
+"shrink" (previous's body scaled about the base; see Slack and fit_backbone in backbone.hpp);
+relative joint angles.)pbdoc");
 }
 
 }  // namespace hgaplan::python

@@ -473,8 +473,11 @@ def body_routes(scenario: Scenario, count: typing.SupportsInt) -> list:
     routes): [(GlobalPath, info as body_global_path gives it)], the first body_global_path's, each
     next one alternative_body_guide's from those before it; fewer when no other class is found.
     """
-def fit_backbone(scenario: Scenario, backbone: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"]) -> list[float]:
+def fit_backbone(scenario: Scenario, backbone: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"], previous: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None, slack: str = 'arc') -> list[float]:
     """
-    A posture of the scenario's arm along a backbone polyline (base first), follow-the-leader from
-    the tip, the slack as an arc near the base; relative joint angles.
+    A posture of the scenario's arm along a backbone polyline (base first), follow-the-leader
+    from the tip, the slack (the links the backbone leaves over near the base) as `slack` has it:
+    "arc" (bulging to the side `previous` turns to), "arc_flipped", "keep" (previous's angles),
+    "zigzag", or "shrink" (previous's body scaled about the base; see Slack and fit_backbone in
+    backbone.hpp); relative joint angles.
     """

@@ -205,6 +205,38 @@ def test_the_cut_lies_in_the_middle_of_the_directions_the_first_link_cannot_poin
     assert not info["cut"] and info["body_route"]
 
 
+def test_a_shrunk_slack_lies_along_the_previous_body_scaled_about_the_base():
+    # A 16-link arm curled into a loop; the backbone runs straight from the base to T. Follow
+    # the leader puts the last links on it, the leftover links end at X; the previous body up
+    # to its joint nearest X, scaled about the base to the leftover's length, is where they lie.
+    k, link = 16, 0.5
+    previous = [math.pi] + [-0.36] * (k - 1)
+    doc = {"workspace": {"bounds": [-10, -10, 10, 10]}, "obstacles": [], "robot": {"links": [link] * k},
+           "start": previous, "goal": [2.2, 0.0]}
+    s = hgaplan.load_scenario(doc)
+    body = plotting.arm_points(s, previous)
+    tip = np.array([2.2, 0.0])
+    backbone = np.array([[0.0, 0.0], tip])
+    on_backbone = int(np.floor(np.linalg.norm(tip) / link + 1e-12))
+    leftover = k - on_backbone
+    x = tip - on_backbone * link * tip / np.linalg.norm(tip)
+    m = 1 + int(np.argmin(np.linalg.norm(body[1:] - x, axis=1)))
+    assert m > leftover  # a loop to shrink
+    scaled = LineString(body[: m + 1] * (leftover / m))  # about the base at the origin
+    q = np.asarray(_core.fit_backbone(s, backbone, previous, "shrink"))
+    joints = plotting.arm_points(s, q)
+    for j in range(1, leftover):
+        assert scaled.distance(Point(joints[j])) < 1e-9, j
+    # Without a loop to shrink (the previous posture straight) it is the arc fit.
+    straight = [0.0] * k
+    np.testing.assert_allclose(_core.fit_backbone(s, backbone, straight, "shrink"),
+                               _core.fit_backbone(s, backbone, straight, "arc"))
+    with pytest.raises(hgaplan.ScenarioError, match="slack"):
+        _core.fit_backbone(s, backbone, previous, "coil")
+    with pytest.raises(hgaplan.ScenarioError, match="previous: 3 joint angles"):
+        _core.fit_backbone(s, backbone, [0.0] * 3, "shrink")
+
+
 # Instances of the classes hga plans at seed 1 (the suite's success per class is measured by
 # `bench --suite general`, not asserted here).
 @pytest.mark.parametrize("name,instance", [("clutter-6", 1), ("clutter-6", 3), ("clutter-10", 0), ("clutter-16", 1),
@@ -212,7 +244,9 @@ def test_the_cut_lies_in_the_middle_of_the_directions_the_first_link_cannot_poin
                                            ("wall-contact", 2), ("horn", 0), ("horn", 1), ("gap", 2), ("gap", 3),
                                            ("reach-behind", 1), ("reach-behind", 3),
                                            # Plan only with the base joint's cut (planner option base_cut).
-                                           ("wrap-around", 8), ("clutter-25", 6)])
+                                           ("wrap-around", 8), ("clutter-25", 6),
+                                           # Plan only with the shrunk slack fit.
+                                           ("coiled-start", 0), ("coiled-start", 2)])
 def test_suite_instances_plan_and_recheck(name, instance):
     doc = scenes.SUITE_CLASSES[name](instance)
     s = hgaplan.load_scenario(doc)

@@ -245,10 +245,11 @@ GoalResult GeneticSolver::solve(const GoalQuery& query, const GenerationHook& ho
         (options_.mode == GaMode::hga && options_.shift_inherited) ? std::min(seeded, n - seeded) : 0;
     // Body guidance: the next slots hold postures fitted along the backbone, blended from the
     // previous configuration by these shares and moved onto the IG (deterministic, no draws).
-    // Four fits: the slack as an arc bulging to the side the previous posture turns to, to the
-    // other side, kept as the previous posture has it, and as a zig-zag.
+    // Five fits: the slack as an arc bulging to the side the previous posture turns to, to the
+    // other side, kept as the previous posture has it, as a zig-zag, and as the previous
+    // posture's slack shrunk where it lay.
     static constexpr double guided_shares[] = {1.0, 0.5, 0.25};
-    static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep, Slack::zigzag};
+    static constexpr Slack slacks[] = {Slack::arc, Slack::arc_flipped, Slack::keep, Slack::zigzag, Slack::shrink};
     constexpr std::size_t fits = std::size(slacks);
     // A posture to move toward (GoalQuery::posture) is one more fit, blended the same way.
     std::vector<double> fitted;

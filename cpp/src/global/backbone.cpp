@@ -3,6 +3,7 @@
 #include "hgaplan/global/backbone.hpp"
 
 #include "funnel.hpp"
+#include "hgaplan/kinematics/forward.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -340,6 +341,50 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
             heading += q[j];
         }
         return;
+    }
+    if (placed > 1 && slack == Slack::shrink && previous) {
+        // The previous posture's body from the base to its joint nearest joints[placed] (where
+        // it entered the backbone), scaled about the base to the length of the links left over:
+        // a loop of slack shrinks in the free space it lay in (a coiled arm unrolling into a
+        // corridor) instead of being laid anew across the obstacles round the base.
+        std::vector<double> xy(2 * (k + 1));
+        forward_into(robot, previous, xy.data());
+        std::size_t m = 1;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 1; j <= k; ++j) {
+            const double dist = (Vec2(xy[2 * j], xy[2 * j + 1]) - joints[placed]).norm();
+            if (dist < nearest) nearest = dist, m = j;
+        }
+        double rest = 0.0, had = 0.0;
+        for (std::size_t j = 0; j < placed; ++j) rest += robot.links[j];
+        for (std::size_t j = 0; j < m; ++j) had += robot.links[j];
+        if (m > placed && had > 0.0) {
+            const double scale = rest / had;
+            std::vector<Vec2> curve;
+            for (std::size_t j = 0; j <= m; ++j)
+                curve.push_back(robot.base + scale * (Vec2(xy[2 * j], xy[2 * j + 1]) - robot.base));
+            // Walk the scaled curve from the base: each joint the first point on it one link
+            // length on from the joint before (the curve's end when it runs out).
+            std::size_t piece = 1;
+            for (std::size_t j = 0; j + 1 < placed; ++j) {
+                const Vec2 c = joints[j];
+                const double l = robot.links[j];
+                Vec2 next = curve.back();
+                for (; piece < curve.size(); ++piece) {
+                    const Vec2 a = curve[piece - 1], b = curve[piece];
+                    if ((b - c).norm() < l) continue;
+                    // |a + t (b - a) - c| = l for the smallest t in [0, 1] past which b is farther.
+                    const Vec2 e = b - a, w = a - c;
+                    const double A = e.squaredNorm(), B = 2.0 * e.dot(w), C = w.squaredNorm() - l * l;
+                    const double disc = B * B - 4.0 * A * C;
+                    if (A <= 0.0 || disc < 0.0) continue;
+                    next = a + std::clamp((-B + std::sqrt(disc)) / (2.0 * A), 0.0, 1.0) * e;
+                    break;
+                }
+                joints[j + 1] = next;
+            }
+            placed = 0;  // every joint is set: the angles follow below
+        }
     }
     if (placed > 0 && slack == Slack::zigzag) {
         // A zig-zag about the straight line to joints[placed]: each joint where the normal

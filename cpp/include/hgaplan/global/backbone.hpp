@@ -94,6 +94,9 @@ enum class Slack {
     arc_flipped,  ///< the same arc bulging to the other side
     keep,         ///< the previous posture's angles kept for the links left over
     zigzag,       ///< a zig-zag about the straight line from the base
+    /// the previous posture's body from the base to its joint nearest the backbone's part,
+    /// scaled about the base to the links left over (a loop of slack shrinks where it lay)
+    shrink,
 };
 void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous = nullptr,
                   Slack slack = Slack::arc);
