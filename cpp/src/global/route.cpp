@@ -169,6 +169,16 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
     double scale = (goal - start).norm();
     for (const auto& g : portals) scale = std::max(scale, (g.second - g.first).norm());
     const double tol = 1e-15 * std::max(scale, 1e-300);
+    auto length = [&] {
+        double sum = 0.0;
+        for (int i = 1; i < n; ++i) sum += (point(i) - point(i - 1)).norm();
+        return sum;
+    };
+    // Where crossings share a vertex (a fan of links round one obstacle corner) the minimum can
+    // be flat along some crossings, and the exact steps then cycle between points of equal
+    // length without ever moving less than tol: the descent also ends when a sweep no longer
+    // shortens the path (it never lengthens it, each step being an exact minimisation).
+    double last = k > 0 ? length() : 0.0;
     for (int sweep = 0; sweep < 20000 && k > 0; ++sweep) {
         double moved = 0.0;
         for (int i = 1; i <= k; ++i) {
@@ -194,6 +204,9 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
             t[i - 1] = tn;
         }
         if (moved <= tol) break;
+        const double now = length();
+        if (!(now < last - 1e-15 * std::max(last, 1e-300) * n)) break;
+        last = now;
     }
     std::vector<Vec2> out;
     out.reserve(k);
