@@ -236,12 +236,12 @@ goal_index (0-based), goal_count, generation, best_distance, best_valid, reached
             for (Eigen::Index c = 0; c < configurations.cols(); ++c) row[static_cast<std::size_t>(c)] = configurations(r, c);
             configs.push_back(std::move(row));
         }
-        PlanMetrics m;
+        PlanMetrics metrics;
         {
             py::gil_scoped_release release;
-            measure_trajectory(*h.checker, configs, m);
+            measure_trajectory(*h.checker, configs, metrics);
         }
-        py::dict d = trajectory_dict(m);
+        py::dict d = trajectory_dict(metrics);
         d["waypoints"] = configs.size();
         return d;
     }, py::arg("scenario"), py::arg("configurations"),

@@ -712,6 +712,16 @@ private:
             const int fa = std::max(face[h], -1), fb = std::max(face[h + 1], -1);
             out.edges.push_back(RegionEdge{std::min(fa, fb), std::max(fa, fb), static_cast<int>(l)});
         }
+        for (const auto& poly : out.regions) {
+            Bounds box{poly[0].x(), poly[0].y(), poly[0].x(), poly[0].y()};
+            for (const Vec2& v : poly) {
+                box.xmin = std::min(box.xmin, v.x());
+                box.ymin = std::min(box.ymin, v.y());
+                box.xmax = std::max(box.xmax, v.x());
+                box.ymax = std::max(box.ymax, v.y());
+            }
+            out.region_boxes.push_back(box);
+        }
         return out;
     }
 
@@ -747,7 +757,12 @@ Decomposition decompose(const Workspace& workspace) {
 }
 
 int Decomposition::locate(const Vec2& p) const {
+    const bool boxed = region_boxes.size() == regions.size();
     for (std::size_t r = 0; r < regions.size(); ++r) {
+        if (boxed) {  // exact: a point outside a region's box is outside the region
+            const Bounds& b = region_boxes[r];
+            if (p.x() < b.xmin || p.x() > b.xmax || p.y() < b.ymin || p.y() > b.ymax) continue;
+        }
         const auto& poly = regions[r];
         bool inside = true;
         for (std::size_t i = 0, n = poly.size(); i < n && inside; ++i)

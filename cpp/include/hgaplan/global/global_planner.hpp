@@ -32,6 +32,9 @@ struct Decomposition {
     std::vector<std::vector<Vec2>> regions;
     /// Graph edges: one per free link.
     std::vector<RegionEdge> edges;
+    /// Per region, its vertices' bounding box (decompose fills it; when its size is not that of
+    /// regions, locate tests every region): the body route's search locates thousands of points.
+    std::vector<Bounds> region_boxes;
 
     /// The region whose closed area holds p (the lowest index if p is on a shared link), or -1
     /// when p is in an obstacle or outside the bounds.
