@@ -86,7 +86,10 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
 /// taken up near the base, as a smooth bulge), bent to the side the `previous` posture's links
 /// there turn to (null: to the right of the chord; Slack::arc_flipped: to the other side), or
 /// (Slack::keep) keep the previous posture's angles, the backbone's part then starting where
-/// they end, or (Slack::zigzag) zig-zag about the straight line from the base. The arc is the
+/// they end, or (Slack::zigzag) zig-zag about the straight line from the base, or
+/// (Slack::shrink) lie along the previous posture's body from the base to its joint nearest the
+/// backbone's part, scaled about the base to their length (the arc when that joint is not past
+/// them: no loop to shrink). The arc is the
 /// circle on which the links, as chords, reach the last joint placed exactly. Angles relative,
 /// clamped into the limits; `q` gets dof().
 enum class Slack {
