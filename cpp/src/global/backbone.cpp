@@ -292,6 +292,22 @@ double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& polyline) {
     return std::sqrt(best);
 }
 
+namespace {
+
+// Walking a polyline piece from `near_end` to `far_end` away from c: the farthest point of the
+// piece at distance l from c, or std::nullopt when the far end is still within l (or the piece
+// never gets to l). Solves |near_end + t (far_end - near_end) - c| = l for the largest t.
+std::optional<Vec2> chord_end(const Vec2& near_end, const Vec2& far_end, const Vec2& c, double l) {
+    if ((far_end - c).norm() < l) return std::nullopt;
+    const Vec2 e = far_end - near_end, w = near_end - c;
+    const double A = e.squaredNorm(), B = 2.0 * e.dot(w), C = w.squaredNorm() - l * l;
+    const double disc = B * B - 4.0 * A * C;
+    if (A <= 0.0 || disc < 0.0) return std::nullopt;
+    return near_end + std::clamp((-B + std::sqrt(disc)) / (2.0 * A), 0.0, 1.0) * e;
+}
+
+}  // namespace
+
 void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double* q, const double* previous, Slack slack) {
     const bool flip = slack == Slack::arc_flipped;
     const std::size_t k = robot.dof();
@@ -307,17 +323,11 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
         // The first point going back along the backbone at distance l from c.
         bool found = false;
         for (; seg > 0 && !found; --seg) {
-            const Vec2 a = backbone[seg - 1], b = backbone[seg];
-            if ((a - c).norm() < l) continue;  // the whole segment's start is still within l
-            // Solve |b + t (a - b) - c| = l for the largest t in [0, 1].
-            const Vec2 e = a - b, w = b - c;
-            const double A = e.squaredNorm(), B = 2.0 * e.dot(w), C = w.squaredNorm() - l * l;
-            const double disc = B * B - 4.0 * A * C;
-            if (A <= 0.0 || disc < 0.0) continue;
-            const double t = std::clamp((-B + std::sqrt(disc)) / (2.0 * A), 0.0, 1.0);
-            joints[placed - 1] = b + t * e;
-            found = true;
-            break;
+            if (const std::optional<Vec2> p = chord_end(backbone[seg], backbone[seg - 1], c, l)) {
+                joints[placed - 1] = *p;
+                found = true;
+                break;
+            }
         }
         if (!found) break;
         --placed;
@@ -370,17 +380,11 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
                 const Vec2 c = joints[j];
                 const double l = robot.links[j];
                 Vec2 next = curve.back();
-                for (; piece < curve.size(); ++piece) {
-                    const Vec2 a = curve[piece - 1], b = curve[piece];
-                    if ((b - c).norm() < l) continue;
-                    // |a + t (b - a) - c| = l for the smallest t in [0, 1] past which b is farther.
-                    const Vec2 e = b - a, w = a - c;
-                    const double A = e.squaredNorm(), B = 2.0 * e.dot(w), C = w.squaredNorm() - l * l;
-                    const double disc = B * B - 4.0 * A * C;
-                    if (A <= 0.0 || disc < 0.0) continue;
-                    next = a + std::clamp((-B + std::sqrt(disc)) / (2.0 * A), 0.0, 1.0) * e;
-                    break;
-                }
+                for (; piece < curve.size(); ++piece)
+                    if (const std::optional<Vec2> p = chord_end(curve[piece - 1], curve[piece], c, l)) {
+                        next = *p;
+                        break;
+                    }
                 joints[j + 1] = next;
             }
             placed = 0;  // every joint is set: the angles follow below
@@ -575,7 +579,7 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         Channel body;  // the start's body in body_d
     };
     std::optional<Decomposition> cut_d;
-    Workspace cut_ws = workspace;
+    Workspace cut_ws;  // the workspace with the cut, when searched with it
     std::vector<Search> searches;
     const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
     auto add_searches = [&](bool cut, const Decomposition& body_d, const Channel& on) {
@@ -584,6 +588,7 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
     };
     if (cut_base) {
         if (const std::optional<Polygon> slit = base_cut(robot, workspace.bounds)) {
+            cut_ws = workspace;
             cut_ws.obstacles.push_back(*slit);
             try {
                 cut_d = decompose(cut_ws);
@@ -649,10 +654,13 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         relink(d, *route);
         relink(body_d, guide_route);
         guide.body_route = true;
-        // Its class with the tip on the goal, on d: the body's channel followed by the route.
-        std::vector<Vec2> whole = joints;
-        whole.insert(whole.end(), route->points.begin() + 1, route->points.end());
-        end = channel_of_polyline(d, whole);
+        // Its class with the tip on the goal, on d: the body's channel followed by the route
+        // (what tells it from tried routes, and the goal class when the channels are not d's).
+        if (tried || guide.cut) {
+            std::vector<Vec2> whole = joints;
+            whole.insert(whole.end(), route->points.begin() + 1, route->points.end());
+            end = channel_of_polyline(d, whole);
+        }
         if (tried) {
             if (!end) return std::nullopt;
             for (const BodyGuide& t : *tried)
