@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from reference import forward
 
 import hgaplan
 from hgaplan import bench
@@ -48,8 +49,15 @@ def test_trajectory_metrics_match_a_direct_computation():
     assert m["waypoints"] == 3
     assert math.isclose(m["total_joint_change"], dq.sum(), rel_tol=1e-12)
     assert math.isclose(m["max_joint_change"], dq.max(), rel_tol=1e-12)
-    tips = np.array([s.forward(q)[-1] for q in Q])
-    assert math.isclose(m["end_effector_path_length"], np.linalg.norm(np.diff(tips, axis=0), axis=1).sum(), rel_tol=1e-9)
+    # The end effector's curve along the motions, sampled finely here (numpy's own forward
+    # kinematics); the chord through the waypoints' tips is shorter.
+    dense = np.vstack([a + t * (b - a) for a, b in zip(Q[:-1], Q[1:]) for t in np.linspace(0, 1, 2001)[:-1]] + [Q[-1]])
+    tips = np.array([forward(s.base, s.links, q)[-1] for q in dense])
+    curve = np.linalg.norm(np.diff(tips, axis=0), axis=1).sum()
+    assert math.isclose(m["end_effector_path_length"], curve, rel_tol=1e-3)
+    chord = np.linalg.norm(np.diff([s.forward(q)[-1] for q in Q], axis=0), axis=1).sum()
+    assert m["end_effector_path_length"] >= chord * (1 - 1e-12)
+    assert math.isclose(m["joint_path_length"], np.linalg.norm(np.diff(Q, axis=0), axis=1).sum(), rel_tol=1e-12)
     assert m["invalid_configurations"] == 0
     assert math.isclose(m["min_clearance"], min(s.clearance(q) for q in Q), rel_tol=1e-12)
     empty = bench.trajectory_metrics(s, [])

@@ -2,6 +2,7 @@
 
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/path/path.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,9 +31,6 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
     std::size_t unchecked = 0;
     m.link_variation.assign(configs.size() > 1 ? k : 0, 0.0);
     m.joint_variation.assign(configs.size() > 1 ? k : 0, 0.0);
-    m.total_joint_change = 0.0;
-    m.max_joint_change = 0.0;
-    m.end_effector_path_length = 0.0;
     for (std::size_t r = 1; r < configs.size(); ++r) {
         const auto& a = configs[r - 1];
         const auto& b = configs[r];
@@ -44,26 +42,26 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
         }
         double theta_a = 0.0, theta_b = 0.0;
         for (std::size_t i = 0; i < k; ++i) {
-            const double dq = std::fabs(b[i] - a[i]);
             theta_a += a[i];
             theta_b += b[i];
             m.link_variation[i] += std::fabs(theta_b - theta_a);
-            m.joint_variation[i] += dq;
-            m.total_joint_change += dq;
-            m.max_joint_change = std::max(m.max_joint_change, dq);
+            m.joint_variation[i] += std::fabs(b[i] - a[i]);
         }
-        m.end_effector_path_length += (end_effector(robot, b.data()) - end_effector(robot, a.data())).norm();
     }
     if (configs.size() > 1) {
         const double motions = static_cast<double>(configs.size() - 1);
-        double sum = 0.0;
         for (std::size_t i = 0; i < k; ++i) {
             m.link_variation[i] /= motions;
             m.joint_variation[i] /= motions;
-            sum += m.link_variation[i];
         }
-        m.average_variation = k ? sum / static_cast<double>(k) : 0.0;
     }
+    // The sums and the largest step by the one definition the refinement and reports share.
+    const PathQuality quality = path_quality(robot, configs);
+    m.total_joint_change = quality.total_joint_change;
+    m.joint_path_length = quality.joint_path_length;
+    m.max_joint_change = quality.max_joint_change;
+    m.end_effector_path_length = quality.end_effector_path_length;
+    m.average_variation = quality.average_variation;
     return unchecked;
 }
 

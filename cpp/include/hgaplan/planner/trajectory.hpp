@@ -13,8 +13,9 @@
 namespace hgaplan {
 
 /// Re-checks `configs` (rows of k joint angles) and fills the trajectory fields of `metrics`:
-/// link_variation, average_variation, joint_variation, total_joint_change, max_joint_change,
-/// end_effector_path_length, min_clearance, invalid_configurations and invalid_motions (motions
+/// link_variation, average_variation, joint_variation, total_joint_change, joint_path_length,
+/// max_joint_change, end_effector_path_length (see PathQuality), min_clearance,
+/// invalid_configurations and invalid_motions (motions
 /// by check_motion with the full MotionCheckOptions budget). The other fields are left as they
 /// are. Motions not yet checked at `deadline` count as invalid; returns how many those are.
 std::size_t measure_trajectory(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs,
