@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// Direct connections (our extension, beyond the paper): the cheap first try before and during
+/// the chain of GA answers. From a configuration q to a posture on the goal, one straight
+/// joint-space motion, or two through one intermediate posture, each certified by the motion
+/// check: what a sampling planner's connect step does, without a tree. Where the goal is a point,
+/// the goal postures tried are q's own projections onto the goal (the arm's self-motion manifold:
+/// the postures whose end effector is on it), the nearest in joint space first; a door's links can
+/// stay still while a joint beyond it swings (see ProjectionNorm::l1).
+///
+/// Work is bounded by a count of distance queries (deterministic); a wall-clock deadline is only a
+/// safety net.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/genetic/random.hpp"
+#include "hgaplan/path/path.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace hgaplan {
+
+/// Certified checks of candidate motions under a budget of distance queries and a deadline, with
+/// counts of what they cost. Not thread-safe (one per thread).
+class MotionTester {
+public:
+    /// `max_queries` 0: no budget. `motion_queries`: most queries one motion may spend (a motion
+    /// that needs more counts as not free).
+    MotionTester(const CollisionChecker& checker, std::size_t max_queries, std::size_t motion_queries,
+                 std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+
+    /// Whether the straight motion from a to b is certified free (both ends included).
+    bool free(const double* a, const double* b);
+    bool free(const std::vector<double>& a, const std::vector<double>& b) { return free(a.data(), b.data()); }
+    /// The budget or the deadline is reached (out_of_budget / timed_out say which).
+    bool spent();
+
+    std::size_t checks() const { return checks_; }
+    std::size_t queries() const { return queries_; }
+    bool out_of_budget() const { return out_of_budget_; }
+    bool timed_out() const { return timed_out_; }
+    const CollisionChecker& checker() const { return checker_; }
+
+private:
+    const CollisionChecker& checker_;
+    std::size_t max_queries_, motion_queries_;
+    std::chrono::steady_clock::time_point deadline_;
+    std::size_t checks_ = 0, queries_ = 0;
+    bool out_of_budget_ = false, timed_out_ = false;
+    MotionScratch scratch_;
+};
+
+/// Valid postures with the end effector within `tolerance` of `goal`, near q: those that turn only
+/// two joints of q (two_joint_postures), and q projected onto the goal in both norms of
+/// ProjectionNorm, with all joints moving and with only tip-side blocks (from joint k/4, k/2,
+/// 3k/4); sorted by L1 distance from q, duplicates left out. At most `most` (the nearest).
+std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& checker, const std::vector<double>& q,
+                                                    const Vec2& goal, double tolerance, std::size_t most = 16);
+
+struct DirectOptions {
+    /// Seed of the intermediate postures' random part.
+    std::uint64_t seed = 1;
+    /// Distance-query budget of one connect() call (0: none), and of one motion.
+    std::size_t max_queries = 20000;
+    std::size_t motion_queries = 4000;
+    /// Goal postures tried for one straight motion, and for two pieces (the nearest first).
+    std::size_t straight_goals = 4;
+    std::size_t two_piece_goals = 2;
+    /// Intermediate postures tried per goal posture (block-wise ones first, then random ones).
+    std::size_t intermediates = 8;
+};
+
+/// What connect() found: the path [q, g] or [q, m, g], with g on the goal.
+struct Connection {
+    Path path;
+    std::size_t checks = 0, queries = 0;
+};
+
+/// Thread safety: one connect() at a time; the checker is shared (const).
+class DirectConnector {
+public:
+    DirectConnector(const CollisionChecker& checker, DirectOptions options);
+
+    /// A certified path from q (a valid configuration) to the goal: to goal_configuration when
+    /// given, otherwise to a posture within `tolerance` of `goal`; none within the budget.
+    /// `attempt` numbers the calls of one plan, so that each draws its own random postures.
+    std::optional<Path> connect(const std::vector<double>& q, const Vec2& goal, double tolerance,
+                                const std::vector<double>* goal_configuration, std::uint64_t attempt = 0,
+                                std::chrono::steady_clock::time_point deadline =
+                                    std::chrono::steady_clock::time_point::max());
+
+    /// Work of the calls so far.
+    std::size_t checks() const { return checks_; }
+    std::size_t queries() const { return queries_; }
+
+private:
+    const CollisionChecker& checker_;
+    DirectOptions options_;
+    std::size_t checks_ = 0, queries_ = 0;
+};
+
+}  // namespace hgaplan

@@ -1,0 +1,140 @@
+#pragma once
+/// @file
+/// Path refinement (our extension, beyond the paper): a stage that takes a collision-free path
+/// (the planner's chain of GA answers, OMPL's path, a user's) and returns a shorter one, after
+/// OMPL's PathSimplifier in shape and after Geraerts & Overmars ("Creating High-quality Paths for
+/// Motion Planning", IJRR 2007) in method.
+///
+/// The measure is the path's total joint change (L1, PathQuality::total_joint_change): it is the
+/// sum over joints of each joint's total variation, so it is least, for given ends, when every
+/// joint moves monotonically; a straight motion is one such path, and so is any path where each
+/// joint's angle only ever moves toward its end value. That is what the operations work toward:
+/// - reduce_vertices: greedy shortcuts, from each kept configuration to the farthest later one a
+///   single certified motion reaches;
+/// - tighten_corners: each inner configuration moved, joint by joint, into the box spanned by its
+///   neighbours (where the L1 length through it is least), or part of the way;
+/// - partial_shortcuts: random windows of the path where a block of joints (the tip-side ones,
+///   the base-side ones, a sliding window, one joint) is made to move straight or monotonically
+///   while the others keep their motion, as Geraerts & Overmars recommend for many degrees of
+///   freedom (a full shortcut between distant postures of a 50-link arm is rarely free; one over a
+///   block of joints often is);
+/// - better_goal (a point goal only): the last configuration replaced by a posture on the goal
+///   near an earlier configuration (projected onto the goal's self-motion manifold, see
+///   project_to_target) when one certified motion joins them, as OMPL's findBetterGoal;
+/// - subdivide: midpoints on the motions at corners that would not tighten, so that the next
+///   round can pull the path closer to the obstacles it bends round.
+///
+/// Every edit is accepted only when every new motion passes the certified motion check
+/// (check_motion with its full budget or less: a motion that needs more counts as not free) and
+/// the L1 measure strictly falls. So the result is collision-free wherever the input was, never
+/// longer in L1, keeps the start exactly and the last configuration exactly unless a point goal is
+/// given. Randomness comes from the refiner's own stream (the seed), the work is bounded by a
+/// count of distance queries and rounds, not by time, so the same input and seed give the same
+/// path on any machine and for any thread count; the time limit is a safety net that, when it is
+/// reached first, ends the refinement early with the best path so far.
+#include "hgaplan/collision/checker.hpp"
+#include "hgaplan/connect/direct.hpp"
+#include "hgaplan/genetic/random.hpp"
+#include "hgaplan/path/path.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+
+namespace hgaplan {
+
+struct RefineOptions {
+    /// Master seed of the refiner's random stream (partial shortcuts' windows and blocks).
+    std::uint64_t seed = 1;
+    /// Budget of distance queries of the certified motion checks (MotionResult::queries), the
+    /// unit of work that bounds the refinement deterministically; 0: none (only rounds and
+    /// patience end it). Each query costs about what one configuration check costs.
+    std::size_t max_queries = 200000;
+    /// Most queries one candidate motion may spend; a motion that needs more counts as not free.
+    std::size_t motion_queries = 4000;
+    /// Rounds of all operations at most; a round that changes nothing ends the refinement.
+    std::size_t max_rounds = 12;
+    /// Partial shortcuts tried per round, per configuration of the path (at least 8 a round).
+    double shortcuts_per_waypoint = 2.0;
+    /// A point goal (no goal_configuration): the last configuration may be replaced by another
+    /// posture with the end effector within goal_tolerance of it. Unset: the last configuration
+    /// stays exactly as it is.
+    std::optional<Vec2> goal;
+    double goal_tolerance = 0.0;
+    /// Wall-clock safety net, seconds: refinement stops when reached, keeping its best path.
+    double time_limit = std::numeric_limits<double>::infinity();
+};
+
+/// What one refinement did.
+struct RefineStats {
+    /// The measures of the input and of the result.
+    PathQuality before, after;
+    /// Edits tried and accepted, by operation, and certified motion checks made.
+    std::size_t attempts = 0;
+    std::size_t accepted = 0;
+    std::size_t motion_checks = 0;
+    std::size_t queries = 0;
+    std::size_t rounds = 0;
+    /// Ended by the time limit (the result then depends on the machine's speed).
+    bool timed_out = false;
+    /// Ended by the query budget.
+    bool out_of_budget = false;
+    double seconds = 0.0;
+};
+
+struct RefineResult {
+    Path path;
+    RefineStats stats;
+};
+
+/// Thread safety: one refine() at a time per refiner; the checker is shared (const).
+class PathRefiner {
+public:
+    /// The checker must outlive the refiner. @throws ScenarioError for invalid options (a goal
+    /// with a tolerance that is not > 0).
+    PathRefiner(const CollisionChecker& checker, RefineOptions options);
+
+    /// Refines `path` (at least one row of robot.dof() angles, every configuration and motion
+    /// certified free: see validate_path). Never throws for a valid path.
+    RefineResult refine(const Path& path);
+
+    /// Empty when every configuration of `path` is valid, every motion certified free with the
+    /// full budget, and (with a goal) the last end effector within goal_tolerance of it;
+    /// otherwise the first problem, naming the row ("configurations[3] to [4]: the motion is not
+    /// certified collision-free: link 2 hits obstacles[0] (\"A\") at t = 0.4").
+    std::string validate_path(const Path& path) const;
+
+    // The operations, each usable alone on a valid path; each returns whether it changed it.
+    bool reduce_vertices(Path& path);
+    bool tighten_corners(Path& path);
+    bool partial_shortcuts(Path& path, std::size_t attempts);
+    bool better_goal(Path& path);
+    bool subdivide(Path& path);
+
+    const RefineStats& stats() const { return stats_; }
+
+private:
+    // The certified check of one candidate motion, and the budget (counted in stats_).
+    bool motion_free(const std::vector<double>& a, const std::vector<double>& b);
+    bool spent();
+
+    const CollisionChecker& checker_;
+    RefineOptions options_;
+    RefineStats stats_;
+    Rng rng_;
+    // Made anew by refine() with its deadline; the operations called alone use one without.
+    std::optional<MotionTester> tester_;
+    std::vector<double> xy_;
+    // better_goal's goal postures near each row it looked at, by the row's angles: most rows
+    // stay as they are from one round to the next, and the projections cost more than the checks.
+    std::map<std::vector<double>, std::vector<std::vector<double>>> near_goal_;
+};
+
+/// Convenience: PathRefiner(checker, options).refine(path).
+RefineResult refine_path(const CollisionChecker& checker, const Path& path, const RefineOptions& options);
+
+}  // namespace hgaplan
