@@ -50,12 +50,14 @@ def run(scenario, **options):
 
 
 # The configurations compared. Generations per IG are compared with backtracking off, so that
-# they count one GA run per IG; success is shown with the defaults (backtracking on) as well.
+# they count one GA run per IG; success is shown with the defaults (backtracking on) as well. The
+# GA is what is measured here, so every variant plans the whole chain (no direct connection that
+# skips IGs) and keeps it as planned (no refinement): docs/general_suite.md measures those.
 VARIANTS = {
-    "hga": dict(mode="hga"),
+    "hga": dict(mode="hga", direct=False, refine=False),
     "hga-paper": dict(mode="hga", seed_from_start=False, shift_inherited=False, body_guidance=False,
-                      goal_postures=0, stall_window=0),  # the paper's Step 0
-    "conventional": dict(mode="conventional"),
+                      goal_postures=0, stall_window=0, direct=False, refine=False),  # the paper's Step 0
+    "conventional": dict(mode="conventional", direct=False, refine=False),
 }
 
 

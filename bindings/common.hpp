@@ -2,6 +2,7 @@
 // Shared by the binding files: the Python-side Scenario object (a validated scenario and its
 // collision checker, built once).
 #include "hgaplan/collision/checker.hpp"
+#include "hgaplan/path/path.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
 #include <pybind11/pybind11.h>
@@ -23,9 +24,13 @@ struct ScenarioHandle {
 /// "none", "wall", "obstacle", "self" or "limits": how Python names a contact's kind.
 const char* kind_name(Contact::Kind kind);
 
+/// The measures of a path as a dict with the JSON document's keys (before_refinement's).
+pybind11::dict quality_dict(const PathQuality& quality);
+
 void init_scenario(pybind11::module_& m);
 void init_global(pybind11::module_& m);
 void init_planner(pybind11::module_& m);
 void init_collision(pybind11::module_& m);
+void init_refine(pybind11::module_& m);
 
 }  // namespace hgaplan::python

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
     hgaplan::python::init_global(m);
     hgaplan::python::init_planner(m);
     hgaplan::python::init_collision(m);
+    hgaplan::python::init_refine(m);
 }

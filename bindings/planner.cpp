@@ -71,6 +71,21 @@ Eigen::VectorXd vector(const std::vector<double>& v) {
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+}  // namespace
+
+py::dict quality_dict(const PathQuality& q) {
+    py::dict d;
+    d["total_joint_change"] = q.total_joint_change;
+    d["joint_path_length"] = q.joint_path_length;
+    d["end_effector_path_length"] = q.end_effector_path_length;
+    d["max_joint_change"] = q.max_joint_change;
+    d["average_variation"] = q.average_variation;
+    d["waypoints"] = q.waypoints;
+    return d;
+}
+
+namespace {
+
 // The trajectory's part of the metrics (what measure_trajectory fills).
 py::dict trajectory_dict(const PlanMetrics& m) {
     py::dict d;
@@ -78,6 +93,7 @@ py::dict trajectory_dict(const PlanMetrics& m) {
     d["average_variation"] = m.average_variation;
     d["joint_variation"] = vector(m.joint_variation);
     d["total_joint_change"] = m.total_joint_change;
+    d["joint_path_length"] = m.joint_path_length;
     d["max_joint_change"] = m.max_joint_change;
     d["end_effector_path_length"] = m.end_effector_path_length;
     d["min_clearance"] = m.min_clearance;
@@ -94,13 +110,28 @@ py::dict metrics_dict(const PlanMetrics& m) {
     d["total_evaluations"] = m.total_evaluations;
     d["backtracks"] = m.backtracks;
     d["evaluations_per_second"] = m.evaluations_per_second;
+    d["before_refinement"] = quality_dict(m.before_refinement);
+    return d;
+}
+
+py::dict refinement_dict(const RefinementReport& r) {
+    py::dict d;
+    d["ran"] = r.ran;
+    d["attempts"] = r.attempts;
+    d["accepted"] = r.accepted;
+    d["motion_checks"] = r.motion_checks;
+    d["queries"] = r.queries;
+    d["rounds"] = r.rounds;
+    d["timed_out"] = r.timed_out;
     return d;
 }
 
 py::dict timings_dict(const PlanTimings& t) {
     py::dict d;
+    d["direct_seconds"] = t.direct_seconds;
     d["global_seconds"] = t.global_seconds;
     d["local_seconds"] = t.local_seconds;
+    d["refine_seconds"] = t.refine_seconds;
     d["verify_seconds"] = t.verify_seconds;
     d["total_seconds"] = t.total_seconds;
     return d;
@@ -157,7 +188,19 @@ was reached and every configuration and motion is valid on re-check; otherwise r
         .def_readonly("status", &Plan::status, "How the plan ended: a PlanStatus.")
         .def_readonly("reason", &Plan::reason)
         .def_property_readonly("configurations", [](const Plan& p) { return RowMatrix(p.configurations); },
-                               "(n+1, k) array: the start, then one configuration per IG, radians.")
+                               "(m, k) array, radians: the path to follow, the start first, joined by straight "
+                               "joint-space motions (refined when refinement ran, else chain_configurations).")
+        .def_property_readonly("chain_configurations", [](const Plan& p) { return RowMatrix(p.chain_configurations); },
+                               "(n+1, k) array: the path as planned, before refinement: the start, one row per IG "
+                               "reached (on intermediate_goals[i - 1]), then connection_rows rows of a direct "
+                               "connection to the goal, if one ended the plan.")
+        .def_readonly("connection_rows", &Plan::connection_rows,
+                      "Rows at the end of chain_configurations that a direct connection added (0, 1 or 2).")
+        .def_readonly("method", &Plan::method,
+                      "How the path was found: \"direct\", \"chain\" or \"chain+direct\".")
+        .def_property_readonly("refinement", [](const Plan& p) { return refinement_dict(p.refinement); },
+                               "What refinement did: ran, attempts, accepted, motion_checks, queries, rounds, "
+                               "timed_out.")
         .def_property_readonly("intermediate_goals", [](const Plan& p) { return points(p.intermediate_goals); },
                                "(n, 2) array.")
         .def_property_readonly("route", [](const Plan& p) { return points(p.route); }, "(m, 2) array.")
@@ -186,11 +229,14 @@ was reached and every configuration and motion is valid on re-check; otherwise r
         .def_property_readonly("metrics", [](const Plan& p) { return metrics_dict(p.metrics); },
                                R"pbdoc(A dict with the keys of the JSON document's "metrics": link_variation (the
 paper's average variation of each link's absolute angle between contiguous configurations, an
-array), average_variation, joint_variation, total_joint_change, max_joint_change,
+array), average_variation, joint_variation, total_joint_change, joint_path_length, max_joint_change,
 end_effector_path_length, min_clearance, invalid_configurations, invalid_motions, goals_reached,
-total_generations, total_evaluations, backtracks, evaluations_per_second.)pbdoc")
+total_generations, total_evaluations, backtracks, evaluations_per_second, and before_refinement (the
+measures of chain_configurations: total_joint_change, joint_path_length, end_effector_path_length,
+max_joint_change, average_variation, waypoints).)pbdoc")
         .def_property_readonly("timings", [](const Plan& p) { return timings_dict(p.timings); },
-                               "A dict: global_seconds, local_seconds, verify_seconds, total_seconds.")
+                               "A dict: direct_seconds, global_seconds, local_seconds, refine_seconds, "
+                               "verify_seconds, total_seconds.")
         .def_property_readonly("options_json", [](const Plan& p) { return planner_options_to_json(p.options); })
         .def_property_readonly("options", [](const Plan& p) {
             return py::module_::import("json").attr("loads")(planner_options_to_json(p.options));

@@ -135,13 +135,22 @@ void print_summary(std::ostream& out, const Plan& plan, const std::string& outpu
     out << "  goals:       " << m.goals_reached << " of " << n << " IGs reached, " << m.total_generations
         << " generations (" << per_goal << " per IG), " << m.total_evaluations << " evaluations ("
         << m.evaluations_per_second << "/s)\n"
-        << "  trajectory:  " << plan.configurations.rows() << " configurations, joint change " << m.total_joint_change
-        << " rad (max " << m.max_joint_change << "), average link variation " << m.average_variation
-        << " rad, end-effector path " << m.end_effector_path_length << '\n'
-        << "  check:       min clearance " << m.min_clearance << ", invalid configurations "
-        << m.invalid_configurations << ", invalid motions " << m.invalid_motions << '\n'
-        << "  time:        " << plan.timings.total_seconds << " s (global " << plan.timings.global_seconds << ", GA "
-        << plan.timings.local_seconds << ", re-check " << plan.timings.verify_seconds << "), mode "
+        << "  path:        found by " << plan.method << ", " << plan.configurations.rows()
+        << " configurations, joint change " << m.total_joint_change << " rad (L2 " << m.joint_path_length << ", max "
+        << m.max_joint_change << "), average link variation " << m.average_variation << " rad, end-effector path "
+        << m.end_effector_path_length << '\n';
+    if (plan.refinement.ran) {
+        const PathQuality& b = m.before_refinement;
+        out << "  refined:     from " << b.waypoints << " configurations, joint change " << b.total_joint_change
+            << " rad (L2 " << b.joint_path_length << ", max " << b.max_joint_change << "), average link variation "
+            << b.average_variation << " rad, end-effector path " << b.end_effector_path_length << "; "
+            << plan.refinement.accepted << " of " << plan.refinement.attempts << " edits kept\n";
+    }
+    out << "  check:       min clearance " << m.min_clearance << ", invalid configurations " << m.invalid_configurations
+        << ", invalid motions " << m.invalid_motions << '\n'
+        << "  time:        " << plan.timings.total_seconds << " s (direct " << plan.timings.direct_seconds << ", global "
+        << plan.timings.global_seconds << ", GA " << plan.timings.local_seconds << ", refine "
+        << plan.timings.refine_seconds << ", re-check " << plan.timings.verify_seconds << "), mode "
         << to_string(plan.options.genetic.mode) << ", seed " << plan.options.genetic.seed << '\n';
     if (!output.empty() && output != "-") out << "  result:      " << output << '\n';
 }

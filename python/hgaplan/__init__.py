@@ -8,6 +8,7 @@ from ._core import Contact, PlanStatus, Scenario, ScenarioError, __version__, pl
 from ._core import Decomposition, GlobalPath, Route, decompose, find_route, intermediate_goals, plan_global_path
 from .scenario import example_path, examples, load_scenario
 from .planning import Plan, Planner, plan, planner
+from .refinement import Refinement, refine
 
 __all__ = [
     "Contact",
@@ -30,4 +31,6 @@ __all__ = [
     "Planner",
     "plan",
     "planner",
+    "Refinement",
+    "refine",
 ]

@@ -364,7 +364,9 @@ def interpolate_plan(plan: Any, frames_per_motion: int = 4) -> np.ndarray:
 
 def animation_titles(scenario: Any, plan: Any, frames_per_motion: int = 4) -> list:
     """The title of each frame of save_plan_animation: the scene, the IG the arm is moving to
-    (IG i is the goal of the motion from configuration i-1 to i) and the plan's time."""
+    (IG i is the goal of the motion from configuration i-1 to i) and the plan's time. A path whose
+    rows are not the chain's, one per IG (refined, or ended by a direct connection), is titled by
+    its motions instead."""
     steps = max(1, int(frames_per_motion))
     configs = _plan_part(plan, "configurations")
     n_igs = len(_plan_part(plan, "intermediate_goals").reshape(-1, 2))
@@ -372,14 +374,24 @@ def animation_titles(scenario: Any, plan: Any, frames_per_motion: int = 4) -> li
     name = getattr(scenario, "name", "") or "plan"
     planned = f", planned in {_ms(seconds)}" if seconds is not None else ""
     count = len(interpolate_plan(plan, frames_per_motion))
+    motions = len(configs) - 1
+    by_ig = motions == n_igs and not _value(plan, "connection_rows")
+    chain = _value(plan, "chain_configurations")
+    if chain is not None and by_ig:
+        chain = np.asarray(chain, dtype=float)
+        by_ig = chain.shape == configs.shape and np.array_equal(chain, configs)
+    goal = (lambda i: f"IG {i} of {n_igs}") if by_ig else (lambda i: f"motion {i} of {motions}")
     titles = []
     for r in range(count):
         if r == count - 1:
-            where = f"final pose, {len(configs) - 1} of {n_igs} IGs" if len(configs) > 1 else "start pose"
+            if len(configs) <= 1:
+                where = "start pose"
+            else:
+                where = f"final pose, {motions} of {n_igs} IGs" if by_ig else f"final pose, {motions} motions"
         elif r == 0:
-            where = f"start pose, moving to IG 1 of {n_igs}"
+            where = f"start pose, moving to {goal(1)}" if by_ig else f"start pose, {goal(1)}"
         else:
-            where = f"moving to IG {r // steps + 1} of {n_igs}"
+            where = f"moving to {goal(r // steps + 1)}" if by_ig else goal(r // steps + 1)
         titles.append(f"{name}: {where}{planned}")
     return titles
 

@@ -19,7 +19,7 @@ set(HGAPLAN_RUN "${CMAKE_CURRENT_LIST_DIR}/run_and_expect.cmake")
 
 add_test(NAME cli_plan_success
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
-                 "-DARGS=plan|${HGAPLAN_PLAN_OK}|-o|${HGAPLAN_PLAN_OUT}_ok.json|--threads|2|--seed|3|--body-guidance|false"
+                 "-DARGS=plan|${HGAPLAN_PLAN_OK}|-o|${HGAPLAN_PLAN_OUT}_ok.json|--threads|2|--seed|3|--body-guidance|false|--direct|false"
                  -DEXPECT_CODE=0 "-DEXPECT_STDOUT=plan: success.*10 of 10 IGs reached.*invalid motions 0.*seed 3"
                  "-DEXPECT_STDERR=IG 10 of 10: reached" -P ${HGAPLAN_RUN})
 add_test(NAME cli_plan_result_written COMMAND ${CMAKE_COMMAND} -E cat "${HGAPLAN_PLAN_OUT}_ok.json")

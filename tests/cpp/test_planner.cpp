@@ -63,41 +63,66 @@ bool same_plan(const Plan& a, const Plan& b) {
 
 TEST_CASE("plans succeed and every configuration and motion is valid") {
     for (const char* text : {three_obstacles, two_obstacles, three_links}) {
-        const Scenario s = parse_scenario(text);
-        CAPTURE(s.name);
-        const Plan plan = hgaplan::plan(s);
-        CHECK_MESSAGE(plan.success, plan.reason);
-        CHECK(plan.reason.empty());
-        const std::size_t n = plan.intermediate_goals.size();
-        REQUIRE(n > 0);
-        REQUIRE(static_cast<std::size_t>(plan.configurations.rows()) == n + 1);
-        REQUIRE(plan.per_goal.size() == n);
-        CHECK(static_cast<std::size_t>(plan.configurations.cols()) == s.robot.dof());
-        for (std::size_t i = 0; i < s.robot.dof(); ++i) CHECK(plan.configurations(0, Eigen::Index(i)) == s.start[i]);
-        CHECK(plan.options.genetic.goal_tolerance.has_value());
-        CHECK(plan.options.global.ig_spacing.has_value());
-        const double tol = *plan.options.genetic.goal_tolerance;
-        CHECK(tol == doctest::Approx(0.02 * s.robot.shortest_link()));
-        CHECK((plan.intermediate_goals.back() - s.goal).norm() < 1e-9);
-        const CollisionChecker checker(s.workspace, s.robot);
-        for (std::size_t r = 1; r <= n; ++r) {
-            const Eigen::VectorXd q = plan.configurations.row(Eigen::Index(r)).transpose();
-            const Eigen::VectorXd p = plan.configurations.row(Eigen::Index(r - 1)).transpose();
-            CHECK_FALSE(checker.collides(q.data()));
-            CHECK(check_motion(checker, p.data(), q.data()).free());
-            CHECK((end_effector(s.robot, q.data()) - plan.intermediate_goals[r - 1]).norm() <= tol);
-            CHECK(plan.per_goal[r - 1].reached);
-            CHECK(plan.per_goal[r - 1].valid);
+        for (const bool paper_chain : {false, true}) {
+            Scenario s = parse_scenario(text);
+            CAPTURE(s.name);
+            CAPTURE(paper_chain);
+            // The defaults (a direct connection first, refinement after) and the chain alone.
+            if (paper_chain) {
+                s.options.direct = false;
+                s.options.refine = false;
+            }
+            const Plan plan = hgaplan::plan(s);
+            CHECK_MESSAGE(plan.success, plan.reason);
+            CHECK(plan.reason.empty());
+            const std::size_t n = plan.intermediate_goals.size();
+            const std::size_t c = plan.connection_rows;
+            REQUIRE(static_cast<std::size_t>(plan.chain_configurations.rows()) == n + 1 + c);
+            REQUIRE(plan.per_goal.size() == n);
+            CHECK(plan.method == (n == 0 ? "direct" : c > 0 ? "chain+direct" : "chain"));
+            if (paper_chain) {
+                CHECK(n > 0);
+                CHECK(c == 0);
+                CHECK(plan.configurations == plan.chain_configurations);
+            }
+            CHECK(static_cast<std::size_t>(plan.configurations.cols()) == s.robot.dof());
+            for (std::size_t i = 0; i < s.robot.dof(); ++i) CHECK(plan.configurations(0, Eigen::Index(i)) == s.start[i]);
+            CHECK(plan.options.genetic.goal_tolerance.has_value());
+            CHECK(plan.options.global.ig_spacing.has_value());
+            const double tol = *plan.options.genetic.goal_tolerance;
+            CHECK(tol == doctest::Approx(0.02 * s.robot.shortest_link()));
+            if (c == 0) CHECK((plan.intermediate_goals.back() - s.goal).norm() < 1e-9);
+            const CollisionChecker checker(s.workspace, s.robot);
+            // The chain's rows on their IGs, ...
+            for (std::size_t r = 1; r <= n; ++r) {
+                const Eigen::VectorXd q = plan.chain_configurations.row(Eigen::Index(r)).transpose();
+                CHECK((end_effector(s.robot, q.data()) - plan.intermediate_goals[r - 1]).norm() <= tol);
+                CHECK(plan.per_goal[r - 1].reached);
+                CHECK(plan.per_goal[r - 1].valid);
+            }
+            // ... and both paths valid, on the goal at the end.
+            for (const ConfigurationBatch* path : {&plan.chain_configurations, &plan.configurations}) {
+                for (Eigen::Index r = 1; r < path->rows(); ++r) {
+                    const Eigen::VectorXd q = path->row(r).transpose();
+                    const Eigen::VectorXd p = path->row(r - 1).transpose();
+                    CHECK_FALSE(checker.collides(q.data()));
+                    CHECK(check_motion(checker, p.data(), q.data()).free());
+                }
+                const Eigen::VectorXd last = path->row(path->rows() - 1).transpose();
+                CHECK((end_effector(s.robot, last.data()) - s.goal).norm() <= tol);
+            }
+            const PlanMetrics& m = plan.metrics;
+            CHECK(m.invalid_configurations == 0);
+            CHECK(m.invalid_motions == 0);
+            CHECK(m.goals_reached == n);
+            CHECK(m.min_clearance > 0.0);
+            CHECK(m.link_variation.size() == s.robot.dof());
+            CHECK(m.max_joint_change <= m.total_joint_change);
+            CHECK(m.joint_path_length <= m.total_joint_change);
+            CHECK(m.end_effector_path_length > 0.0);
+            CHECK(m.total_joint_change <= m.before_refinement.total_joint_change * (1.0 + 1e-12));
+            CHECK(plan.timings.total_seconds >= plan.timings.local_seconds);
         }
-        const PlanMetrics& m = plan.metrics;
-        CHECK(m.invalid_configurations == 0);
-        CHECK(m.invalid_motions == 0);
-        CHECK(m.goals_reached == n);
-        CHECK(m.min_clearance > 0.0);
-        CHECK(m.link_variation.size() == s.robot.dof());
-        CHECK(m.max_joint_change <= m.total_joint_change);
-        CHECK(m.end_effector_path_length > 0.0);
-        CHECK(plan.timings.total_seconds >= plan.timings.local_seconds);
     }
 }
 
@@ -194,8 +219,10 @@ TEST_CASE("no route is a planning failure with a reason") {
 TEST_CASE("time limit, cancellation and progress") {
     Scenario s = parse_scenario(two_obstacles);
     // The tip-only chain: with body guidance every IG is reached by its initial population, and
-    // this test cancels after five generations.
+    // this test cancels after five generations (and without a direct connection, which plans
+    // this scene with none).
     s.options.body_guidance = false;
+    s.options.direct = false;
     s.options.time_limit = 1e-4;
     const Plan limited = hgaplan::plan(s);
     CHECK_FALSE(limited.success);
@@ -274,8 +301,14 @@ TEST_CASE("the JSON document has exactly the documented top-level keys") {
     const nlohmann::json doc = nlohmann::json::parse(plan.to_json());
     std::set<std::string> keys;
     for (auto it = doc.begin(); it != doc.end(); ++it) keys.insert(it.key());
-    CHECK(keys == std::set<std::string>{"success", "status", "reason", "configurations", "intermediate_goals", "route",
-                                        "free_links", "per_goal", "metrics", "timings", "options"});
+    CHECK(keys == std::set<std::string>{"success", "status", "reason", "method", "configurations",
+                                        "chain_configurations", "connection_rows", "intermediate_goals", "route",
+                                        "free_links", "per_goal", "metrics", "refinement", "timings", "options"});
+    CHECK(doc["method"].get<std::string>() == plan.method);
+    CHECK(doc["chain_configurations"].size() == std::size_t(plan.chain_configurations.rows()));
+    CHECK(doc["metrics"]["before_refinement"]["waypoints"].get<std::size_t>() ==
+          std::size_t(plan.chain_configurations.rows()));
+    CHECK(doc["refinement"]["ran"].get<bool>() == plan.refinement.ran);
     CHECK(doc["success"].get<bool>() == plan.success);
     CHECK(doc["status"].get<std::string>() == status_name(plan.status));
     CHECK(doc["configurations"].size() == std::size_t(plan.configurations.rows()));

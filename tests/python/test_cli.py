@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import os
 import pty
 import select
@@ -150,5 +151,6 @@ def test_demo_progress_has_no_carriage_return_in_a_log(capsys):
     progress.close()
     err = capsys.readouterr().err
     assert "\r" not in err
-    n = len(plan.intermediate_goals)
-    assert err.splitlines()[-1].startswith(f"planning: {n}/{n} IGs")
+    # Complete at the end, also when a direct connection ended the chain before its last IG.
+    assert plan.success
+    assert re.match(r"planning: (\d+)/\1 IGs", err.splitlines()[-1])

@@ -78,16 +78,25 @@ def test_examples_plan_and_pass_an_independent_recheck(name, seed):
     plan = hgaplan.plan(s, seed=seed)
     assert plan.success, plan.reason
     assert plan.reason == ""
+    # The chain as planned: one row per IG reached, then the rows of a direct connection if one
+    # ended it; the path to follow (refined) starts at the start and ends on the goal.
     n = len(plan.intermediate_goals)
-    assert plan.configurations.shape == (n + 1, s.dof)
+    chain = plan.chain_configurations
+    assert chain.shape == (n + 1 + plan.connection_rows, s.dof)
+    assert plan.method == ("direct" if n == 0 else "chain+direct" if plan.connection_rows else "chain")
     np.testing.assert_array_equal(plan.configurations[0], s.start)
+    np.testing.assert_array_equal(chain[0], s.start)
     assert len(plan.per_goal) == n and all(g["reached"] for g in plan.per_goal)
     tolerance = plan.options["goal_tolerance"]
     assert tolerance == pytest.approx(0.02 * float(np.min(s.links)))
-    for q, ig in zip(plan.configurations[1:], plan.intermediate_goals):
+    for q, ig in zip(chain[1:], plan.intermediate_goals):
         assert np.linalg.norm(forward(s.base, s.links, q)[-1] - ig) <= tolerance + 1e-12
-    np.testing.assert_allclose(plan.intermediate_goals[-1], s.goal, atol=1e-9)
+    if plan.connection_rows == 0:
+        np.testing.assert_allclose(plan.intermediate_goals[-1], s.goal, atol=1e-9)
+    for path in (chain, plan.configurations):
+        assert np.linalg.norm(forward(s.base, s.links, path[-1])[-1] - s.goal) <= tolerance + 1e-12
     assert recheck(s, plan) == (0, 0)
+    assert recheck(s, Rows(chain)) == (0, 0)
     m = plan.metrics
     assert m["invalid_configurations"] == 0 and m["invalid_motions"] == 0
     assert m["min_clearance"] > 0
@@ -96,6 +105,14 @@ def test_examples_plan_and_pass_an_independent_recheck(name, seed):
     headings = np.cumsum(plan.configurations, axis=1)
     np.testing.assert_allclose(m["link_variation"], np.abs(np.diff(headings, axis=0)).mean(axis=0), rtol=1e-12)
     assert m["max_joint_change"] == pytest.approx(np.abs(np.diff(plan.configurations, axis=0)).max())
+    assert m["total_joint_change"] <= m["before_refinement"]["total_joint_change"] * (1 + 1e-12)
+
+
+class Rows:
+    """Rows of configurations as recheck() takes a plan."""
+
+    def __init__(self, configurations):
+        self.configurations = np.asarray(configurations)
 
 
 def test_the_recheck_catches_a_bad_motion():
@@ -180,7 +197,8 @@ def test_progress_is_called_on_the_calling_thread_and_may_stop_the_plan():
         assert threading.get_ident() == caller
         events.append(event)
 
-    plan = hgaplan.plan(s, progress=progress, seed=2)
+    # The chain alone (no direct connection that ends it early): one goal_finished per IG.
+    plan = hgaplan.plan(s, progress=progress, seed=2, direct=False)
     assert plan.success
     kinds = [e["event"] for e in events]
     assert kinds[0] == "global_done" and kinds[-1] == "verified"
@@ -195,7 +213,7 @@ def test_progress_is_called_on_the_calling_thread_and_may_stop_the_plan():
             raise Stop()
 
     with pytest.raises(Stop):
-        hgaplan.plan(s, progress=stop)
+        hgaplan.plan(s, progress=stop, direct=False)
 
 
 def test_the_gil_is_released_while_planning():
@@ -346,7 +364,7 @@ def test_trajectory_picture_and_gif(tmp_path):
     np.testing.assert_array_equal(frames[-1], plan.configurations[-1])
     gif = tmp_path / "plan.gif"
     small = {k: (getattr(plan, k)) for k in ("configurations", "route", "intermediate_goals")}
-    small["configurations"] = plan.configurations[:6]
+    small["configurations"] = plan.chain_configurations[:6]
     n = plotting.save_plan_animation(s, small, gif, frames_per_motion=2, dpi=40)
     assert n == 2 * 5 + 1
     with Image.open(gif) as im:
@@ -363,7 +381,8 @@ def test_backtracking_lets_a_greedy_chain_out_of_a_dead_end():
     # finds one that has (three backtracking steps, measured). Without body guidance: with it the
     # single pass gets through (it is the greedy tip-only chain that needs this). Without goal
     # postures, which would rescue the single pass by planning back from the goal.
-    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0)
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0,
+                              direct=False, refine=False)
     single = hgaplan.plan(s, seed=7, backtracks=0)
     assert not single.success and single.metrics["backtracks"] == 0
     plan = hgaplan.plan(s, seed=7)
@@ -382,7 +401,8 @@ def test_a_backtracking_cascade_that_runs_out_puts_the_chain_back():
     # u_obstacle at seed 7 needs three steps (above); with a budget of one or two the cascade
     # runs out, and the plan is the single pass's, configuration for configuration, with the
     # cascade's work counted on top. Without body guidance or goal postures, as above.
-    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0)
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, goal_postures=0,
+                              direct=False, refine=False)
     single = hgaplan.plan(s, seed=7, backtracks=0)
     for budget in (1, 2):
         plan = hgaplan.plan(s, seed=7, backtracks=budget)
@@ -404,19 +424,20 @@ def test_repr_tells_the_outcome_the_igs_and_the_time():
     plan = hgaplan.plan(s, seed=2)
     n = len(plan.intermediate_goals)
     text = repr(plan)
-    assert text.startswith(f"Plan(success=True, {n} of {n} IGs reached, {n + 1} configurations, ")
+    assert text.startswith(f"Plan(success=True, {n} of {n} IGs reached, {len(plan.configurations)} configurations, ")
     seconds = float(text.rsplit(", ", 1)[1].removesuffix(" s)"))
     assert seconds == pytest.approx(plan.timings["total_seconds"], rel=5e-3)
     failed = hgaplan.plan(s, time_limit=1e-9)
-    assert repr(failed).startswith(f"Plan(success=False, reason={failed.reason!r}, 0 of {n} IGs reached, "
-                                   "1 configuration, ")
+    assert repr(failed).startswith(f"Plan(success=False, reason={failed.reason!r}, "
+                                   f"0 of {len(failed.intermediate_goals)} IGs reached, 1 configuration, ")
 
 
 def test_the_picture_has_a_legend_and_the_animation_titles_name_the_ig():
     pytest.importorskip("matplotlib")
     from hgaplan import plotting
 
-    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    # The chain as planned, whose rows are on the IGs (a refined path's titles count motions).
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"), direct=False, refine=False)
     plan = hgaplan.plan(s, seed=2)
     n = len(plan.intermediate_goals)
     fig = plotting.plan_figure(s, plan)
@@ -468,7 +489,8 @@ def test_goal_postures_rescue_a_greedy_chain_and_the_plan_rechecks():
     # With goal postures (the default) chains planned back from postures on the goal meet it by
     # one certified motion; the plan's IGs are then those of its rows, and it re-checks with
     # shapely. Deterministic for any thread count.
-    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, backtracks=0)
+    s = hgaplan.load_scenario(hgaplan.example_path("u_obstacle"), body_guidance=False, backtracks=0,
+                              direct=False, refine=False)
     single = hgaplan.plan(s, seed=7, goal_postures=0)
     assert single.status == hgaplan.PlanStatus.goals_not_reached
     plan = hgaplan.plan(s, seed=7)

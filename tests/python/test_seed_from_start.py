@@ -33,8 +33,9 @@ def test_a_long_arm_passes_its_first_goal_only_when_seeded_from_the_start():
     # A goal a short way from the start's tip, still in free space.
     doc["goal"] = (tip + np.array([-0.4, 0.3])).tolist()
     # Body guidance off: its fitted seeds start from the start configuration too; goal postures
-    # off: they would reach IG 1 from the goal side.
-    options = dict(max_generations=150, time_limit=20, seed=1, body_guidance=False, goal_postures=0)
+    # off: they would reach IG 1 from the goal side; direct connections off: one straight motion
+    # would reach the goal at once.
+    options = dict(max_generations=150, time_limit=20, seed=1, body_guidance=False, goal_postures=0, direct=False)
     random_start = hgaplan.plan(doc, seed_from_start=False, **options)
     seeded = hgaplan.plan(doc, **options)
     assert not random_start.per_goal[0]["reached"]

@@ -221,6 +221,20 @@ std::vector<OptionRecord> make_table() {
         "`\"midpoint\"` (the paper) or `\"optimised\"` (shortest crossings of the same free links; also "
         "`\"optimized\"`)",
         {{"optimized", "optimised"}}));
+    t.push_back(boolean<Top<&P::direct>>(
+        "direct", S::planner, "try one or two straight joint motions to a goal posture first (and along the chain)",
+        "before the global stage and along the chain, try one straight joint-space motion, or two through one "
+        "intermediate posture, from the current posture to a posture on the goal; a certified one ends the plan; "
+        "false = the paper's chain along the whole route (our extension, see below)"));
+    t.push_back(boolean<Top<&P::refine>>(
+        "refine", S::planner, "shorten the planned path (certified shortcuts, tightened corners, a nearer goal posture)",
+        "after planning, shorten the path: shortcuts over all joints and over blocks of joints, corners tightened, "
+        "and for a point goal a goal posture nearer the path; every new motion certified, the total joint change "
+        "never larger; false = the path as planned (our extension, see below)"));
+    t.push_back(real<Top<&P::refine_time>>(
+        "refine_time", S::planner, 0.0, true, inf, "seconds the refinement may take at most",
+        "seconds the refinement may take at most; it mostly ends sooner, by its deterministic work budget, and "
+        "`time_limit` bounds it too"));
     t.push_back(optional_real<Top<&P::time_limit>>(
         "time_limit", S::planner, 0.0, true, "none", "SECONDS",
         "stop the plan (as a failure, partial result kept) after this long",

@@ -67,6 +67,9 @@ private:
     // Puts the checkpoint back; `extra` is work of the cascade not yet in per_goal or spent.
     // Returns the IG to go on with.
     std::size_t put_back(Work extra);
+    // Asks hooks_.finish for a direct connection from the last row (the chain going on with IG
+    // `next`); true when one ended the chain. `extra`: work of the run that failed at `next`.
+    bool finished(std::size_t next, Work extra = {0, 0});
     GoalStats take_stats(const GoalResult& r, std::size_t i, Clock::time_point ti) {
         const GoalStats s = stats_of(r, spent_[i], ti);
         spent_[i] = {0, 0};
@@ -139,11 +142,35 @@ std::size_t ForwardChain::put_back(Work extra) {
     return go_on ? failed + 1 : failed;
 }
 
+bool ForwardChain::finished(std::size_t next, Work extra) {
+    if (!hooks_.finish || next >= goals_.size()) return false;
+    std::optional<Path> path = hooks_.finish(out_.configs.back(), next);
+    if (!path) return false;
+    for (std::size_t r = 1; r < path->size(); ++r) out_.configs.push_back(std::move((*path)[r]));
+    out_.connection_rows = path->size() - 1;
+    // Work undone by backtracking, and the failed run's, counted on the last row (none when the
+    // chain ends at the start: it has no row of its own).
+    for (const Work& w : spent_) {
+        extra.first += w.first;
+        extra.second += w.second;
+    }
+    if (!out_.per_goal.empty()) {
+        out_.per_goal.back().generations += extra.first;
+        out_.per_goal.back().evaluations += extra.second;
+    }
+    checkpoint_.reset();
+    return true;
+}
+
 void ForwardChain::run() {
     const std::size_t n = goals_.size();
     std::size_t backtracks_left = options_.backtracks;
     bool fresh = false;
     bool timed_out = false;
+    // Direct connections along the chain: every eighth of the IGs, and once where each IG is
+    // first not reached.
+    const std::size_t finish_stride = std::max<std::size_t>(1, n / 8);
+    std::vector<char> finish_tried(n, 0);
     for (std::size_t i = 0; i < n && out_.reason.empty();) {
         if (!hooks_.keep_going()) {
             timed_out = true;
@@ -173,7 +200,15 @@ void ForwardChain::run() {
                     commit(i, take_stats(r, i, ti), r.best);
                     ++i;
                     if (checkpoint_ && i > checkpoint_->failed) checkpoint_.reset();  // past it
+                    if (i % finish_stride == 0 && !finish_tried[std::min(i, n - 1)]) {
+                        finish_tried[std::min(i, n - 1)] = 1;
+                        if (finished(i)) break;
+                    }
                     continue;
+                }
+                if (!finish_tried[i]) {
+                    finish_tried[i] = 1;
+                    if (finished(i, {r.generations, r.evaluations})) break;
                 }
                 if (backtracks_left > 0) {
                     // Drop the previous IG's answer and solve that IG again from a fresh

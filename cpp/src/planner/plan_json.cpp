@@ -30,6 +30,25 @@ json numbers(const std::vector<double>& vs) {
     return a;
 }
 
+json rows(const ConfigurationBatch& batch) {
+    json out = json::array();
+    for (Eigen::Index r = 0; r < batch.rows(); ++r) {
+        json row = json::array();
+        for (Eigen::Index c = 0; c < batch.cols(); ++c) row.push_back(number(batch(r, c)));
+        out.push_back(std::move(row));
+    }
+    return out;
+}
+
+json quality(const PathQuality& q) {
+    return {{"total_joint_change", number(q.total_joint_change)},
+            {"joint_path_length", number(q.joint_path_length)},
+            {"end_effector_path_length", number(q.end_effector_path_length)},
+            {"max_joint_change", number(q.max_joint_change)},
+            {"average_variation", number(q.average_variation)},
+            {"waypoints", q.waypoints}};
+}
+
 }  // namespace
 
 const char* status_name(PlanStatus status) {
@@ -52,13 +71,10 @@ std::string Plan::to_json(int indent) const {
     doc["success"] = success;
     doc["status"] = status_name(status);
     doc["reason"] = reason;
-    json configs = json::array();
-    for (Eigen::Index r = 0; r < configurations.rows(); ++r) {
-        json row = json::array();
-        for (Eigen::Index c = 0; c < configurations.cols(); ++c) row.push_back(number(configurations(r, c)));
-        configs.push_back(std::move(row));
-    }
-    doc["configurations"] = std::move(configs);
+    doc["method"] = method;
+    doc["configurations"] = rows(configurations);
+    doc["chain_configurations"] = rows(chain_configurations);
+    doc["connection_rows"] = connection_rows;
     doc["intermediate_goals"] = points(intermediate_goals);
     doc["route"] = points(route);
     json links = json::array();
@@ -80,6 +96,7 @@ std::string Plan::to_json(int indent) const {
                       {"average_variation", number(m.average_variation)},
                       {"joint_variation", numbers(m.joint_variation)},
                       {"total_joint_change", number(m.total_joint_change)},
+                      {"joint_path_length", number(m.joint_path_length)},
                       {"max_joint_change", number(m.max_joint_change)},
                       {"end_effector_path_length", number(m.end_effector_path_length)},
                       {"min_clearance", number(m.min_clearance)},
@@ -89,9 +106,16 @@ std::string Plan::to_json(int indent) const {
                       {"total_generations", m.total_generations},
                       {"total_evaluations", m.total_evaluations},
                       {"backtracks", m.backtracks},
-                      {"evaluations_per_second", number(m.evaluations_per_second)}};
-    doc["timings"] = {{"global_seconds", number(timings.global_seconds)},
+                      {"evaluations_per_second", number(m.evaluations_per_second)},
+                      {"before_refinement", quality(m.before_refinement)}};
+    const RefinementReport& rr = refinement;
+    doc["refinement"] = {{"ran", rr.ran},           {"attempts", rr.attempts}, {"accepted", rr.accepted},
+                         {"motion_checks", rr.motion_checks}, {"queries", rr.queries}, {"rounds", rr.rounds},
+                         {"timed_out", rr.timed_out}};
+    doc["timings"] = {{"direct_seconds", number(timings.direct_seconds)},
+                      {"global_seconds", number(timings.global_seconds)},
                       {"local_seconds", number(timings.local_seconds)},
+                      {"refine_seconds", number(timings.refine_seconds)},
                       {"verify_seconds", number(timings.verify_seconds)},
                       {"total_seconds", number(timings.total_seconds)}};
     doc["options"] = json::parse(planner_options_to_json(options));

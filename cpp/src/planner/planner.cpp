@@ -4,6 +4,7 @@
 
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/motion.hpp"
+#include "hgaplan/connect/direct.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/planner/chain.hpp"
 #include "hgaplan/planner/global_stage.hpp"
@@ -11,6 +12,7 @@
 #include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/refine/refine.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -34,6 +36,18 @@ void add_dropped_work(ChainResult& into, const ChainResult& dropped) {
         into.per_goal.back().generations += g.generations;
         into.per_goal.back().evaluations += g.evaluations;
     }
+}
+
+// The direct connections' budget: a few long motions, never much against a plan.
+DirectOptions direct_options(const PlannerOptions& o) {
+    DirectOptions d;
+    d.seed = o.genetic.seed;
+    return d;
+}
+
+Clock::time_point after(Clock::time_point t0, double seconds) {
+    if (!std::isfinite(seconds)) return Clock::time_point::max();
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 }  // namespace
@@ -98,36 +112,61 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     const double time_limit = opts.time_limit.value_or(std::numeric_limits<double>::infinity());
 
     std::vector<std::vector<double>> configs{scenario.start};
+    const std::vector<double>* given = scenario.goal_configuration ? &*scenario.goal_configuration : nullptr;
+    const double tolerance = *opts.genetic.goal_tolerance;
+    const Clock::time_point deadline = after(t0, time_limit);
+    // No certified motion leaves a start in contact (the configuration check still plans from it).
+    const std::string stuck = stuck_start(checker, scenario.start);
+    auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
 
-    const Clock::time_point tg = Clock::now();
-    const GlobalStage stage = plan_global_stage(scenario, opts);
-    const GlobalPath& global = stage.path;
-    const BodyGuide& guide = stage.guide;
-    plan.timings.global_seconds = seconds_since(tg);
-    plan.free_links = global.decomposition.free_links;
-    plan.route = global.route.points;
-    plan.intermediate_goals = global.intermediate_goals;
-    const std::size_t n = plan.intermediate_goals.size();
+    // The cheap thing first (our extension, PlannerOptions::direct): one straight motion, or two,
+    // from the start to a goal posture. Where it works the global stage is not needed at all.
+    DirectConnector direct(checker, direct_options(opts));
+    std::uint64_t direct_attempts = 0;
+    std::optional<Path> shortcut;
+    if (opts.direct && stuck.empty()) {
+        const Clock::time_point td = Clock::now();
+        shortcut = direct.connect(scenario.start, scenario.goal, tolerance, given, direct_attempts++, deadline);
+        plan.timings.direct_seconds = seconds_since(td);
+    }
 
     Progress progress;
-    progress.goal_count = n;
     auto report = [&](Progress::Event event) {
         if (!control.progress) return;
         progress.event = event;
         progress.elapsed = seconds_since(t0);
         control.progress(progress);
     };
-    auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
-    report(Progress::Event::global_done);
 
     std::string reason;
     PlanStatus status = PlanStatus::success;
+    if (shortcut) {
+        configs = std::move(*shortcut);
+        plan.connection_rows = configs.size() - 1;
+        plan.method = "direct";
+        report(Progress::Event::global_done);
+    }
+    const Clock::time_point tg = Clock::now();
+    const GlobalStage stage = shortcut ? GlobalStage{} : plan_global_stage(scenario, opts);
+    const GlobalPath& global = stage.path;
+    const BodyGuide& guide = stage.guide;
+    if (!shortcut) {
+        plan.timings.global_seconds = seconds_since(tg);
+        plan.free_links = global.decomposition.free_links;
+        plan.route = global.route.points;
+        plan.intermediate_goals = global.intermediate_goals;
+        progress.goal_count = plan.intermediate_goals.size();
+        report(Progress::Event::global_done);
+    }
+
     const Clock::time_point tl = Clock::now();
-    if (!global.found()) {
+    if (shortcut) {
+        // planned
+    } else if (!global.found()) {
         status = PlanStatus::no_route;
         reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
                  ") is not connected to the start's (" + std::to_string(global.start_region) + ")";
-    } else if (opts.genetic.collision_check == CollisionCheck::motion && !(reason = stuck_start(checker, scenario.start)).empty()) {
+    } else if (opts.genetic.collision_check == CollisionCheck::motion && !(reason = stuck).empty()) {
         status = PlanStatus::invalid_start;
     } else if (!guide.unreachable.empty()) {
         status = PlanStatus::unreachable;
@@ -151,7 +190,20 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                    : event == ChainHooks::Event::generation ? Progress::Event::generation
                                                             : Progress::Event::goal_finished);
         };
-        const std::vector<double>* given = scenario.goal_configuration ? &*scenario.goal_configuration : nullptr;
+        if (opts.direct && stuck.empty()) {
+            hooks.finish = [&](const std::vector<double>& from, std::size_t) {
+                std::optional<Path> path = direct.connect(from, scenario.goal, tolerance, given, direct_attempts++, deadline);
+                if (path) {
+                    // Progress: the goal (the last IG) is reached, by the connection.
+                    progress.goal_index = progress.goal_count > 0 ? progress.goal_count - 1 : 0;
+                    progress.reached = true;
+                    progress.best_distance = (end_effector(robot, path->back().data()) - scenario.goal).norm();
+                    progress.best_valid = true;
+                    report(Progress::Event::goal_finished);
+                }
+                return path;
+            };
+        }
         ChainPlanner chains(checker, opts, *pool_);
         // With a time limit and another route to try, each forward chain has a share of the time:
         // the route's until half the limit, the other routes' until three quarters, the backward
@@ -225,8 +277,11 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         plan.metrics.backtracks = chain.backtracks;
         status = chain.status;
         reason = chain.reason;
-        if (chain.met) {
-            // The plan's IGs are those its rows are on: the forward ones, then the backward ones.
+        if (chain.connection_rows > 0) plan.method = "chain+direct";
+        plan.connection_rows = chain.connection_rows;
+        if (chain.met || chain.connection_rows > 0) {
+            // The plan's IGs are those its rows are on: the forward ones, then the backward ones
+            // (none for the rows of a direct connection).
             std::vector<Vec2> goals;
             for (std::size_t g : chain.goal_of_row) goals.push_back(plan.intermediate_goals[g]);
             plan.intermediate_goals = std::move(goals);
@@ -234,18 +289,51 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     }
     plan.timings.local_seconds = seconds_since(tl);
 
+    // Refinement (our extension, PlannerOptions::refine): a shorter path through certified
+    // motions, never longer in total joint change, from the same start to the same goal.
+    const Path chain_path = configs;
+    if (opts.refine && status == PlanStatus::success && configs.size() >= 2) {
+        const double left = time_limit - seconds_since(t0);
+        if (left > 0.0) {
+            const Clock::time_point tr = Clock::now();
+            RefineOptions ro;
+            ro.seed = opts.genetic.seed;
+            if (!given) {
+                ro.goal = scenario.goal;
+                ro.goal_tolerance = tolerance;
+            }
+            ro.time_limit = std::min(opts.refine_time, left);
+            const RefineResult refined = refine_path(checker, configs, ro);
+            configs = refined.path;
+            RefinementReport& r = plan.refinement;
+            r.ran = true;
+            r.attempts = refined.stats.attempts;
+            r.accepted = refined.stats.accepted;
+            r.motion_checks = refined.stats.motion_checks;
+            r.queries = refined.stats.queries;
+            r.rounds = refined.stats.rounds;
+            r.timed_out = refined.stats.timed_out;
+            plan.timings.refine_seconds = seconds_since(tr);
+        }
+    }
+
     const Clock::time_point tv = Clock::now();
     // The re-check may overrun the limit by a quarter of it plus 0.25 s, so that a plan stopped
     // by the limit still has its partial trajectory re-checked; what is left then counts invalid.
-    const Clock::time_point deadline =
+    const Clock::time_point recheck_deadline =
         opts.time_limit ? t0 + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(1.25 * *opts.time_limit + 0.25))
                         : Clock::time_point::max();
-    const std::size_t unchecked = measure_trajectory(checker, configs, plan.metrics, deadline);
-    plan.configurations.resize(static_cast<Eigen::Index>(configs.size()), static_cast<Eigen::Index>(k));
-    for (std::size_t r = 0; r < configs.size(); ++r)
-        for (std::size_t i = 0; i < k; ++i)
-            plan.configurations(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i)) = configs[r][i];
+    const std::size_t unchecked = measure_trajectory(checker, configs, plan.metrics, recheck_deadline);
+    plan.metrics.before_refinement = plan.refinement.ran ? path_quality(robot, chain_path) : path_quality(robot, configs);
+    auto batch = [k](const Path& path) {
+        ConfigurationBatch out(static_cast<Eigen::Index>(path.size()), static_cast<Eigen::Index>(k));
+        for (std::size_t r = 0; r < path.size(); ++r)
+            for (std::size_t i = 0; i < k; ++i) out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i)) = path[r][i];
+        return out;
+    };
+    plan.configurations = batch(configs);
+    plan.chain_configurations = batch(chain_path);
     PlanMetrics& m = plan.metrics;
     for (const GoalStats& g : plan.per_goal) {
         m.goals_reached += g.reached ? 1 : 0;
@@ -262,6 +350,15 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         const std::string note = "time limit of " + fmt(time_limit) + " s reached while re-checking: " +
                                  std::to_string(unchecked) + " motions not re-checked (counted invalid)";
         reason = reason.empty() ? note : reason + "; " + note;
+    }
+    // The path must end on the goal: the refined last posture is checked as the chain's was.
+    if (status == PlanStatus::success && !configs.empty()) {
+        const double off = (end_effector(robot, configs.back().data()) - scenario.goal).norm();
+        if (given ? configs.back() != *given : off > tolerance) {
+            status = PlanStatus::invalid_on_recheck;
+            reason = given ? "the path does not end in goal_configuration"
+                           : "the path ends " + fmt(off) + " from the goal, more than the goal tolerance " + fmt(tolerance);
+        }
     }
     if (reason.empty() && (m.invalid_configurations > 0 || m.invalid_motions > 0)) {
         status = PlanStatus::invalid_on_recheck;

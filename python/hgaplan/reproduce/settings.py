@@ -57,8 +57,9 @@ QUICK = Settings(
 )
 
 
-#: The paper's method exactly: IG_1 random, inherited chromosomes as they were, one greedy pass.
-#: Our extensions (seed_from_start, shift_inherited, backtracks; all on by default) are measured
-#: in benchmarks/bench_planner.py and docs/benchmarks.md, not here.
+#: The paper's method exactly: IG_1 random, inherited chromosomes as they were, one greedy pass
+#: along the whole route, the path as the chain planned it. Our extensions (seed_from_start,
+#: shift_inherited, backtracks, direct connections, refinement; all on by default) are measured
+#: in benchmarks/bench_planner.py, docs/benchmarks.md and docs/general_suite.md, not here.
 PAPER_SEEDING = {"seed_from_start": False, "shift_inherited": False, "backtracks": 0, "body_guidance": False,
-                 "goal_postures": 0, "stall_window": 0}
+                 "goal_postures": 0, "stall_window": 0, "direct": False, "refine": False}

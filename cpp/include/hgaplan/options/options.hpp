@@ -57,6 +57,20 @@ struct PlannerOptions {
     /// failed chain mostly failed for its class (the body on the wrong side of an obstacle),
     /// which no re-solve along the same route changes. Our extension.
     std::size_t routes = 2;
+    /// (direct) Before the global stage and along the chain, try one straight joint-space motion,
+    /// or two, from the current posture to a posture on the goal (see hgaplan/connect/direct.hpp);
+    /// when one is certified free the plan ends with it. Our extension; false = the paper's
+    /// method, the chain of GA answers along the whole route.
+    bool direct = true;
+    /// (refine) After planning, shorten the path (see hgaplan/refine/refine.hpp): shortcuts over
+    /// all joints and over blocks of joints, corners tightened, a goal posture nearer the path
+    /// when the goal is a point. Every new motion is certified; the L1 joint change never grows.
+    /// Our extension; false = the path as the chain planned it.
+    bool refine = true;
+    /// (refine_time) Seconds the refinement may run at most, > 0. It mostly ends sooner, by its
+    /// work budget (deterministic); when this ends it first, the result depends on the machine.
+    /// A plan's time_limit bounds it too.
+    double refine_time = 0.5;
     /// (time_limit) Wall-clock limit of a whole plan, seconds, > 0; unset: none.
     std::optional<double> time_limit;
 

@@ -15,10 +15,12 @@
 #include "hgaplan/genetic/genetic.hpp"
 #include "hgaplan/genetic/thread_pool.hpp"
 #include "hgaplan/options/options.hpp"
+#include "hgaplan/path/path.hpp"
 #include "hgaplan/planner/plan.hpp"
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,10 +38,18 @@ struct ChainHooks {
     enum class Event { goal_started, generation, goal_finished };
     std::function<void(Event event, std::size_t goal, std::size_t generation, const Evaluation* best, bool reached)>
         report;
+    /// Our extension (PlannerOptions::direct): asked at some rows of the forward chain (every
+    /// eighth of the IGs, and where an IG is not reached, before backtracking) for a direct
+    /// connection from the row's configuration to the goal; `next_goal` is the IG the chain would
+    /// go on with. A path it returns (from the configuration, ending on the goal) ends the chain
+    /// with success, its rows after the first appended (ChainResult::connection_rows). Unset:
+    /// never asked.
+    std::function<std::optional<Path>(const std::vector<double>& from, std::size_t next_goal)> finish;
 };
 
 /// The chain a run ended with. Row 0 is the start; row r > 0 has the end effector on
-/// goals[goal_of_row[r - 1]] and per_goal[r - 1] says how it was found.
+/// goals[goal_of_row[r - 1]] and per_goal[r - 1] says how it was found, except for the last
+/// connection_rows rows, which a direct connection added (ChainHooks::finish).
 struct ChainResult {
     std::vector<std::vector<double>> configs;
     std::vector<std::size_t> goal_of_row;
@@ -54,6 +64,8 @@ struct ChainResult {
     /// configs then hold the forward chain up to the meeting row, then the backward chain).
     std::size_t goal_postures = 0;
     bool met = false;
+    /// Rows at the end of configs from a direct connection to the goal (0: none).
+    std::size_t connection_rows = 0;
 };
 
 /// Runs the local stage for one plan. Not thread-safe; it uses the pool for evaluation.

@@ -5,6 +5,7 @@
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/options/options.hpp"
+#include "hgaplan/path/path.hpp"
 
 #include <string>
 #include <vector>
@@ -39,11 +40,14 @@ struct PlanMetrics {
     double average_variation = 0.0;
     /// Per joint, the mean absolute change of the (relative) joint angle, radians.
     std::vector<double> joint_variation;
-    /// Sum over motions and joints of |dq|, radians.
+    /// Sum over motions and joints of |dq|, radians (L1; PathQuality::total_joint_change).
     double total_joint_change = 0.0;
+    /// Sum over motions of the Euclidean norm of dq, radians (L2; PathQuality::joint_path_length).
+    double joint_path_length = 0.0;
     /// Largest |dq| of one joint in one motion, radians.
     double max_joint_change = 0.0;
-    /// Length of the end-effector polyline through the configurations, workspace units.
+    /// Length of the end effector's curve along the motions, workspace units
+    /// (PathQuality::end_effector_path_length).
     double end_effector_path_length = 0.0;
     /// Smallest clearance (CollisionChecker::clearance) over the configurations; 0 if one collides.
     double min_clearance = 0.0;
@@ -61,12 +65,30 @@ struct PlanMetrics {
     std::size_t backtracks = 0;
     /// total_evaluations / timings.local_seconds.
     double evaluations_per_second = 0.0;
+    /// The measures of the path as planned, before refinement (Plan::chain_configurations); the
+    /// same as the fields above when the plan was not refined.
+    PathQuality before_refinement;
+};
+
+/// What the refinement stage did (PlannerOptions::refine; see hgaplan/refine/refine.hpp).
+struct RefinementReport {
+    /// It ran: the plan succeeded and refine was on (and time was left).
+    bool ran = false;
+    std::size_t attempts = 0;
+    std::size_t accepted = 0;
+    std::size_t motion_checks = 0;
+    std::size_t queries = 0;
+    std::size_t rounds = 0;
+    /// Ended by refine_time or the plan's time_limit rather than its work budget or convergence.
+    bool timed_out = false;
 };
 
 /// Wall-clock seconds of each stage.
 struct PlanTimings {
+    double direct_seconds = 0.0;  ///< the direct connection tried before the global stage
     double global_seconds = 0.0;  ///< decomposition, route and IGs
-    double local_seconds = 0.0;   ///< the GA over all IGs
+    double local_seconds = 0.0;   ///< the GA over all IGs (with the direct connections along the chain)
+    double refine_seconds = 0.0;  ///< the refinement
     double verify_seconds = 0.0;  ///< re-checking configurations and motions, metrics
     double total_seconds = 0.0;
 };
@@ -95,10 +117,22 @@ struct Plan {
     PlanStatus status = PlanStatus::success;
     /// Why not, on failure (empty on success).
     std::string reason;
-    /// Row 0 the start, then one row per IG planned (fewer than IGs + 1 when the plan stopped
-    /// early): k relative joint angles, radians. Row i > 0 has its end effector on
-    /// intermediate_goals[i - 1].
+    /// The path to follow: row 0 the start, then configurations joined by straight joint-space
+    /// motions, k relative joint angles each, radians. The refined path when refinement ran,
+    /// otherwise chain_configurations.
     ConfigurationBatch configurations;
+    /// The path as planned, before refinement: row 0 the start, then one row per IG planned (fewer
+    /// than IGs + 1 when the plan stopped early), row i > 0 with its end effector on
+    /// intermediate_goals[i - 1], then the last connection_rows rows of a direct connection to
+    /// the goal, if one ended the plan.
+    ConfigurationBatch chain_configurations;
+    /// Rows at the end of chain_configurations that a direct connection added (0, 1 or 2).
+    std::size_t connection_rows = 0;
+    /// How the path was found: "direct" (a direct connection from the start), "chain" (the GA's
+    /// chain along the IGs), or "chain+direct" (the chain, ended by a direct connection).
+    std::string method = "chain";
+    /// What refinement did.
+    RefinementReport refinement;
     /// The end-effector route polyline (start point, crossings, goal).
     std::vector<Vec2> route;
     /// The MAKLINK free links of the decomposition.
@@ -113,8 +147,9 @@ struct Plan {
     /// The options as used: goal_tolerance and ig_spacing resolved, the seed included.
     PlannerOptions options;
 
-    /// The result document: top-level keys success, status, reason, configurations, intermediate_goals,
-    /// route, free_links, per_goal, metrics, timings, options. `indent` < 0: one line.
+    /// The result document: top-level keys success, status, reason, method, configurations,
+    /// chain_configurations, connection_rows, intermediate_goals, route, free_links, per_goal,
+    /// metrics, refinement, timings, options. `indent` < 0: one line.
     std::string to_json(int indent = 2) const;
 };
 

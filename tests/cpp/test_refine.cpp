@@ -1,0 +1,239 @@
+// Refinement (hgaplan/refine/refine.hpp) and the direct connections (hgaplan/connect/direct.hpp)
+// on constructed scenes where the answer is known: a free workspace where a zigzag must become
+// one straight motion, a straight path that must stay straight, an obstacle the path must keep
+// going round, a goal posture nearer the path, and a two-piece connection round an obstacle that
+// blocks the straight one.
+#include "hgaplan/collision/motion.hpp"
+#include "hgaplan/connect/direct.hpp"
+#include "hgaplan/errors.hpp"
+#include "hgaplan/kinematics/forward.hpp"
+#include "hgaplan/planner/planner.hpp"
+#include "hgaplan/refine/refine.hpp"
+#include "hgaplan/scenario/scenario.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace hgaplan;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+Scenario example(const std::string& name) { return load_scenario(std::string(HGAPLAN_EXAMPLES_DIR) + "/" + name + ".json"); }
+
+// k unit links from (0, 0), the start straight along +x, among the given obstacles.
+Scenario arm(std::size_t k, const std::string& obstacles = "[]", const std::string& goal = "", double bound = 0.0) {
+    const double b = bound > 0 ? bound : static_cast<double>(k) + 1.0;
+    std::string links = "[", start = "[";
+    for (std::size_t i = 0; i < k; ++i) {
+        links += std::string(i ? ", " : "") + "1";
+        start += std::string(i ? ", " : "") + "0";
+    }
+    links += "]";
+    start += "]";
+    const std::string g = goal.empty() ? "[0, " + std::to_string(static_cast<double>(k) - 0.5) + "]" : goal;
+    return parse_scenario(R"({"name": "arm", "workspace": {"bounds": [)" + std::to_string(-b) + ", " + std::to_string(-b) +
+                          ", " + std::to_string(b) + ", " + std::to_string(b) + R"(]}, "obstacles": )" + obstacles +
+                          R"(, "robot": {"links": )" + links + R"(}, "start": )" + start + R"(, "goal": )" + g + "}");
+}
+
+bool certified(const CollisionChecker& checker, const Path& path) {
+    MotionScratch scratch;
+    for (std::size_t r = 0; r < path.size(); ++r)
+        if (checker.collides(path[r].data())) return false;
+    for (std::size_t r = 1; r < path.size(); ++r)
+        if (!check_motion(checker, path[r - 1].data(), path[r].data(), MotionCheckOptions{}, &scratch).free()) return false;
+    return true;
+}
+
+// The planner's chain on an example, without the extensions that already shorten it.
+Path chain_of(const Scenario& s, std::uint64_t seed) {
+    PlannerOptions o;
+    o.genetic.seed = seed;
+    o.refine = false;
+    o.direct = false;
+    const Plan p = Planner(o).plan(s);
+    REQUIRE(p.success);
+    Path path;
+    for (Eigen::Index r = 0; r < p.configurations.rows(); ++r)
+        path.emplace_back(p.configurations.row(r).data(), p.configurations.row(r).data() + p.configurations.cols());
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("a zigzag through free space becomes the straight motion between its ends") {
+    const Scenario s = arm(4);
+    const CollisionChecker checker(s.workspace, s.robot);
+    Path zigzag{{0, 0, 0, 0}, {0.3, -0.2, 0.1, 0.2}, {0.1, 0.2, -0.2, 0.3}, {0.5, 0.1, 0.2, 0.1}, {0.4, 0.3, 0.3, 0.4}};
+    REQUIRE(certified(checker, zigzag));
+    const RefineResult r = refine_path(checker, zigzag, RefineOptions{});
+    REQUIRE(r.path.size() == 2);
+    CHECK(r.path.front() == zigzag.front());
+    CHECK(r.path.back() == zigzag.back());
+    CHECK(r.stats.after.total_joint_change == doctest::Approx(1.4).epsilon(1e-12));
+    CHECK(r.stats.before.total_joint_change > r.stats.after.total_joint_change);
+}
+
+TEST_CASE("a straight motion, cut into many rows, stays straight and as long") {
+    const Scenario s = arm(5);
+    const CollisionChecker checker(s.workspace, s.robot);
+    const std::vector<double> a{0, 0, 0, 0, 0}, b{0.9, -0.4, 0.3, 0.5, -0.2};
+    Path straight;
+    for (int i = 0; i <= 10; ++i) {
+        std::vector<double> q(5);
+        for (std::size_t j = 0; j < 5; ++j) q[j] = a[j] + 0.1 * i * (b[j] - a[j]);
+        straight.push_back(q);
+    }
+    straight.back() = b;
+    const RefineResult r = refine_path(checker, straight, RefineOptions{});
+    REQUIRE(r.path.size() == 2);
+    CHECK(r.path.front() == a);
+    CHECK(r.path.back() == b);
+    CHECK(r.stats.after.total_joint_change == doctest::Approx(r.stats.before.total_joint_change).epsilon(1e-12));
+    // Already one straight motion: nothing to do.
+    const RefineResult again = refine_path(checker, r.path, RefineOptions{});
+    CHECK(again.path == r.path);
+}
+
+TEST_CASE("a planned path is refined into a certified, shorter one with the same ends, deterministically") {
+    for (const char* name : {"three_obstacles", "u_obstacle", "narrow_passage"}) {
+        CAPTURE(name);
+        const Scenario s = example(name);
+        const CollisionChecker checker(s.workspace, s.robot);
+        const Path path = chain_of(s, 1);
+        RefineOptions o;
+        o.seed = 3;
+        PathRefiner refiner(checker, o);
+        REQUIRE(refiner.validate_path(path).empty());
+        const RefineResult r = refiner.refine(path);
+        CHECK(certified(checker, r.path));
+        CHECK(r.path.front() == path.front());
+        CHECK(r.path.back() == path.back());  // no point goal given: the last row stays
+        CHECK(total_joint_change(r.path) <= total_joint_change(path) * (1.0 + 1e-12));
+        CHECK(r.stats.after.total_joint_change == doctest::Approx(total_joint_change(r.path)));
+        CHECK_FALSE(r.stats.timed_out);
+        // The same seed gives the same path.
+        CHECK(refine_path(checker, path, o).path == r.path);
+    }
+}
+
+TEST_CASE("with a point goal the last posture may move along the goal, and the path gets shorter still") {
+    const Scenario s = example("three_obstacles");
+    const CollisionChecker checker(s.workspace, s.robot);
+    const Path path = chain_of(s, 1);
+    const double tolerance = 0.02 * s.robot.shortest_link();
+    RefineOptions fixed, free_end;
+    free_end.goal = s.goal;
+    free_end.goal_tolerance = tolerance;
+    const RefineResult kept = refine_path(checker, path, fixed);
+    const RefineResult moved = refine_path(checker, path, free_end);
+    CHECK(certified(checker, moved.path));
+    CHECK(moved.path.front() == path.front());
+    CHECK((end_effector(s.robot, moved.path.back().data()) - s.goal).norm() <= tolerance);
+    CHECK(moved.stats.after.total_joint_change <= kept.stats.after.total_joint_change * (1.0 + 1e-12));
+}
+
+TEST_CASE("tighten_corners moves an inner row into the box of its neighbours where that is free") {
+    const Scenario s = arm(3);
+    const CollisionChecker checker(s.workspace, s.robot);
+    Path path{{0, 0, 0}, {0.6, -0.3, 0.4}, {0.4, 0.2, 0.2}};
+    PathRefiner refiner(checker, RefineOptions{});
+    REQUIRE(refiner.tighten_corners(path));
+    for (std::size_t i = 0; i < 3; ++i) {
+        CHECK(path[1][i] >= std::min(path[0][i], path[2][i]));
+        CHECK(path[1][i] <= std::max(path[0][i], path[2][i]));
+    }
+    CHECK(total_joint_change(path) == doctest::Approx(0.8));
+}
+
+TEST_CASE("partial shortcuts straighten one joint that goes back and forth while the others move on") {
+    const Scenario s = arm(4);
+    const CollisionChecker checker(s.workspace, s.robot);
+    Path path;
+    for (int r = 0; r <= 8; ++r) path.push_back({r % 2 ? 0.3 : 0.0, 0.05 * r, 0.05 * r, 0.05 * r});
+    const double before = total_joint_change(path);
+    PathRefiner refiner(checker, RefineOptions{});
+    CHECK(refiner.partial_shortcuts(path, 200));
+    CHECK(total_joint_change(path) < before);
+    CHECK(certified(checker, path));
+    CHECK(path.front() == std::vector<double>{0, 0, 0, 0});
+    CHECK(path.back() == std::vector<double>{0, 0.4, 0.4, 0.4});
+}
+
+TEST_CASE("validate_path names the first row or motion that is not valid") {
+    // A box across the straight motion from the start to a posture turned back round it.
+    const Scenario s = arm(2, R"([{"name": "B", "vertices": [[0.6, 1.6], [0.8, 1.6], [0.8, 1.8], [0.6, 1.8]]}])");
+    const CollisionChecker checker(s.workspace, s.robot);
+    PathRefiner refiner(checker, RefineOptions{});
+    CHECK(refiner.validate_path({}).find("no configuration") != std::string::npos);
+    CHECK(refiner.validate_path({{0, 0}, {0.1}}).find("configurations[1]: expected 2") == 0);
+    CHECK(refiner.validate_path({{0, 0}, {0.1, std::nan("")}}).find("configurations[1][1]") == 0);
+    const std::string crossing = refiner.validate_path({{0, 0}, {pi / 2, pi / 2}});
+    CHECK(crossing.find("configurations[0] to [1]: the motion is not certified") == 0);
+    CHECK(crossing.find("obstacles[0] (\"B\")") != std::string::npos);
+    RefineOptions with_goal;
+    with_goal.goal = Vec2(0.0, 1.5);
+    with_goal.goal_tolerance = 0.01;
+    CHECK(PathRefiner(checker, with_goal).validate_path({{0, 0}}).find("from the goal") != std::string::npos);
+    CHECK_THROWS_AS(PathRefiner(checker, [] {
+                        RefineOptions o;
+                        o.goal = Vec2(0.0, 1.0);
+                        return o;
+                    }()),
+                    ScenarioError);
+}
+
+TEST_CASE("a direct connection is one straight motion in free space, two round an obstacle that blocks it") {
+    const Scenario free = arm(4);
+    const CollisionChecker free_checker(free.workspace, free.robot);
+    DirectConnector direct(free_checker, DirectOptions{});
+    const double tolerance = 0.02;
+    const std::optional<Path> one = direct.connect(free.start, free.goal, tolerance, nullptr);
+    REQUIRE(one);
+    CHECK(one->size() == 2);
+    CHECK((end_effector(free.robot, one->back().data()) - free.goal).norm() <= tolerance);
+    CHECK(certified(free_checker, *one));
+
+    // Two links from +x to (pi/2, pi/2): the straight motion's middle (pi/4, pi/4) puts the tip
+    // in the box at (0.707, 1.707); turning the elbow first, then the base, keeps clear of it.
+    const Scenario s = arm(2, R"([{"name": "B", "vertices": [[0.66, 1.66], [0.76, 1.66], [0.76, 1.76], [0.66, 1.76]]}])",
+                           "[-1, 1]", 3.0);
+    const CollisionChecker checker(s.workspace, s.robot);
+    const std::vector<double> goal_posture{pi / 2, pi / 2};
+    REQUIRE_FALSE(check_motion(checker, s.start.data(), goal_posture.data()).free());
+    DirectConnector around(checker, DirectOptions{});
+    const std::optional<Path> two = around.connect(s.start, s.goal, tolerance, &goal_posture);
+    REQUIRE(two);
+    REQUIRE(two->size() == 3);
+    CHECK(two->back() == goal_posture);
+    CHECK((*two)[1] == std::vector<double>{0.0, pi / 2});
+    CHECK(certified(checker, *two));
+}
+
+TEST_CASE("the planner refines its plans: certified, never longer, the same for any thread count") {
+    const Scenario s = example("three_obstacles");
+    PlannerOptions o;
+    o.genetic.seed = 2;
+    o.direct = false;
+    Plan one, two;
+    o.genetic.threads = 1;
+    one = Planner(o).plan(s);
+    o.genetic.threads = 2;
+    two = Planner(o).plan(s);
+    REQUIRE(one.success);
+    CHECK(one.refinement.ran);
+    CHECK(one.configurations == two.configurations);
+    CHECK(one.chain_configurations == two.chain_configurations);
+    CHECK(one.metrics.total_joint_change <= one.metrics.before_refinement.total_joint_change * (1.0 + 1e-12));
+    CHECK(one.metrics.invalid_motions == 0);
+    CHECK(one.chain_configurations.rows() == static_cast<Eigen::Index>(one.intermediate_goals.size()) + 1);
+    o.refine = false;
+    const Plan raw = Planner(o).plan(s);
+    CHECK_FALSE(raw.refinement.ran);
+    CHECK(raw.configurations == raw.chain_configurations);
+    CHECK(raw.chain_configurations == one.chain_configurations);
+}
