@@ -1,0 +1,41 @@
+"""Seeded scene generators for benchmarks and experiments (scenario format v1 dicts), the only
+place they are written: ``python -m hgaplan bench``, ``reproduce`` and ``benchmarks/*.py`` take
+theirs from here.
+
+Obstacles that would make the start pose invalid are redrawn, using hgaplan's own validator, so
+every generated scene loads. :func:`decomposition_scene` gives bare obstacles (no arm) for
+``hgaplan.decompose``. The modules: :mod:`.benchmark` (the benchmark's scaling, passage, horn
+and collision scenes), :mod:`.suite` (the general suite's classes, ``SUITE_CLASSES``),
+:mod:`.corridors` (its corridor classes).
+"""
+
+from ._common import l_shape, regular_polygon
+from .benchmark import (cluttered_scene, collision_scene, decomposition_scene, horn_scene, passage_scene,
+                        random_scene, start_perturbations)
+from .corridors import coiled_start_scene, s_bend_scene, teeth_scene
+from .suite import (SUITE_CLASSES, clutter_scene, gap_scene, general_suite, horn_suite_scene,
+                    posts_scene, reach_behind_scene, wall_contact_scene, wrap_around_scene)
+
+__all__ = [
+    "SUITE_CLASSES",
+    "clutter_scene",
+    "cluttered_scene",
+    "coiled_start_scene",
+    "collision_scene",
+    "decomposition_scene",
+    "gap_scene",
+    "general_suite",
+    "horn_scene",
+    "horn_suite_scene",
+    "l_shape",
+    "passage_scene",
+    "posts_scene",
+    "random_scene",
+    "reach_behind_scene",
+    "regular_polygon",
+    "s_bend_scene",
+    "start_perturbations",
+    "teeth_scene",
+    "wall_contact_scene",
+    "wrap_around_scene",
+]
