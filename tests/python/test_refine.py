@@ -127,3 +127,34 @@ def test_direct_connection_plans_in_free_space_and_gives_way_behind_a_wall():
     assert q.success, q.reason
     assert q.method == "chain" and len(q.intermediate_goals) > 0
     assert recheck(bend, q) == (0, 0)
+
+
+@pytest.mark.parametrize("instance", [0, 3, 5])
+def test_the_door_class_has_its_stated_optimum_and_the_planner_finds_it(instance):
+    from hgaplan.scenes import door_optimum, door_scene
+
+    doc = door_scene(instance)
+    s = hgaplan.load_scenario(doc)
+    optimum = door_optimum(instance)
+    # The construction: the start and the goal posture differ in one or two joints above the
+    # wall, and the straight motion between them is free (shapely, fine samples).
+    start = np.asarray(doc["start"])
+    posture = np.asarray(doc["goal_configuration"]) if "goal_configuration" in doc else None
+    if posture is not None:
+        assert l1([start, posture]) == pytest.approx(optimum, rel=1e-12)
+        assert np.count_nonzero(posture - start) in (1, 2)
+        assert recheck(s, Path([start, posture])) == (0, 0)
+    p = hgaplan.plan(s, seed=1)
+    assert p.success and recheck(s, p) == (0, 0)
+    # With a goal_configuration nothing is shorter than the straight motion; a point goal may
+    # be reached by another posture for less.
+    assert p.metrics["total_joint_change"] <= 1.1 * optimum
+    if posture is not None:
+        assert p.metrics["total_joint_change"] >= optimum * (1 - 1e-12)
+    # The paper's chain alone wanders (it is 3 to 16 times the optimum on this class), and
+    # refinement alone brings it back.
+    chain = hgaplan.plan(s, seed=1, direct=False, refine=False)
+    refined = hgaplan.refine(s, chain.configurations)
+    assert refined.after["total_joint_change"] <= min(1.1 * optimum, chain.metrics["total_joint_change"])
+    if posture is not None:
+        assert chain.metrics["total_joint_change"] > 1.1 * optimum

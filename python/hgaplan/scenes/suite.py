@@ -12,6 +12,7 @@ import numpy as np
 
 from ._common import _loads, _rect, _rotate, _smooth_pose, _suite_document, _tip_points, regular_polygon
 from .benchmark import horn_scene, passage_scene
+from .constructed import door_optimum, door_scene
 from .corridors import coiled_start_scene, s_bend_scene, teeth_scene
 
 
@@ -169,8 +170,13 @@ SUITE_CLASSES = {
     "posts-100": posts_scene,
     "horn": horn_suite_scene,
     "gap": gap_scene,
+    "door": door_scene,
 }
 """The general suite: class name -> generator of instance i (0, 1, ...), a scenario dict."""
+
+KNOWN_OPTIMA = {"door": door_optimum}
+"""Classes whose optimum total joint change is known by construction: class name -> function of
+the instance (see :mod:`hgaplan.scenes.constructed`)."""
 
 
 def general_suite(instances: int = 10, classes: Optional[list[str]] = None) -> list[tuple[str, int, dict]]:
