@@ -47,7 +47,7 @@ void init_refine(py::module_& m) {
     m.def(
         "_refine",
         [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& configurations, std::uint64_t seed,
-           bool keep_end, double goal_tolerance, double time_limit, std::size_t max_queries) {
+           bool keep_end, double goal_tolerance, double time_limit, std::optional<std::size_t> max_queries) {
             Path path = rows_of(h, configurations);
             RefineOptions o;
             o.seed = seed;

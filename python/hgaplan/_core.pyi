@@ -253,9 +253,22 @@ class Plan:
         The result document, the same as hga_plan plan writes (indent < 0: one line).
         """
     @property
+    def chain_configurations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (n+1, k) array: the path as planned, before refinement: the start, one row per IG reached (on
+        intermediate_goals[i - 1]), then connection_rows rows of a direct connection to the goal, if one
+        ended the plan.
+        """
+    @property
     def configurations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        (n+1, k) array: the start, then one configuration per IG, radians.
+        (m, k) array, radians: the path to follow, the start first, joined by straight joint-space motions
+        (refined when refinement ran, else chain_configurations).
+        """
+    @property
+    def connection_rows(self) -> int:
+        """
+        Rows at the end of chain_configurations that a direct connection added (0, 1 or 2).
         """
     @property
     def free_links(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -273,13 +286,20 @@ class Plan:
         (n, 2) array.
         """
     @property
+    def method(self) -> str:
+        """
+        How the path was found: "direct", "chain" or "chain+direct".
+        """
+    @property
     def metrics(self) -> dict:
         """
         A dict with the keys of the JSON document's "metrics": link_variation (the
         paper's average variation of each link's absolute angle between contiguous configurations, an
-        array), average_variation, joint_variation, total_joint_change, max_joint_change,
+        array), average_variation, joint_variation, total_joint_change, joint_path_length, max_joint_change,
         end_effector_path_length, min_clearance, invalid_configurations, invalid_motions, goals_reached,
-        total_generations, total_evaluations, evaluations_per_second.
+        total_generations, total_evaluations, backtracks, evaluations_per_second, and before_refinement (the
+        measures of chain_configurations: total_joint_change, joint_path_length, end_effector_path_length,
+        max_joint_change, average_variation, waypoints).
         """
     @property
     def options(self) -> typing.Any:
@@ -298,6 +318,11 @@ class Plan:
     def reason(self) -> str:
         ...
     @property
+    def refinement(self) -> dict:
+        """
+        What refinement did: ran, attempts, accepted, motion_checks, queries, rounds, timed_out.
+        """
+    @property
     def status(self) -> PlanStatus:
         """
         How the plan ended: a PlanStatus.
@@ -313,7 +338,7 @@ class Plan:
     @property
     def timings(self) -> dict:
         """
-        A dict: global_seconds, local_seconds, verify_seconds, total_seconds.
+        A dict: direct_seconds, global_seconds, local_seconds, refine_seconds, verify_seconds, total_seconds.
         """
 class Planner:
     """
@@ -335,9 +360,17 @@ class Planner:
     @property
     def options_json(self) -> str:
         ...
+def _direct_connection(scenario: Scenario, start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], seed: typing.SupportsInt | typing.SupportsIndex, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex, to_goal_configuration: bool) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"] | None:
+    """
+    The planner's direct connection from `start` to the goal (one or two certified straight motions), or None.
+    """
 def _plan(scenario: Scenario, options_json: str | None = None, progress: typing.Any = None) -> Plan:
     """
     Plans with the scenario's options, overridden by options_json. See hgaplan.plan.
+    """
+def _refine(scenario: Scenario, configurations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], seed: typing.SupportsInt | typing.SupportsIndex, keep_end: bool, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex, time_limit: typing.SupportsFloat | typing.SupportsIndex, max_queries: typing.SupportsInt | typing.SupportsIndex | None) -> dict:
+    """
+    Refines a certified path; see hgaplan.refine.
     """
 def box2d_reference_collides_batch(scenario: Scenario, Q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
     """

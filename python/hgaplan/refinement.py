@@ -41,7 +41,7 @@ class Refinement:
 
 def refine(scenario: ScenarioSource, configurations, *, seed: int = 1, keep_end: Optional[bool] = None,
            goal_tolerance: Optional[float] = None, time_limit: float = math.inf,
-           max_queries: int = 200_000) -> Refinement:
+           max_queries: Optional[int] = None) -> Refinement:
     """Shorten a collision-free path of ``scenario`` (rows of joint angles joined by straight motions).
 
     Every configuration and motion of the input must be valid (certified by the planner's motion
@@ -50,7 +50,8 @@ def refine(scenario: ScenarioSource, configurations, *, seed: int = 1, keep_end:
     last configuration exactly (the default when the scenario has a goal_configuration); False lets
     it move with the end effector held within ``goal_tolerance`` (default: the planner's, 2% of the
     shortest link) of the scenario's goal. Deterministic for a seed, unless ``time_limit`` (seconds)
-    ends it first; ``max_queries`` bounds the work (distance queries of the motion checks).
+    ends it first; ``max_queries`` bounds the work (distance queries of the motion checks; default
+    3000 a link, as the planner's; 0: no bound but the rounds).
     """
     handle = load_scenario(scenario)
     rows = np.ascontiguousarray(np.asarray(configurations, dtype=float))
@@ -64,7 +65,8 @@ def refine(scenario: ScenarioSource, configurations, *, seed: int = 1, keep_end:
         raise _core.ScenarioError(f"goal_tolerance: must be a finite number > 0, got {goal_tolerance}")
     if not time_limit > 0:
         raise _core.ScenarioError(f"time_limit: must be > 0, got {time_limit}")
-    if isinstance(max_queries, bool) or not isinstance(max_queries, int) or max_queries < 0:
+    if max_queries is not None and (isinstance(max_queries, bool) or not isinstance(max_queries, int)
+                                    or max_queries < 0):
         raise _core.ScenarioError(f"max_queries: must be a whole number >= 0, got {max_queries!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise _core.ScenarioError(f"seed: must be a whole number >= 0, got {seed!r}")

@@ -46,22 +46,22 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     const std::size_t k = robot.dof();
     std::vector<double> xy(2 * (k + 1));
     // Candidates: the postures that turn only two joints (closed form, the L1-nearest kind: a
-    // door's links stay still while one joint beyond it swings), then q projected step by step in
-    // both norms with all joints or a tip-side block moving (when every two-joint posture collides).
+    // door's links stay still while one joint beyond it swings), then q projected step by step
+    // (least squares) with all joints or a tip-side block moving, for when every two-joint posture
+    // collides. (The l1 projection's steps are two-joint steps too, at O(k^2) a step: measured on
+    // clutter at 25 links, they cost more than the closed form and found nothing it did not.)
     std::vector<std::vector<double>> candidates = two_joint_postures(robot, q, goal, 4 * most);
     std::vector<std::size_t> firsts{0};
     for (std::size_t f : {k / 4, k / 2, (3 * k) / 4})
         if (f > firsts.back() && f + 1 < k) firsts.push_back(f);
     ProjectionOptions po;
     po.tolerance = 0.25 * tolerance;
-    for (ProjectionNorm norm : {ProjectionNorm::l1, ProjectionNorm::l2}) {
-        for (std::size_t f : firsts) {
-            po.norm = norm;
-            po.first_joint = f;
-            std::vector<double> g = q;
-            project_to_target(robot, g.data(), goal, po, xy.data());
-            candidates.push_back(std::move(g));
-        }
+    po.norm = ProjectionNorm::l2;
+    for (std::size_t f : firsts) {
+        po.first_joint = f;
+        std::vector<double> g = q;
+        project_to_target(robot, g.data(), goal, po, xy.data());
+        candidates.push_back(std::move(g));
     }
     std::vector<std::pair<double, std::size_t>> order;
     for (std::size_t c = 0; c < candidates.size(); ++c) {

@@ -292,7 +292,9 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     // Refinement (our extension, PlannerOptions::refine): a shorter path through certified
     // motions, never longer in total joint change, from the same start to the same goal.
     const Path chain_path = configs;
-    if (opts.refine && status == PlanStatus::success && configs.size() >= 2) {
+    // A single straight motion is refined no further: to goal_configuration it is the shortest
+    // path; to a point goal it leads to the nearest valid goal posture the connection found.
+    if (opts.refine && status == PlanStatus::success && configs.size() >= 3) {
         const double left = time_limit - seconds_since(t0);
         if (left > 0.0) {
             const Clock::time_point tr = Clock::now();

@@ -47,6 +47,7 @@ double window_length(const Path& path, std::size_t first, std::size_t last) {
 PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
     : checker_(checker), options_(std::move(options)), rng_(derive_seed(options_.seed, refine_stream)),
       xy_(2 * (checker.robot().dof() + 1)) {
+    if (!options_.max_queries) options_.max_queries = options_.queries_per_link * checker.robot().dof();
     if (options_.goal && !(options_.goal_tolerance > 0.0))
         throw ScenarioError("refine: goal_tolerance must be > 0 with a point goal, got " + fmt(options_.goal_tolerance));
     if (!(options_.time_limit > 0.0))
@@ -55,7 +56,7 @@ PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
 }
 
 bool PathRefiner::spent() {
-    if (!tester_) tester_.emplace(checker_, options_.max_queries, options_.motion_queries);
+    if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
     const bool spent = tester_->spent();
     stats_.out_of_budget = tester_->out_of_budget();
     stats_.timed_out = tester_->timed_out();
@@ -63,8 +64,15 @@ bool PathRefiner::spent() {
 }
 
 bool PathRefiner::motion_free(const std::vector<double>& a, const std::vector<double>& b) {
-    if (!tester_) tester_.emplace(checker_, options_.max_queries, options_.motion_queries);
+    if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
+    // Rows that did not change from one round to the next are offered the same motions again
+    // (the farthest span that failed, the goal postures that collided): each is checked once.
+    std::vector<double> key(a);
+    key.insert(key.end(), b.begin(), b.end());
+    const auto known = checked_.find(key);
+    if (known != checked_.end()) return known->second;
     const bool free = tester_->free(a, b);
+    checked_.emplace(std::move(key), free);
     stats_.motion_checks = tester_->checks();
     stats_.queries = tester_->queries();
     return free;
@@ -105,28 +113,49 @@ std::string PathRefiner::validate_path(const Path& path) const {
 
 bool PathRefiner::reduce_vertices(Path& path) {
     if (path.size() < 3) return false;
+    bool changed = false;
+    // A dense path (the chain has a row per IG) first loses every row whose neighbours one short
+    // motion joins, sweep after sweep: short motions near certified ones are cheap to check and
+    // mostly free, where the far spans below would be long and mostly collide.
+    while (path.size() > 16 && !spent()) {
+        Path out{path[0]};
+        for (std::size_t r = 1; r < path.size(); ++r) {
+            if (r + 1 < path.size() && !spent()) {
+                ++stats_.attempts;
+                if (motion_free(out.back(), path[r + 1])) {
+                    ++stats_.accepted;
+                    continue;  // row r dropped
+                }
+            }
+            out.push_back(path[r]);
+        }
+        const bool dropped = out.size() < path.size();
+        path = std::move(out);
+        changed = changed || dropped;
+        if (!dropped) break;
+    }
+    // Then the farthest later row one motion reaches from each kept row, tried far first with
+    // halving spans: a greedy string-pulling in joint space. Dropping rows never lengthens the
+    // path (the straight motion is the shortest in L1 between its ends).
     const std::size_t n = path.size() - 1;
     Path out{path[0]};
-    bool changed = false;
+    bool pulled = false;
     for (std::size_t i = 0; i < n;) {
-        // The farthest later row one motion reaches, tried far first with halving spans: a
-        // greedy string-pulling in joint space. Dropping rows never lengthens the path (the
-        // straight motion is the shortest in L1 between its ends).
         std::size_t next = i + 1;
         for (std::size_t span = n - i; span >= 2 && !spent(); span /= 2) {
             ++stats_.attempts;
             if (motion_free(path[i], path[i + span])) {
                 next = i + span;
                 ++stats_.accepted;
-                changed = true;
+                pulled = true;
                 break;
             }
         }
         out.push_back(path[next]);
         i = next;
     }
-    if (changed) path = std::move(out);
-    return changed;
+    if (pulled) path = std::move(out);
+    return changed || pulled;
 }
 
 bool PathRefiner::tighten_corners(Path& path) {
@@ -316,7 +345,8 @@ RefineResult PathRefiner::refine(const Path& input) {
     const Clock::time_point t0 = Clock::now();
     stats_ = RefineStats{};
     near_goal_.clear();
-    tester_.emplace(checker_, options_.max_queries, options_.motion_queries,
+    checked_.clear();
+    tester_.emplace(checker_, *options_.max_queries, options_.motion_queries,
                     std::isfinite(options_.time_limit)
                         ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_limit))
                         : Clock::time_point::max());

@@ -54,8 +54,8 @@ private:
 };
 
 /// Valid postures with the end effector within `tolerance` of `goal`, near q: those that turn only
-/// two joints of q (two_joint_postures), and q projected onto the goal in both norms of
-/// ProjectionNorm, with all joints moving and with only tip-side blocks (from joint k/4, k/2,
+/// two joints of q (two_joint_postures), and q projected onto the goal by least-squares steps
+/// (project_to_target), with all joints moving and with only tip-side blocks (from joint k/4, k/2,
 /// 3k/4); sorted by L1 distance from q, duplicates left out. At most `most` (the nearest).
 std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& checker, const std::vector<double>& q,
                                                     const Vec2& goal, double tolerance, std::size_t most = 16);

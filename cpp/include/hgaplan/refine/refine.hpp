@@ -51,9 +51,12 @@ struct RefineOptions {
     /// Master seed of the refiner's random stream (partial shortcuts' windows and blocks).
     std::uint64_t seed = 1;
     /// Budget of distance queries of the certified motion checks (MotionResult::queries), the
-    /// unit of work that bounds the refinement deterministically; 0: none (only rounds and
-    /// patience end it). Each query costs about what one configuration check costs.
-    std::size_t max_queries = 200000;
+    /// unit of work that bounds the refinement deterministically. Each query is one link's (or
+    /// one link pair's) distance, and a motion needs more of them the more links the arm has, so
+    /// the default scales with the arm: queries_per_link x links. Explicitly 0: no budget (only
+    /// the rounds end it).
+    std::optional<std::size_t> max_queries;
+    std::size_t queries_per_link = 3000;
     /// Most queries one candidate motion may spend; a motion that needs more counts as not free.
     std::size_t motion_queries = 4000;
     /// Rounds of all operations at most; a round that changes nothing ends the refinement.
@@ -132,6 +135,8 @@ private:
     // better_goal's goal postures near each row it looked at, by the row's angles: most rows
     // stay as they are from one round to the next, and the projections cost more than the checks.
     std::map<std::vector<double>, std::vector<std::vector<double>>> near_goal_;
+    // Motions checked so far (both ends' angles, a then b) and whether they were free.
+    std::map<std::vector<double>, bool> checked_;
 };
 
 /// Convenience: PathRefiner(checker, options).refine(path).
