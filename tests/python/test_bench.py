@@ -166,6 +166,32 @@ def test_general_report_says_how_soon_failures_end():
     assert not any("failed runs ended" in line for line in general_report([run(True, 0.5)], 10.0))
 
 
+def test_quality_report_compares_paired_runs_and_the_known_optimum():
+    from hgaplan.bench.quality import CHAIN, quality_report
+
+    def run(planner, size, seed, l1, before=None, ok=True):
+        r = {"family": "door", "size": size, "seed": seed, "planner": planner, "success": ok, "seconds": 0.1,
+             "metrics": {"total_joint_change": l1, "joint_path_length": l1 / 2, "end_effector_path_length": 1.0}}
+        if planner == "hga":
+            r["before_refinement"] = {"total_joint_change": before, "joint_path_length": before / 2,
+                                      "end_effector_path_length": 2.0}
+            r["timings"] = {"total_seconds": 0.1, "refine_seconds": 0.01}
+            r["method"] = "chain"
+        return r
+
+    runs = [run("hga", 0, 1, 2.0, 8.0), run("hga", 1, 1, 3.0, 9.0), run("rrtconnect", 0, 1, 4.0),
+            run("rrtconnect", 1, 1, 6.0, ok=False), run("bitstar", 0, 1, 2.5), run("bitstar", 1, 1, 2.0)]
+    lines = quality_report(runs, {"door": lambda instance: 2.0})
+    table = lines[lines.index(next(x for x in lines if x.startswith("| class |"))):]
+    assert table[0] == f"| class | {CHAIN} | hga | rrtconnect | bitstar | hga / rrtconnect | hga / bitstar |"
+    # Medians with quartiles; the ratios only on runs both solved: 2/4 against RRTConnect (one
+    # paired run), median(2/2.5, 3/2) against BIT*.
+    assert table[2] == "| door | 8.5 [8.25-8.75] | 2.5 [2.25-2.75] | 4 | 2.25 [2.12-2.38] | 0.5x (1) | 1.15x (2) |"
+    optimum = lines[lines.index(next(x for x in lines if x.startswith("**Against the known optimum**"))) + 4]
+    assert optimum == "| door | 4.25 [4.12-4.38] | 1.25 [1.12-1.38] | 2 | 1.12 [1.06-1.19] |"
+    assert "| door | 0.1 s | 0.01 s | 10% | 0 / 0 / 2 |" in lines
+
+
 def test_bad_suite_is_an_error(capsys):
     with pytest.raises(SystemExit):
         bench.main(["--suites", "nonsense"])

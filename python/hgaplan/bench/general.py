@@ -9,6 +9,7 @@ import statistics
 from pathlib import Path
 
 from ..experiments import fmt, run_plan
+from .quality import quality_report
 
 
 def general_report(runs: list[dict], limit: float) -> list[str]:
@@ -88,12 +89,17 @@ def _general_pictures(runs: list[dict], folder: Path) -> dict:
             if run.document is None:
                 raise RuntimeError(f"{cls} instance {picked['size']}: {run.error}")
             result = run.document
-            fig = plan_figure(scenario, result, every=max(1, len(result["configurations"]) // 12))
-            name = f"{cls}-{'success' if outcome else 'failure'}.png"
-            fig.savefig(folder / name, dpi=70)
-            plt.close(fig)
-            pictures.setdefault(cls, []).append(("success" if outcome else f"failure: {result['reason']}",
-                                                 f"{folder.name}/{name}"))
+            # A success twice: the path as planned (the chain of GA answers) and refined.
+            shown = [(result, "success" if outcome else f"failure: {result['reason']}", "")]
+            if outcome and result.get("refinement", {}).get("ran"):
+                planned = {**result, "configurations": result["chain_configurations"]}
+                shown = [(planned, "success, as planned", "-planned"), (result, "success, refined", "")]
+            for doc, what, suffix in shown:
+                fig = plan_figure(scenario, doc, every=max(1, len(doc["configurations"]) // 12))
+                name = f"{cls}-{'success' if outcome else 'failure'}{suffix}.png"
+                fig.savefig(folder / name, dpi=70)
+                plt.close(fig)
+                pictures.setdefault(cls, []).append((what, f"{folder.name}/{name}"))
     return pictures
 
 
@@ -112,11 +118,18 @@ def write_general_report(doc: dict, report: Path, pictures: bool = True) -> Path
     if doc.get("note"):  # where the runs came from, when they were merged from several runs
         lines += [doc["note"], ""]
     lines += general_report(runs, s["limit"])
+    from ..scenes import KNOWN_OPTIMA
+
+    quality = quality_report(runs, KNOWN_OPTIMA)
+    if quality:
+        lines += ["", "## Path quality"] + quality
     found = _general_pictures(runs, report.parent / report.stem) if pictures else {}  # pictures beside it
     if found:
         lines += ["", "## Typical hga plans", "",
                   "For each class, hga's first successful and first failed run of the table, planned again in "
-                  "process with the same seed and limit (a run stopped by the time limit can end at another IG).", ""]
+                  "process with the same seed and limit (a run stopped by the time limit can end at another IG); "
+                  "a success is shown as planned (the chain of GA answers, one configuration per IG) and refined.",
+                  ""]
         for cls, items in found.items():
             lines.append(f"**{cls}**: " + " ".join(f"![{what}]({path})" for what, path in items))
             lines.append("")

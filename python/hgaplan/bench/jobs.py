@@ -13,7 +13,7 @@ from ..experiments import median_seconds, run_plan, trajectory_metrics
 from ..scenes import cluttered_scene, collision_scene, general_suite, horn_scene, passage_scene, start_perturbations
 
 OURS = ["hga", "conventional"]
-OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est"]
+OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est", "bitstar", "abitstar", "rrtstar"]
 LABELS = {
     "hga": "hga",
     "conventional": "conventional GA",
@@ -22,6 +22,9 @@ LABELS = {
     "prm": "PRM",
     "stride": "STRIDE",
     "est": "EST",
+    "bitstar": "BIT*",
+    "abitstar": "ABIT*",
+    "rrtstar": "RRT*",
 }
 SUITES = ["collision", "examples", "scaling", "horn", "threads", "general"]
 #: The suites a plain run does; "general" (hgaplan.scenes.SUITE_CLASSES) is asked for by name.
@@ -94,6 +97,11 @@ def run_planner(scene: dict, planner: str, seed: int, time_limit: float, threads
     else:
         record["generations"] = result.get("metrics", {}).get("total_generations")
         record["evaluations"] = result.get("metrics", {}).get("total_evaluations")
+        # The same plan's path as planned (before refinement) and how it was found.
+        before = result.get("chain_configurations")
+        if before:
+            record["before_refinement"] = trajectory_metrics(scene, before)
+        record["method"] = result.get("method")
     return record
 
 
@@ -182,8 +190,9 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
     return jobs
 
 
-#: Planners of the general suite: hga with its defaults against OMPL's best on these scenes.
-GENERAL_PLANNERS = ["hga", "rrtconnect", "kpiece1", "prm", "stride"]
+#: Planners of the general suite: hga with its defaults against OMPL's best on these scenes, and an
+#: optimising planner (BIT*, for the path quality; it runs to the time limit).
+GENERAL_PLANNERS = ["hga", "rrtconnect", "kpiece1", "prm", "stride", "bitstar"]
 
 
 def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[str], have_ompl: bool,
