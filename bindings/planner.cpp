@@ -145,24 +145,73 @@ PlannerOptions options_with(PlannerOptions base, const std::optional<std::string
 
 // Runs planner.plan with the GIL released. `progress` is None or a callable taking a Progress.
 // The problem's checker is the Scenario object's: nothing is validated or partitioned again.
+// The hooks of a plan called from Python: `progress` (None or a callable taking a Progress
+// dict) must outlive the returned control, which refers to it (no copy: copying a Python object
+// takes the GIL, which the planning thread does not hold).
+PlanControl python_control(const py::object& progress);
+
 Plan run(Planner& planner, const Problem& problem, const py::object& progress) {
+    PlanControl control = python_control(progress);
+    py::gil_scoped_release release;
+    return planner.plan(problem, control);
+}
+
+// The goals of plan_many from Python: rows of (x, y), or dicts {"goal": [x, y],
+// "goal_configuration": [...]} (the scenario format's keys).
+std::vector<Planner::Goal> goals_of(const py::handle& goals) {
+    std::vector<Planner::Goal> out;
+    std::size_t i = 0;
+    for (const py::handle& g : goals) {
+        Planner::Goal goal;
+        const std::string where = "goals[" + std::to_string(i++) + "]";
+        py::object point = py::reinterpret_borrow<py::object>(g);
+        if (py::isinstance<py::dict>(g)) {
+            const py::dict d = py::reinterpret_borrow<py::dict>(g);
+            for (const auto& item : d) {
+                const std::string key = py::str(item.first);
+                if (key != "goal" && key != "goal_configuration")
+                    throw ScenarioError(where + ": unknown key \"" + key + "\" (expected goal, goal_configuration)");
+            }
+            if (!d.contains("goal")) throw ScenarioError(where + ": missing required key \"goal\"");
+            point = d["goal"];
+            if (d.contains("goal_configuration") && !d["goal_configuration"].is_none()) {
+                try {
+                    goal.configuration = d["goal_configuration"].cast<std::vector<double>>();
+                } catch (const py::cast_error&) {
+                    throw ScenarioError(where + ".goal_configuration: expected a list of joint angles");
+                }
+            }
+        }
+        std::vector<double> xy;
+        try {
+            xy = point.cast<std::vector<double>>();
+        } catch (const py::cast_error&) {
+            throw ScenarioError(where + ": expected a point [x, y]");
+        }
+        if (xy.size() != 2) throw ScenarioError(where + ": expected a point [x, y], got " + std::to_string(xy.size()) + " numbers");
+        goal.point = Vec2(xy[0], xy[1]);
+        out.push_back(std::move(goal));
+    }
+    return out;
+}
+
+PlanControl python_control(const py::object& progress) {
     using Clock = std::chrono::steady_clock;
     // Generation events come many times a second: the callback and the signal check see them
     // at most every 20 ms; every other event always.
     constexpr auto interval = std::chrono::milliseconds(20);
-    Clock::time_point last = Clock::now();
     const bool has_callback = !progress.is_none();
     PlanControl control;
-    control.progress = [&](const Progress& p) {
+    auto last = std::make_shared<Clock::time_point>(Clock::now());
+    control.progress = [last, has_callback, &progress, interval](const Progress& p) {
         const Clock::time_point now = Clock::now();
-        if (p.event == Progress::Event::generation && now - last < interval) return;
-        last = now;
+        if (p.event == Progress::Event::generation && now - *last < interval) return;
+        *last = now;
         py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: KeyboardInterrupt
         if (has_callback) progress(progress_dict(p));
     };
-    py::gil_scoped_release release;
-    return planner.plan(problem, control);
+    return control;
 }
 
 }  // namespace
@@ -270,7 +319,29 @@ serialised; use one per thread to plan in parallel.)pbdoc")
              R"pbdoc(Plans the scenario. progress, if given, is called on this thread with a dict: event
 ("global_done", "goal_started", "generation" at most every 20 ms, "goal_finished", "verified"),
 goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, elapsed
-(seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc");
+(seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc")
+        .def("plan_many", [](Planner& planner, const ScenarioHandle& h, const py::object& goals, const py::object& progress) {
+                 const std::vector<Planner::Goal> wanted = goals_of(goals);
+                 PlanControl control = python_control(progress);
+                 py::gil_scoped_release release;
+                 return planner.plan_many(h.problem, wanted, control);
+             },
+             py::arg("scenario"), py::arg("goals"), py::arg("progress") = py::none(),
+             R"pbdoc(Plans the scenario once for each goal (rows of (x, y), or dicts with "goal" and optionally
+"goal_configuration"), from its start, in order: a list of Plans, each the plan that plan() gives for
+that goal. The checker and the workspace's decompositions are made once and shared. A bad goal
+raises ScenarioError naming it (goals[3]: ...) before anything is planned.)pbdoc");
+
+    m.def("_plan_many", [](const ScenarioHandle& h, const py::object& goals, const std::optional<std::string>& options_json,
+                           const py::object& progress) {
+              const std::vector<Planner::Goal> wanted = goals_of(goals);
+              Planner planner(options_with(h.scenario.options, options_json));
+              PlanControl control = python_control(progress);
+              py::gil_scoped_release release;
+              return planner.plan_many(h.problem, wanted, control);
+          },
+          py::arg("scenario"), py::arg("goals"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
+          "Plans the scenario for each goal with its options, overridden by options_json; see hgaplan.plan_many.");
 
     m.def("measure_trajectory", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& configurations) {
         if (configurations.cols() != static_cast<Eigen::Index>(h.scenario.robot.dof()))

@@ -7,7 +7,7 @@ files, strings and dicts, plotting, experiments and benchmark reports.
 from ._core import Contact, PlanStatus, Scenario, ScenarioError, __version__, planner_options
 from ._core import Decomposition, GlobalPath, Route, decompose, find_route, intermediate_goals, plan_global_path
 from .scenario import example_path, examples, load_scenario
-from .planning import Plan, Planner, plan, planner
+from .planning import Plan, Planner, plan, plan_many, planner
 from .refinement import Refinement, refine
 
 __all__ = [
@@ -30,6 +30,7 @@ __all__ = [
     "Plan",
     "Planner",
     "plan",
+    "plan_many",
     "planner",
     "Refinement",
     "refine",

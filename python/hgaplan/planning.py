@@ -44,10 +44,26 @@ def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, 
     return _core._plan(handle, _options_json(options), progress)
 
 
+def plan_many(scenario: ScenarioSource, goals, progress: Optional[ProgressCallback] = None,
+              **options: Any) -> list[Plan]:
+    """Plan ``scenario`` once for each of ``goals``, from its start: many goals in one workspace.
+
+    ``goals`` are rows of (x, y) (a list or an (n, 2) array), or dicts ``{"goal": [x, y],
+    "goal_configuration": [...]}`` (the scenario format's keys). Options as for :func:`plan`. Each
+    plan is the plan ``plan`` would give for that goal (same options and seed): the collision
+    checker and the workspace's decompositions are made once and shared, which is what makes it
+    faster than separate calls. A bad goal raises ScenarioError naming it (``goals[3]: goal: ...``)
+    before anything is planned.
+    """
+    handle = load_scenario(scenario)
+    rows = goals.tolist() if hasattr(goals, "tolist") else list(goals)
+    return _core._plan_many(handle, rows, _options_json(options), progress)
+
+
 def planner(**options: Any) -> Planner:
     """A reusable Planner with these options over the defaults (its thread pool lives as long as
     it does); ``planner(...).plan(scenario, progress=None)`` ignores the scenario's own options."""
     return Planner(_options_json(options))
 
 
-__all__ = ["Plan", "Planner", "ProgressCallback", "plan", "planner"]
+__all__ = ["Plan", "Planner", "ProgressCallback", "plan", "plan_many", "planner"]

@@ -6,6 +6,7 @@
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/connect/direct.hpp"
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/decomposition_cache.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/planner/planner.hpp"
 #include "hgaplan/refine/refine.hpp"
@@ -236,4 +237,23 @@ TEST_CASE("the planner refines its plans: certified, never longer, the same for 
     CHECK_FALSE(raw.refinement.ran);
     CHECK(raw.configurations == raw.chain_configurations);
     CHECK(raw.chain_configurations == one.chain_configurations);
+}
+
+TEST_CASE("plan_many shares the decompositions and gives the plans separate calls give") {
+    const Scenario s = example("three_obstacles");
+    const Problem problem(s);
+    Planner planner(s.options);
+    const std::vector<Planner::Goal> goals{{Vec2(-3.5, 4.0), std::nullopt}, {Vec2(3.0, 3.0), std::nullopt}};
+    const std::vector<Plan> plans = planner.plan_many(problem, goals);
+    REQUIRE(plans.size() == 2);
+    for (std::size_t g = 0; g < goals.size(); ++g) {
+        Scenario alone = s;
+        alone.goal = goals[g].point;
+        const Plan single = Planner(s.options).plan(alone);
+        CHECK(plans[g].configurations == single.configurations);
+        CHECK(plans[g].success == single.success);
+    }
+    CHECK(problem.decompositions().made() >= 1);
+    CHECK_THROWS_WITH_AS(planner.plan_many(problem, {{Vec2(100.0, 0.0), std::nullopt}}), doctest::Contains("goals[0]: goal"),
+                         ScenarioError);
 }

@@ -158,3 +158,29 @@ def test_the_door_class_has_its_stated_optimum_and_the_planner_finds_it(instance
     assert refined.after["total_joint_change"] <= min(1.1 * optimum, chain.metrics["total_joint_change"])
     if posture is not None:
         assert chain.metrics["total_joint_change"] > 1.1 * optimum
+
+
+def test_plan_many_gives_the_plans_separate_calls_give():
+    s = hgaplan.load_scenario(SUITE_CLASSES["clutter-6"](2))
+    doc = json.loads(s.to_json())
+    goals = [[-2.5, 1.0], [1.5, -2.5], [2.0, 2.0], list(s.goal)]
+    many = hgaplan.plan_many(s, goals, seed=2)
+    assert len(many) == len(goals)
+    for plan, goal in zip(many, goals):
+        alone = hgaplan.plan({**doc, "goal": goal}, seed=2)
+        np.testing.assert_array_equal(plan.configurations, alone.configurations)
+        np.testing.assert_array_equal(plan.chain_configurations, alone.chain_configurations)
+        assert plan.success == alone.success and plan.reason == alone.reason
+        if plan.success:
+            assert recheck(hgaplan.load_scenario({**doc, "goal": goal}), plan) == (0, 0)
+    # A reusable planner, and goals given with their postures.
+    posture = many[0].configurations[-1].tolist()
+    again = hgaplan.planner(seed=2).plan_many(s, [{"goal": goals[0], "goal_configuration": posture}])
+    np.testing.assert_array_equal(again[0].configurations[-1], posture)
+    # A bad goal is named before anything is planned.
+    with pytest.raises(hgaplan.ScenarioError, match=r"goals\[1\]: goal: \[100, 100\] is outside the workspace"):
+        hgaplan.plan_many(s, [goals[0], [100, 100]])
+    with pytest.raises(hgaplan.ScenarioError, match=r"goals\[0\]: unknown key \"goals\""):
+        hgaplan.plan_many(s, [{"goals": [0, 0]}])
+    with pytest.raises(hgaplan.ScenarioError, match=r"goals\[0\]: expected a point \[x, y\], got 3"):
+        hgaplan.plan_many(s, [[0, 1, 2]])

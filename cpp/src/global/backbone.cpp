@@ -1,6 +1,7 @@
 // Body-aware global planning: channels (homotopy classes of the body), their taut backbones,
 // the tip route the body can follow, and postures fitted along a backbone.
 #include "hgaplan/global/backbone.hpp"
+#include "hgaplan/global/decomposition_cache.hpp"
 
 #include "funnel.hpp"
 #include "hgaplan/kinematics/forward.hpp"
@@ -557,7 +558,7 @@ std::optional<Polygon> base_cut(const Robot& robot, const Bounds& bounds) {
 // is no alternative (std::nullopt, `global` untouched).
 std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                          const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                         bool cut_base, const std::vector<BodyGuide>* tried) {
+                                         bool cut_base, const std::vector<BodyGuide>* tried, DecompositionCache* cache) {
     BodyGuide guide;
     if (!global.found() || joints.size() < 2) return tried ? std::nullopt : std::optional<BodyGuide>(guide);
     const Decomposition& d = global.decomposition;
@@ -578,8 +579,15 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         const Decomposition* body_d = nullptr;
         Channel body;  // the start's body in body_d
     };
-    std::optional<Decomposition> cut_d;
-    Workspace cut_ws;  // the workspace with the cut, when searched with it
+    std::shared_ptr<const Decomposition> cut_d;
+    std::optional<Polygon> slit;  // the cut, when searched with it
+    // A decomposition of the workspace with `extra` obstacles: the cache's, or made here.
+    auto decomposed = [&](const std::vector<Polygon>& extra) -> std::shared_ptr<const Decomposition> {
+        if (cache) return cache->get(workspace, extra);
+        Workspace with = workspace;
+        with.obstacles.insert(with.obstacles.end(), extra.begin(), extra.end());
+        return std::make_shared<const Decomposition>(decompose(with));
+    };
     std::vector<Search> searches;
     const double core = std::min({0.25 * reach, 0.7 * (tip - base).norm(), 0.7 * (goal - base).norm()});
     auto add_searches = [&](bool cut, const Decomposition& body_d, const Channel& on) {
@@ -587,11 +595,9 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         searches.push_back({false, cut, &body_d, on});
     };
     if (cut_base) {
-        if (const std::optional<Polygon> slit = base_cut(robot, workspace.bounds)) {
-            cut_ws = workspace;
-            cut_ws.obstacles.push_back(*slit);
+        if ((slit = base_cut(robot, workspace.bounds))) {
             try {
-                cut_d = decompose(cut_ws);
+                cut_d = decomposed({*slit});
                 if (const std::optional<Channel> on = channel_of_polyline(*cut_d, joints)) add_searches(true, *cut_d, *on);
             } catch (const std::exception&) {
                 cut_d.reset();  // a degenerate cut: plan without it
@@ -613,11 +619,12 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
     for (std::size_t i = 0; i < searches.size() && !route; ++i) {
         const Search& s = searches[i];
         if (s.round_disc) {
-            Workspace cored = s.cut ? cut_ws : workspace;
-            cored.obstacles.push_back(disc(base, core, workspace.bounds));
+            std::vector<Polygon> extra;
+            if (s.cut) extra.push_back(*slit);
+            extra.push_back(disc(base, core, workspace.bounds));
             try {
-                const Decomposition around = decompose(cored);
-                route = find_body_route(around, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
+                const std::shared_ptr<const Decomposition> around = decomposed(extra);
+                route = find_body_route(*around, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
             } catch (const std::exception&) {
                 route.reset();  // a degenerate clipped disc: the next search
             }
@@ -696,14 +703,16 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
 }  // namespace
 
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
-                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base) {
-    return *guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, nullptr);
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base,
+                     DecompositionCache* cache) {
+    return *guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, nullptr, cache);
 }
 
 std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                                 const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                                const std::vector<BodyGuide>& tried, bool cut_base) {
-    return guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, &tried);
+                                                const std::vector<BodyGuide>& tried, bool cut_base,
+                                                DecompositionCache* cache) {
+    return guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, &tried, cache);
 }
 
 }  // namespace hgaplan

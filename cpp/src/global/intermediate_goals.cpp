@@ -1,5 +1,6 @@
 // Intermediate goals along the route, and the whole global planning query.
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/decomposition_cache.hpp"
 #include "hgaplan/global/global_planner.hpp"
 
 #include <cmath>
@@ -54,10 +55,10 @@ std::vector<Vec2> intermediate_goals(const Route& route, double spacing) {
 }
 
 GlobalPath plan_global_path(const Workspace& workspace, const Vec2& start, const Vec2& goal, RouteKind kind,
-                            double spacing) {
+                            double spacing, DecompositionCache* cache) {
     check_spacing(spacing);
     GlobalPath path;
-    path.decomposition = decompose(workspace);
+    path.decomposition = cache ? *cache->get(workspace) : decompose(workspace);
     path.start_region = path.decomposition.locate(start);
     path.goal_region = path.decomposition.locate(goal);
     if (path.start_region < 0 || path.goal_region < 0) return path;

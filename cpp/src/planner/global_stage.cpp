@@ -25,19 +25,21 @@ std::vector<Vec2> start_joints(const Scenario& scenario) {
 }  // namespace
 
 std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
-                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried) {
+                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried,
+                                                  DecompositionCache* cache) {
     if (!options.body_guidance || options.genetic.mode != GaMode::hga || !first.path.found()) return std::nullopt;
     GlobalStage stage;
     stage.path = first.path;
     std::optional<BodyGuide> guide =
         alternative_body_guide(stage.path, scenario.workspace, scenario.robot, start_joints(scenario),
-                               options.global.route, resolved_ig_spacing(options, scenario.robot), tried, options.base_cut);
+                               options.global.route, resolved_ig_spacing(options, scenario.robot), tried, options.base_cut,
+                               cache);
     if (!guide) return std::nullopt;
     stage.guide = std::move(*guide);
     return stage;
 }
 
-GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options) {
+GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options, DecompositionCache* cache) {
     const Robot& robot = scenario.robot;
     const std::size_t k = robot.dof();
     const double spacing = resolved_ig_spacing(options, robot);
@@ -45,10 +47,10 @@ GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& op
     forward_into(robot, scenario.start.data(), xy.data());
     const Vec2 start_point(xy[2 * k], xy[2 * k + 1]);
     GlobalStage stage;
-    stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing);
+    stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing, cache);
     if (options.body_guidance && options.genetic.mode == GaMode::hga) {
         stage.guide = guide_body(stage.path, scenario.workspace, robot, start_joints(scenario), options.global.route, spacing,
-                                 options.base_cut);
+                                 options.base_cut, cache);
     }
     return stage;
 }

@@ -147,7 +147,8 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         report(Progress::Event::global_done);
     }
     const Clock::time_point tg = Clock::now();
-    const GlobalStage stage = shortcut ? GlobalStage{} : plan_global_stage(scenario, opts);
+    DecompositionCache& decompositions = problem.decompositions();
+    const GlobalStage stage = shortcut ? GlobalStage{} : plan_global_stage(scenario, opts, &decompositions);
     const GlobalPath& global = stage.path;
     const BodyGuide& guide = stage.guide;
     if (!shortcut) {
@@ -217,7 +218,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         auto other_route_exists = [&] {
             if (!looked) {
                 looked = true;
-                next_route = plan_alternative_stage(scenario, opts, stage, tried);
+                next_route = plan_alternative_stage(scenario, opts, stage, tried, &decompositions);
             }
             return next_route.has_value();
         };
@@ -249,7 +250,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
             if (tried.size() == 1 && looked)
                 other = std::move(next_route);  // the one looked for at the first chain's share
             else
-                other = plan_alternative_stage(scenario, opts, stage, tried);
+                other = plan_alternative_stage(scenario, opts, stage, tried, &decompositions);
             next_route.reset();
             if (!other) break;
             tried.push_back(other->guide);
@@ -376,6 +377,23 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     progress.elapsed = plan.timings.total_seconds;
     report(Progress::Event::verified);
     return plan;
+}
+
+std::vector<Plan> Planner::plan_many(const Problem& problem, const std::vector<Goal>& goals, const PlanControl& control) {
+    // Every goal validated first, so that a bad one is refused before hours of planning.
+    std::vector<Problem> problems;
+    problems.reserve(goals.size());
+    for (std::size_t g = 0; g < goals.size(); ++g) {
+        try {
+            problems.push_back(problem.with_goal(goals[g].point, goals[g].configuration));
+        } catch (const ScenarioError& e) {
+            throw ScenarioError("goals[" + std::to_string(g) + "]: " + e.what());
+        }
+    }
+    std::vector<Plan> plans;
+    plans.reserve(goals.size());
+    for (const Problem& p : problems) plans.push_back(plan(p, control));
+    return plans;
 }
 
 Plan plan(const Scenario& scenario, const PlanControl& control) {

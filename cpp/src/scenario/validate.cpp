@@ -3,6 +3,7 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/geometry/polygon_ops.hpp"
+#include "hgaplan/global/decomposition_cache.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
@@ -120,6 +121,11 @@ void validate_robot(const Scenario& s) {
 
 }  // namespace
 
+// The goal's part of validation, apart for Problem::with_goal: the point (before the checker
+// is built, in the order the messages have always come), then its posture.
+void validate_goal_point(const Scenario& s);
+void validate_goal_configuration(const Scenario& s, const CollisionChecker& checker);
+
 std::shared_ptr<const CollisionChecker> validated_checker(const Scenario& s) {
     validate_bounds(s.workspace.bounds);
     if (s.workspace.obstacles.size() > ScenarioLimits::max_obstacles) fail("obstacles", "too many obstacles");
@@ -146,6 +152,21 @@ std::shared_ptr<const CollisionChecker> validated_checker(const Scenario& s) {
         }
     }
 
+    validate_goal_point(s);
+    s.options.validate();
+
+    // The geometry is valid from here on, so the checker (its convex partition) can be built;
+    // it is the one the prepared problem keeps.
+    auto shared = std::make_shared<const CollisionChecker>(s.workspace, s.robot);
+    const CollisionChecker& checker = *shared;
+    const Contact contact = checker.check(s.start.data());
+    if (contact.collides()) fail("start", "the start configuration is in collision: " + checker.describe(contact));
+    validate_goal_configuration(s, checker);
+    return shared;
+}
+
+void validate_goal_point(const Scenario& s) {
+    const Robot& r = s.robot;
     check_number(s.goal.x(), "goal[0]");
     check_number(s.goal.y(), "goal[1]");
     if (!s.workspace.bounds.contains(s.goal)) fail("goal", fmt(s.goal) + " is outside the workspace bounds");
@@ -158,16 +179,10 @@ std::shared_ptr<const CollisionChecker> validated_checker(const Scenario& s) {
     if (distance > r.reach()) {
         fail("goal", fmt(s.goal) + " is beyond reach: " + fmt(distance) + " from the base, the links reach " + fmt(r.reach()));
     }
+}
 
-    s.options.validate();
-
-    // The geometry is valid from here on, so the checker (its convex partition) can be built;
-    // it is the one the prepared problem keeps.
-    auto shared = std::make_shared<const CollisionChecker>(s.workspace, s.robot);
-    const CollisionChecker& checker = *shared;
-    const Contact contact = checker.check(s.start.data());
-    if (contact.collides()) fail("start", "the start configuration is in collision: " + checker.describe(contact));
-
+void validate_goal_configuration(const Scenario& s, const CollisionChecker& checker) {
+    const Robot& r = s.robot;
     if (s.goal_configuration) {
         const std::vector<double>& g = *s.goal_configuration;
         if (g.size() != r.dof()) {
@@ -191,12 +206,22 @@ std::shared_ptr<const CollisionChecker> validated_checker(const Scenario& s) {
                                            " from the goal " + fmt(s.goal) + " (goal_tolerance " + fmt(tolerance) + ")");
         }
     }
-    return shared;
 }
 
 void validate_scenario(const Scenario& s) { validated_checker(s); }
 
-Problem::Problem(Scenario scenario) : scenario_(std::move(scenario)), checker_(validated_checker(scenario_)) {}
+Problem::Problem(Scenario scenario)
+    : scenario_(std::move(scenario)), checker_(validated_checker(scenario_)),
+      decompositions_(std::make_shared<DecompositionCache>()) {}
+
+Problem Problem::with_goal(const Vec2& goal, std::optional<std::vector<double>> goal_configuration) const {
+    Problem p = *this;
+    p.scenario_.goal = goal;
+    p.scenario_.goal_configuration = std::move(goal_configuration);
+    validate_goal_point(p.scenario_);
+    validate_goal_configuration(p.scenario_, *checker_);
+    return p;
+}
 
 Problem Problem::with_options(const PlannerOptions& options) const {
     options.validate();

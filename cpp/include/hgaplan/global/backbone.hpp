@@ -153,8 +153,12 @@ struct BodyGuide {
 /// be; a route that keeps off the cut has the base turn the other way. It is a preference, not
 /// a constraint: the searches without the cut follow when those with it find no route (or the
 /// start's body lies across the cut), and the GA's postures may still cross it.
+///
+/// `cache`, when given, supplies the decompositions with the cut and the disc (made once for the
+/// workspace; see hgaplan/global/decomposition_cache.hpp): the guide is the same.
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
-                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base = true);
+                     const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base = true,
+                     class DecompositionCache* cache = nullptr);
 
 /// Another body route than those of `tried` (guides from guide_body or from this function; our
 /// extension, PlannerOptions::routes): the same search, with every link their routes crossed
@@ -164,6 +168,7 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
 /// tried route ends in.
 std::optional<BodyGuide> alternative_body_guide(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                                 const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                                const std::vector<BodyGuide>& tried, bool cut_base = true);
+                                                const std::vector<BodyGuide>& tried, bool cut_base = true,
+                                                class DecompositionCache* cache = nullptr);
 
 }  // namespace hgaplan

@@ -125,7 +125,9 @@ std::vector<Vec2> intermediate_goals(const Route& route, double spacing);
 /// No route (a point outside free space, or regions not connected) is a GlobalPath whose
 /// found() is false, not an exception.
 /// @throws ScenarioError for a bad spacing or obstacle (see decompose).
+/// `cache`, when given, supplies the decomposition (made once for its workspace; see
+/// hgaplan/global/decomposition_cache.hpp): the result is the same.
 GlobalPath plan_global_path(const Workspace& workspace, const Vec2& start, const Vec2& goal, RouteKind kind,
-                            double spacing);
+                            double spacing, class DecompositionCache* cache = nullptr);
 
 }  // namespace hgaplan

@@ -3,6 +3,7 @@
 /// The global stage of a plan, from a scenario and options: the one entry point the planner,
 /// `hga_plan decompose` and the Python bindings share.
 #include "hgaplan/global/backbone.hpp"
+#include "hgaplan/global/decomposition_cache.hpp"
 #include "hgaplan/global/global_planner.hpp"
 #include "hgaplan/options/options.hpp"
 #include "hgaplan/scenario/scenario.hpp"
@@ -24,13 +25,17 @@ struct GlobalStage {
 /// the mean link, as resolve_options sets it): the end effector's start point from the start
 /// configuration, plan_global_path, and, with body_guidance in hga mode, guide_body from the
 /// start posture's joints.
-GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options);
+/// `cache`, when given, supplies the decompositions (made once for the scenario's workspace): the
+/// stage is the same.
+GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options,
+                              DecompositionCache* cache = nullptr);
 
 /// A global stage on another body route than those of `tried` (see alternative_body_guide; our
 /// extension, PlannerOptions::routes), on `first`'s decomposition; std::nullopt when there is
 /// none (also without body guidance).
 std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
-                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried);
+                                                  const GlobalStage& first, const std::vector<BodyGuide>& tried,
+                                                  DecompositionCache* cache = nullptr);
 
 /// The IG spacing a plan of `robot` with `options` uses: options.global.ig_spacing, or half the
 /// mean link length.

@@ -12,6 +12,8 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 namespace hgaplan {
 
@@ -72,6 +74,19 @@ public:
 
     /// Plans a prepared problem (validated once, its checker shared) with this planner's options.
     Plan plan(const Problem& problem, const PlanControl& control = {});
+
+    /// One goal of plan_many: a point, and optionally the posture to end in.
+    struct Goal {
+        Vec2 point = Vec2::Zero();
+        std::optional<std::vector<double>> configuration;
+    };
+    /// Plans `problem` once for each goal (its own goal is not planned), from the same start:
+    /// many goals in one workspace. The checker and the workspace's decompositions are made once
+    /// and shared; each plan is the plan that plan(problem.with_goal(...)) gives (the same options
+    /// and seed), in the goals' order. `control` is used for every plan.
+    /// @throws ScenarioError naming the goal ("goals[3]: goal: ... is beyond reach ...") before
+    /// anything is planned.
+    std::vector<Plan> plan_many(const Problem& problem, const std::vector<Goal>& goals, const PlanControl& control = {});
 
 private:
     PlannerOptions options_;

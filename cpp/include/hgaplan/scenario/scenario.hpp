@@ -13,6 +13,8 @@
 
 namespace hgaplan {
 
+class DecompositionCache;
+
 /// Size limits, so that absurd input gets a message rather than exhausting memory.
 struct ScenarioLimits {
     static constexpr std::size_t max_links = 1000;
@@ -48,7 +50,9 @@ void validate_scenario(const Scenario& scenario);
 
 /// A prepared problem: a scenario validated once, with its collision checker (the convex
 /// partition of its obstacles) built once and shared by whatever plans or checks it: the
-/// Planner, the Python Scenario object, the bindings' checks. Copies share the checker.
+/// Planner, the Python Scenario object, the bindings' checks; and the decompositions of its
+/// workspace, made when a plan first needs them and shared by every later plan of it (of any
+/// goal: see with_goal and Planner::plan_many). Copies share both.
 class Problem {
 public:
     /// Validates `scenario` (as validate_scenario) and keeps the checker that validation built.
@@ -58,15 +62,24 @@ public:
     const Scenario& scenario() const { return scenario_; }
     const CollisionChecker& checker() const { return *checker_; }
     const std::shared_ptr<const CollisionChecker>& shared_checker() const { return checker_; }
+    /// The decompositions of its workspace (see hgaplan/global/decomposition_cache.hpp).
+    DecompositionCache& decompositions() const { return *decompositions_; }
 
     /// The same problem with other planner options (validated), sharing the checker: the
     /// geometry does not depend on them.
     /// @throws ScenarioError naming the option.
     Problem with_options(const PlannerOptions& options) const;
 
+    /// The same problem with another goal (and goal_configuration, or none), validated as the
+    /// scenario's goal is (in the bounds, in free space, within reach; the posture valid and on
+    /// it), sharing the checker and the decompositions: they do not depend on the goal.
+    /// @throws ScenarioError naming the field ("goal", "goal_configuration[2]").
+    Problem with_goal(const Vec2& goal, std::optional<std::vector<double>> goal_configuration = std::nullopt) const;
+
 private:
     Scenario scenario_;
     std::shared_ptr<const CollisionChecker> checker_;
+    std::shared_ptr<DecompositionCache> decompositions_;
 };
 
 /// Parses scenario format v1 (JSON) and validates it. Unknown keys are errors.
