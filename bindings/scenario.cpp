@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace py = pybind11;
@@ -53,6 +54,12 @@ struct PyContact {
     int other;
     std::string reason;
 };
+
+// robot.max_velocity or max_acceleration for Python: None when not given.
+std::optional<Eigen::VectorXd> rate_limits(const std::vector<double>& limits) {
+    if (limits.empty()) return std::nullopt;
+    return Eigen::Map<const Eigen::VectorXd>(limits.data(), static_cast<Eigen::Index>(limits.size())).eval();
+}
 
 RowMatrix ring_array(const std::vector<Vec2>& ring) {
     RowMatrix out(static_cast<Eigen::Index>(ring.size()), 2);
@@ -110,6 +117,10 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
             }
             return out;
         }, "(k, 2) array of [lo, hi] per joint, radians.")
+        .def_property_readonly("max_velocity", [](const ScenarioHandle& h) { return rate_limits(h.scenario.robot.max_velocity); },
+                               "Joint velocity limits, rad/s: a (k,) array, or None when the robot gives none.")
+        .def_property_readonly("max_acceleration", [](const ScenarioHandle& h) { return rate_limits(h.scenario.robot.max_acceleration); },
+                               "Joint acceleration limits, rad/s^2: a (k,) array, or None when the robot gives none.")
         .def_property_readonly("dof", [](const ScenarioHandle& h) { return h.scenario.robot.dof(); })
         .def_property_readonly("reach", [](const ScenarioHandle& h) { return h.scenario.robot.reach(); })
         .def_property_readonly("start", [](const ScenarioHandle& h) {

@@ -96,6 +96,16 @@ class Scenario:
     def links(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
+    def max_acceleration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:
+        """
+        Joint acceleration limits, rad/s^2: a (k,) array, or None when the robot gives none.
+        """
+    @property
+    def max_velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:
+        """
+        Joint velocity limits, rad/s: a (k,) array, or None when the robot gives none.
+        """
+    @property
     def name(self) -> str:
         ...
     @property

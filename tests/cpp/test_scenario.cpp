@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 using namespace hgaplan;
@@ -103,6 +105,50 @@ TEST_CASE("robot, start and goal checks") {
     check_error(replaced(good(), "\"goal\": [-1.5, 1.5]", "\"goal\": [-3.5, 1.5]"), "goal: [-3.5, 1.5] is beyond reach");
     check_error(replaced(good(), "\"start\": [0.1, 0.1, 0.1]", "\"start\": [-1.5, 0.0, 0.0]"), "start: the start configuration is in collision: link 2 leaves the workspace bounds");
     check_error(replaced(replaced(good(), "\"links\": [1, 1, 1]", "\"links\": [1, 1, 4]"), "\"start\": [0.1, 0.1, 0.1]", "\"start\": [0.1, 0.1, 1.1]"), "start: the start configuration is in collision: link 3 hits obstacles[0] (\"A\")");
+}
+
+TEST_CASE("joint velocity and acceleration limits: optional, one value or one per joint, written back") {
+    const Scenario none = parse_scenario(good());
+    CHECK(none.robot.max_velocity.empty());
+    CHECK(none.robot.max_acceleration.empty());
+    CHECK(scenario_to_json(none).find("max_velocity") == std::string::npos);
+
+    const std::string robot = "\"joint_limits\": [[-3.1416, 3.1416]]";
+    const Scenario one = parse_scenario(replaced(good(), robot, robot + ", \"max_velocity\": 1.5, \"max_acceleration\": [4]"));
+    CHECK(one.robot.max_velocity == std::vector<double>{1.5, 1.5, 1.5});
+    CHECK(one.robot.max_acceleration == std::vector<double>{4, 4, 4});
+    const Scenario each =
+        parse_scenario(replaced(good(), robot, robot + ", \"max_velocity\": [1, 2, 3], \"max_acceleration\": [0.5, 0.25, 8]"));
+    CHECK(each.robot.max_velocity == std::vector<double>{1, 2, 3});
+    const Scenario back = parse_scenario(scenario_to_json(each));
+    CHECK(back.robot.max_velocity == each.robot.max_velocity);
+    CHECK(back.robot.max_acceleration == each.robot.max_acceleration);
+}
+
+TEST_CASE("bad joint velocity and acceleration limits are refused naming the field and the joint") {
+    const std::string robot = "\"joint_limits\": [[-3.1416, 3.1416]]";
+    const auto with = [&](const std::string& extra) { return replaced(good(), robot, robot + ", " + extra); };
+    check_error(with("\"max_velocity\": [1, 1, 0]"), "robot.max_velocity[2]: joint 3's velocity limit must be a finite number > 0, got 0");
+    check_error(with("\"max_velocity\": [1, -2, 1]"), "robot.max_velocity[1]: joint 2's velocity limit must be a finite number > 0, got -2");
+    check_error(with("\"max_acceleration\": [1, 1, 1, 1]"), "robot.max_acceleration: expected 1 or 3 values, got 4");
+    check_error(with("\"max_acceleration\": []"), "robot.max_acceleration: expected 1 or 3 values, got 0");
+    check_error(with("\"max_acceleration\": 0"), "robot.max_acceleration: the acceleration limit of every joint must be a finite number > 0, got 0");
+    check_error(with("\"max_velocity\": [0]"), "robot.max_velocity[0]: joint 1's velocity limit must be a finite number > 0, got 0");
+    check_error(with("\"max_velocity\": [1, \"fast\", 1]"), "robot.max_velocity[1]: expected a number, got a string");
+    check_error(with("\"max_velocity\": \"fast\""), "robot.max_velocity: expected a number or an array of numbers");
+    check_error(with("\"max_velocity\": [1, 1e400, 1]"), "number overflow");
+    check_error(with("\"max_velocity\": [1, 2e9, 1]"), "robot.max_velocity[1]: magnitude 2e+09 is too large");
+
+    // A Scenario built in C++ is validated too, by index, including NaN and infinity.
+    Scenario s = parse_scenario(good());
+    s.robot.max_velocity = {1.0, std::nan(""), 1.0};
+    CHECK_THROWS_WITH_AS(validate_scenario(s), doctest::Contains("robot.max_velocity[1]: joint 2's velocity limit must be a finite number > 0, got nan"),
+                         ScenarioError);
+    s.robot.max_velocity = {1.0, 1.0, std::numeric_limits<double>::infinity()};
+    CHECK_THROWS_WITH_AS(validate_scenario(s), doctest::Contains("robot.max_velocity[2]: joint 3's velocity limit must be a finite number > 0, got inf"),
+                         ScenarioError);
+    s.robot.max_velocity = {1.0, 1.0};
+    CHECK_THROWS_WITH_AS(validate_scenario(s), doctest::Contains("robot.max_velocity: expected 1 or 3 values, got 2"), ScenarioError);
 }
 
 TEST_CASE("planner options are range-checked by name") {

@@ -151,3 +151,49 @@ def test_repr_names_the_scenario_its_links_and_obstacles():
     assert repr(s) == "Scenario('three_obstacles', 6 links (reach 6), 3 obstacles, goal [-3.5, 4])"
     one = load_with(lambda d: d.update(name='a "quoted"\nname', obstacles=d["obstacles"][:1]))
     assert repr(one).startswith("Scenario('a \"quoted\"\\nname', 6 links (reach 6), 1 obstacle, ")
+
+
+# --- the robot's joint velocity and acceleration limits (optional; hgaplan.timing uses them) ------
+
+
+def test_joint_rate_limits_are_optional_and_expanded_to_every_joint():
+    s = hgaplan.load_scenario(example())
+    assert s.max_velocity is None and s.max_acceleration is None
+    s = load_with(lambda d: d["robot"].update(max_velocity=1.5, max_acceleration=[2.0]))
+    assert s.max_velocity.tolist() == [1.5] * 6 and s.max_acceleration.tolist() == [2.0] * 6
+    each = [0.5, 1, 1.5, 2, 2.5, 3]
+    s = load_with(lambda d: d["robot"].update(max_velocity=each, max_acceleration=each[::-1]))
+    assert s.max_velocity.tolist() == each and s.max_acceleration.tolist() == each[::-1]
+    # The scenario writer writes them back (one per joint), and they read back the same.
+    again = hgaplan.load_scenario(s.to_json())
+    assert again.max_velocity.tolist() == each and again.max_acceleration.tolist() == each[::-1]
+    assert json.loads(s.to_json())["robot"]["max_velocity"] == each
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"max_velocity": [1, 1, 0, 1, 1, 1]}, r"robot.max_velocity\[2\]: joint 3's velocity limit must be a finite number > 0, got 0$"),
+        ({"max_velocity": [1, -0.5, 1, 1, 1, 1]}, r"robot.max_velocity\[1\]: joint 2's velocity limit must be a finite number > 0, got -0.5$"),
+        ({"max_acceleration": 0}, r"robot.max_acceleration: the acceleration limit of every joint must be a finite number > 0, got 0$"),
+        ({"max_acceleration": [-1]}, r"robot.max_acceleration\[0\]: joint 1's acceleration limit must be a finite number > 0, got -1$"),
+        ({"max_acceleration": [1, 1, 1, 1]}, r"robot.max_acceleration: expected 1 or 6 values, got 4$"),
+        ({"max_velocity": [1, 1, math.nan, 1, 1, 1]}, r"robot.max_velocity\[2\]: must be a finite number, got nan"),
+        ({"max_velocity": math.inf}, r"robot.max_velocity: must be a finite number, got inf"),
+        ({"max_velocity": [1, 1, 1, 1, "fast", 1]}, r"robot.max_velocity\[4\]: expected a number, got a string"),
+        ({"max_velocity": {"all": 1}}, r"robot.max_velocity: expected a number or an array of numbers"),
+        ({"max_velocity": True}, r"robot.max_velocity: expected a number or an array of numbers .*got a boolean"),
+    ],
+    ids=["zero", "negative", "zero-for-all", "negative-single", "wrong-count", "nan", "infinity", "wrong-type-item",
+         "wrong-type", "boolean"],
+)
+def test_bad_joint_rate_limits_are_refused_naming_the_field(change, message):
+    with pytest.raises(hgaplan.ScenarioError, match=message):
+        load_with(lambda d: d["robot"].update(change))
+
+
+def test_non_finite_joint_rate_limits_in_json_text_are_refused():
+    text = json.dumps({**example(), "robot": {**example()["robot"], "max_velocity": 1}}).replace(
+        '"max_velocity": 1', '"max_velocity": [1, 1, 1, 1, 1e999, 1]')
+    with pytest.raises(hgaplan.ScenarioError, match="number overflow"):
+        hgaplan.load_scenario(text)

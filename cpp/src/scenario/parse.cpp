@@ -236,6 +236,27 @@ json options_json(const PlannerOptions& o) {
     return out;
 }
 
+/// robot.max_velocity or robot.max_acceleration: one number for every joint, or an array of 1 or
+/// k numbers, expanded to k. Whether each is > 0 is checked by validate(), by index; a bare number
+/// is checked here, where its message can name the field without an index.
+std::vector<double> joint_rate_limits(const json& v, const std::string& where, const std::string& what, std::size_t k) {
+    if (v.is_number()) {
+        const double x = number(v, where);
+        if (!(x > 0)) {
+            std::ostringstream s;
+            s << "the " << what << " limit of every joint must be a finite number > 0, got " << x;
+            fail(where, s.str());
+        }
+        return std::vector<double>(k, x);
+    }
+    if (!v.is_array()) fail(where, "expected a number or an array of numbers (one per joint), got " + type_name(v));
+    if (v.size() != 1 && v.size() != k)
+        fail(where, "expected 1 or " + std::to_string(k) + " values, got " + std::to_string(v.size()));
+    std::vector<double> out = numbers(v, where, ScenarioLimits::max_links);
+    if (out.size() == 1) out.assign(k, out.front());
+    return out;
+}
+
 Scenario read_scenario(const json& doc) {
     expect_object(doc, "", {"name", "workspace", "obstacles", "robot", "start", "goal", "goal_configuration", "planner", "format"},
                   {"workspace", "robot", "start", "goal"});
@@ -285,7 +306,8 @@ Scenario read_scenario(const json& doc) {
     }
 
     const json& r = doc["robot"];
-    expect_object(r, "robot", {"base", "links", "width", "joint_limits", "self_collision"}, {"links"});
+    expect_object(r, "robot", {"base", "links", "width", "joint_limits", "self_collision", "max_velocity", "max_acceleration"},
+                  {"links"});
     if (r.contains("base")) s.robot.base = point(r["base"], "robot.base");
     s.robot.links = numbers(r["links"], "robot.links", ScenarioLimits::max_links);
     if (r.contains("width")) s.robot.width = number(r["width"], "robot.width");
@@ -308,6 +330,9 @@ Scenario read_scenario(const json& doc) {
     } else {
         s.robot.limits.assign(k, JointLimit{});
     }
+    if (r.contains("max_velocity")) s.robot.max_velocity = joint_rate_limits(r["max_velocity"], "robot.max_velocity", "velocity", k);
+    if (r.contains("max_acceleration"))
+        s.robot.max_acceleration = joint_rate_limits(r["max_acceleration"], "robot.max_acceleration", "acceleration", k);
 
     s.start = numbers(doc["start"], "start", ScenarioLimits::max_links);
     s.goal = point(doc["goal"], "goal");
@@ -378,6 +403,13 @@ std::string scenario_to_json(const Scenario& s) {
     }
     json limits = json::array();
     for (const JointLimit& l : s.robot.limits) limits.push_back({l.lo, l.hi});
+    json robot{{"base", {s.robot.base.x(), s.robot.base.y()}},
+               {"links", s.robot.links},
+               {"width", s.robot.width},
+               {"joint_limits", limits},
+               {"self_collision", s.robot.self_collision}};
+    if (!s.robot.max_velocity.empty()) robot["max_velocity"] = s.robot.max_velocity;
+    if (!s.robot.max_acceleration.empty()) robot["max_acceleration"] = s.robot.max_acceleration;
     json planner = options_json(s.options);
     // Unset optionals are omitted so the document reads back to the same options.
     for (const OptionRecord& r : option_table()) {
@@ -387,12 +419,7 @@ std::string scenario_to_json(const Scenario& s) {
     json doc{{"name", s.name},
              {"workspace", {{"bounds", {b.xmin, b.ymin, b.xmax, b.ymax}}}},
              {"obstacles", obstacles},
-             {"robot",
-              {{"base", {s.robot.base.x(), s.robot.base.y()}},
-               {"links", s.robot.links},
-               {"width", s.robot.width},
-               {"joint_limits", limits},
-               {"self_collision", s.robot.self_collision}}},
+             {"robot", robot},
              {"start", s.start},
              {"goal", {s.goal.x(), s.goal.y()}},
              {"planner", planner}};

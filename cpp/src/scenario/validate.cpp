@@ -110,6 +110,21 @@ void validate_robot(const Scenario& s) {
         }
         if (r.limits[i].hi - r.limits[i].lo > 4 * M_PI + 1e-9) fail(where, joint + "range spans more than 4 pi radians");
     }
+    const auto check_rates = [&](const std::vector<double>& limits, const std::string& field, const std::string& what) {
+        if (limits.empty()) return;  // not given
+        if (limits.size() != r.links.size()) {
+            fail(field, "expected 1 or " + std::to_string(r.links.size()) + " values, got " + std::to_string(limits.size()));
+        }
+        for (std::size_t i = 0; i < limits.size(); ++i) {
+            // `!(x > 0)` also refuses NaN.
+            if (!finite(limits[i]) || !(limits[i] > 0)) {
+                fail(field + "[" + std::to_string(i) + "]", "joint " + std::to_string(i + 1) + "'s " + what +
+                                                                " limit must be a finite number > 0, got " + fmt(limits[i]));
+            }
+        }
+    };
+    check_rates(r.max_velocity, "robot.max_velocity", "velocity");
+    check_rates(r.max_acceleration, "robot.max_acceleration", "acceleration");
     check_number(r.base.x(), "robot.base[0]");
     check_number(r.base.y(), "robot.base[1]");
     if (!ws.bounds.contains(r.base)) fail("robot.base", fmt(r.base) + " is outside the workspace bounds");

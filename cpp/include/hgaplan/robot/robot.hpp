@@ -26,6 +26,12 @@ struct Robot {
     std::vector<JointLimit> limits;
     /// Non-adjacent links may not cross each other.
     bool self_collision = true;
+    /// Joint velocity limits, rad/s, one per joint, each finite and > 0; empty when the scenario
+    /// gives none (the scenario's single value is expanded to all joints). The planner does not
+    /// use them: they are what a timed trajectory (Python's hgaplan.timing) is held to.
+    std::vector<double> max_velocity;
+    /// Joint acceleration limits, rad/s^2, as max_velocity.
+    std::vector<double> max_acceleration;
 
     std::size_t dof() const { return links.size(); }
     /// Sum of the link lengths: no point of the arm is farther from the base.
