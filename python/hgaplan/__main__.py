@@ -18,11 +18,10 @@ def demo(argv: list[str]) -> int:
     parser.add_argument("--mode", choices=["hga", "conventional"], default=None)
     args = parser.parse_args(argv)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
     import hgaplan
     from hgaplan import plotting
+
+    plotting.require_matplotlib("python -m hgaplan demo").use("Agg")
     from hgaplan.experiments import PlanProgress
 
     options = {k: v for k, v in (("seed", args.seed), ("mode", args.mode)) if v is not None}
@@ -98,6 +97,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         return 0 if argv else 2
     command, rest = argv[0], argv[1:]
     from hgaplan import ScenarioError
+    from hgaplan._extras import MissingExtra
 
     try:
         if command == "demo":
@@ -112,7 +112,7 @@ def main(argv: Optional[list[str]] = None) -> int:
             from hgaplan import bench
 
             return bench.main(rest)
-    except ScenarioError as e:
+    except (ScenarioError, MissingExtra) as e:
         print(f"hgaplan: error: {e}", file=sys.stderr)
         return 2
     print(f"hgaplan: error: unknown command {command!r} (try --help)", file=sys.stderr)

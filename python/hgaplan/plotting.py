@@ -1,4 +1,5 @@
-"""Plotting helpers (matplotlib, an optional dependency: ``pip install hgaplan[plot]``).
+"""Plotting helpers (matplotlib, an optional dependency: ``pip install hgaplan[plot]``; without
+it every drawing function raises hgaplan._extras.MissingExtra, a ModuleNotFoundError, saying so).
 
 Every function draws on a given ``matplotlib.axes.Axes`` and returns it, or builds a
 ``matplotlib.figure.Figure`` without pyplot, so library code never touches the global pyplot
@@ -10,9 +11,12 @@ Sections: the workspace; the global planner (the paper's Figures 2 to 4); the lo
 
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence, Tuple
+import functools
+from typing import Any, Callable, Optional, Sequence, Tuple, TypeVar
 
 import numpy as np
+
+from ._extras import require
 
 __all__ = [
     "plot_workspace",
@@ -29,6 +33,7 @@ __all__ = [
     "save_plan_animation",
     "animation_titles",
     "save_plan_html",
+    "require_matplotlib",
     "PALETTE",
 ]
 
@@ -51,6 +56,25 @@ OBSTACLE_STYLE = {"facecolor": PALETTE["obstacle_face"], "edgecolor": PALETTE["o
 LINK_STYLE = {"color": PALETTE["free_link"], "linewidth": 0.9, "zorder": 3}
 GRAPH_STYLE = {"color": "tab:orange", "linewidth": 1.0, "zorder": 4}
 ROUTE_STYLE = {"color": PALETTE["route"], "linewidth": 1.8, "linestyle": "--", "zorder": 6}
+
+
+def require_matplotlib(feature: str = "hgaplan.plotting"):
+    """The matplotlib module, or MissingExtra naming ``feature``: ``pip install 'hgaplan[plot]'``."""
+    return require("matplotlib", "plot", feature)
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _needs_matplotlib(function: _F) -> _F:
+    """The function raises MissingExtra (naming it) before anything else when matplotlib is missing."""
+
+    @functools.wraps(function)
+    def checked(*args, **kwargs):
+        require_matplotlib(f"hgaplan.plotting.{function.__name__}")
+        return function(*args, **kwargs)
+
+    return checked  # type: ignore[return-value]
 
 
 def _geometry(scene: Any) -> Tuple[Tuple[float, float, float, float], list]:
@@ -77,6 +101,7 @@ def _region_centres(decomposition) -> np.ndarray:
 # --- the workspace ---------------------------------------------------------------------------
 
 
+@_needs_matplotlib
 def plot_workspace(scene: Any, ax=None, *, names: bool = False):
     """The walls and the obstacles. ``scene`` is a Scenario or a ``(bounds, obstacles)`` pair."""
     from matplotlib.patches import Polygon as PolygonPatch
@@ -100,6 +125,7 @@ def plot_workspace(scene: Any, ax=None, *, names: bool = False):
 # --- the global planner: the paper's Figures 2 (free links), 3 (graph) and 4 (route) ----------
 
 
+@_needs_matplotlib
 def plot_decomposition(decomposition, ax=None, *, numbers: bool = True, fill: bool = False):
     """Free links and the regions they cut out, regions numbered V1, V2, ... (Figure 2)."""
     from matplotlib.collections import LineCollection
@@ -119,6 +145,7 @@ def plot_decomposition(decomposition, ax=None, *, numbers: bool = True, fill: bo
     return ax
 
 
+@_needs_matplotlib
 def plot_graph(decomposition, ax=None, *, highlight: Optional[Sequence[int]] = None, labels: bool = False):
     """The graph G over the regions (Figure 3): a node per region, an edge per free link drawn
     through the link's midpoint. ``highlight``: link indices to draw in bold (a route's links)."""
@@ -148,6 +175,7 @@ def plot_graph(decomposition, ax=None, *, highlight: Optional[Sequence[int]] = N
     return ax
 
 
+@_needs_matplotlib
 def plot_route(route_points, ax=None, *, intermediate_goals=None, start=None, goal=None):
     """The route, dashed (Figure 4), with optional intermediate goals as dots."""
     ax = _new_axes(ax)
@@ -168,6 +196,7 @@ def plot_route(route_points, ax=None, *, intermediate_goals=None, start=None, go
     return ax
 
 
+@_needs_matplotlib
 def global_path_figure(scene: Any, path=None, *, kind: Optional[str] = None, figsize=(15.0, 4.2)):
     """A Figure with the paper's Figures 2, 3 and 4 side by side for a Scenario (``path``: a
     GlobalPath, computed with ``hgaplan.plan_global_path(scene, kind)`` when omitted)."""
@@ -212,6 +241,7 @@ def arm_points(scenario: Any, q) -> np.ndarray:
     return np.asarray(scenario.forward(np.asarray(q, dtype=float)), dtype=float)
 
 
+@_needs_matplotlib
 def plot_arm(scenario: Any, q, ax=None, *, color="tab:blue", alpha: float = 1.0, linewidth: Optional[float] = None,
              joints: bool = True, zorder: int = 7):
     """One configuration of the arm: links as lines (bars drawn at their width), joints as dots."""
@@ -250,6 +280,7 @@ def _goal(scenario: Any, ax, label: bool) -> None:
             markersize=13, zorder=9, label="goal" if label else None)
 
 
+@_needs_matplotlib
 def plot_plan(scenario: Any, plan: Any, ax=None, *, every: int = 1, rows: Optional[Sequence[int]] = None,
               route: bool = True, names: bool = False, legend: bool = True):
     """The workspace, the route and its intermediate goals, and the arm's configurations overlaid,
@@ -308,10 +339,11 @@ def _legend(ax) -> None:
     ax.legend(handles, labels, loc="best", fontsize=7, framealpha=0.85)
 
 
+@_needs_matplotlib
 def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(9.0, 4.4), title: Optional[str] = None,
                 legend: bool = True):
     """A Figure of the whole trajectory (see plot_plan), titled with the outcome, the IGs and the
-    plan's time."""
+    plan's time; a long title (a failed plan's reason) is wrapped to stay within the figure."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=figsize, layout="constrained")
@@ -320,7 +352,7 @@ def plan_figure(scenario: Any, plan: Any, *, every: int = 1, figsize=(9.0, 4.4),
     if title is None:
         name = getattr(scenario, "name", "") or "plan"
         title = f"{name}: {_outcome(plan)}"
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=9, wrap=True)
     return fig
 
 
@@ -345,6 +377,7 @@ def _ms(seconds: float) -> str:
     return f"{seconds * 1000:.3g} ms" if seconds < 10 else f"{seconds:.3g} s"
 
 
+@_needs_matplotlib
 def save_plan_figure(scenario: Any, plan: Any, path, *, dpi: int = 150, **kwargs) -> None:
     """Writes plan_figure(scenario, plan, **kwargs) to ``path`` (PNG, SVG, PDF by its suffix)."""
     plan_figure(scenario, plan, **kwargs).savefig(path, dpi=dpi)
@@ -384,11 +417,13 @@ def animation_titles(scenario: Any, plan: Any, frames_per_motion: int = 4) -> li
     return titles
 
 
+@_needs_matplotlib
 def save_plan_animation(scenario: Any, plan: Any, path, *, frames_per_motion: int = 4, fps: float = 12.0,
                         figsize=(7.6, 4.0), dpi: int = 80, trail: bool = True, legend: bool = True) -> int:
     """An animated GIF of the arm moving along the plan, in the colours of the picture (PALETTE),
     titled with the IG the arm is moving to and the plan's time (Pillow writes it; matplotlib's
     Agg canvas renders each frame, no pyplot). Returns the number of frames."""
+    require("PIL", "plot", "hgaplan.plotting.save_plan_animation (GIF frames by Pillow)")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from PIL import Image
