@@ -17,7 +17,7 @@ APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-v
 # pybind11 >= 2.12 comes from PyPI: Debian 12's 2.10 crashes with numpy 2 when returning Eigen arrays.
 PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
 PIP_RUN=("matplotlib>=3.5" "pillow>=9" "tqdm>=4.60")
-PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6" "dask[distributed]")
+PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6" "dask[distributed]" "toppra>=0.6")
 # The plan viewer's test loads the page in a real headless browser (tests/python/test_viewer.py).
 APT_TEST=(chromium)
 

@@ -1,5 +1,5 @@
-"""python -m hgaplan <command>: demo, view (the HTML plan viewer), reproduce (the paper's experiments),
-bench (the suite)."""
+"""python -m hgaplan <command>: demo, view (the HTML plan viewer), retime (a timed trajectory),
+reproduce (the paper's experiments), bench (the suite)."""
 
 from __future__ import annotations
 
@@ -80,9 +80,54 @@ def view(argv: list[str]) -> int:
     return 0
 
 
+def retime(argv: list[str]) -> int:
+    """Time a plan (or any path of configurations) under joint velocity and acceleration limits
+    by TOPP-RA and write the timed trajectory: times, positions, velocities and accelerations,
+    sampled every --sample-period seconds, each chord between two samples certified by the
+    motion check. Needs toppra: pip install 'hgaplan[timing]'."""
+    from hgaplan.timing import DEFAULT_SAMPLE_PERIOD
+
+    parser = argparse.ArgumentParser(prog="python -m hgaplan retime", description=retime.__doc__)
+    parser.add_argument("scenario", help="the scenario JSON file (or a built-in example's name)")
+    parser.add_argument("plan", help="a result JSON file of hga_plan plan -o (or the demo), or a JSON file with "
+                                     "\"configurations\": rows of joint angles")
+    parser.add_argument("-o", "--output", type=Path, required=True, help="the timed trajectory JSON file to write")
+    parser.add_argument("--max-velocity", type=float, nargs="+", default=None, metavar="RAD_PER_S",
+                        help="joint velocity limit: one value or one per joint (default: the robot's max_velocity)")
+    parser.add_argument("--max-acceleration", type=float, nargs="+", default=None, metavar="RAD_PER_S2",
+                        help="joint acceleration limit: one value or one per joint (default: the robot's "
+                             "max_acceleration)")
+    parser.add_argument("--sample-period", type=float, default=DEFAULT_SAMPLE_PERIOD, metavar="SECONDS",
+                        help=f"seconds between samples (default {DEFAULT_SAMPLE_PERIOD:g}, "
+                             f"{1 / DEFAULT_SAMPLE_PERIOD:g} Hz)")
+    args = parser.parse_args(argv)
+
+    import hgaplan
+    from hgaplan.timing import retime as retime_path
+    from hgaplan.viewer import load_path_document
+
+    source = args.scenario
+    if not Path(source).exists() and source in hgaplan.examples():
+        source = hgaplan.example_path(source)
+    scenario = hgaplan.load_scenario(source)
+    doc = load_path_document(args.plan)
+    one = lambda values: values[0] if values is not None and len(values) == 1 else values  # noqa: E731
+    timed = retime_path(scenario, doc["configurations"], max_velocity=one(args.max_velocity),
+                        max_acceleration=one(args.max_acceleration), sample_period=args.sample_period,
+                        plan=doc if "per_goal" in doc else None)
+    args.output.write_text(timed.to_json(), encoding="utf-8")
+    stops = f", stops at configurations {', '.join(str(i + 1) for i in timed.stops)}" if timed.stops else ""
+    print(f"timed: {timed.duration:.3f} s, {timed.samples} samples every {timed.sample_period:g} s; "
+          f"{timed.blended} of {timed.corners} corners blended ({timed.tightened} tightened){stops}; "
+          f"{timed.chords} chords certified; {timed.seconds * 1000:.0f} ms")
+    print(f"  written: {args.output}")
+    return 0
+
+
 COMMANDS = {
     "demo": "plan a built-in example, write JSON, PNG, GIF and the HTML viewer",
-    "view": "write the HTML plan viewer for a scenario and its plans",
+    "view": "write the HTML plan viewer for a scenario and its plans (or timed trajectories)",
+    "retime": "time a plan under joint velocity and acceleration limits (TOPP-RA), certified",
     "reproduce": "run the paper's experiments and write the report",
     "bench": "run the benchmark suite (hgaplan vs OMPL) and write the report",
 }
@@ -98,12 +143,15 @@ def main(argv: Optional[list[str]] = None) -> int:
     command, rest = argv[0], argv[1:]
     from hgaplan import ScenarioError
     from hgaplan._extras import MissingExtra
+    from hgaplan.timing import TimingFailed
 
     try:
         if command == "demo":
             return demo(rest)
         if command == "view":
             return view(rest)
+        if command == "retime":
+            return retime(rest)
         if command == "reproduce":
             from hgaplan import reproduce
 
@@ -115,6 +163,9 @@ def main(argv: Optional[list[str]] = None) -> int:
     except (ScenarioError, MissingExtra) as e:
         print(f"hgaplan: error: {e}", file=sys.stderr)
         return 2
+    except TimingFailed as e:
+        print(f"hgaplan: error: {e}", file=sys.stderr)
+        return 1
     print(f"hgaplan: error: unknown command {command!r} (try --help)", file=sys.stderr)
     return 2
 

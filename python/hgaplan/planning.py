@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import json
+import weakref
 from typing import Any, Callable, Optional
 
 from . import _core
 from ._core import Plan, Planner
+from ._core import ScenarioError
 from .scenario import ScenarioSource, _plain, load_scenario
+from .timing import DEFAULT_SAMPLE_PERIOD
 
 ProgressCallback = Callable[[dict], Any]
 """Called on the planning thread with a dict: event ("global_done", "goal_started",
@@ -41,7 +44,9 @@ def plan(scenario: ScenarioSource, progress: Optional[ProgressCallback] = None, 
     A planning failure is a Plan with success False; bad input raises ScenarioError.
     """
     handle = load_scenario(scenario)
-    return _core._plan(handle, _options_json(options), progress)
+    result = _core._plan(handle, _options_json(options), progress)
+    _PLANNED_FOR[result] = handle
+    return result
 
 
 def planner(**options: Any) -> Planner:
@@ -49,5 +54,43 @@ def planner(**options: Any) -> Planner:
     it does); ``planner(...).plan(scenario, progress=None)`` ignores the scenario's own options."""
     return Planner(_options_json(options))
 
+
+#: The scenario each Plan of plan() or Planner.plan was made for (Plan.timed's default), held
+#: only as long as the Plan lives.
+_PLANNED_FOR: "weakref.WeakKeyDictionary[Plan, Any]" = weakref.WeakKeyDictionary()
+
+_planner_plan = Planner.plan
+
+
+def _plan_and_remember(self: Planner, scenario, *args: Any, **kwargs: Any) -> Plan:
+    result = _planner_plan(self, scenario, *args, **kwargs)
+    _PLANNED_FOR[result] = scenario
+    return result
+
+
+_plan_and_remember.__doc__ = _planner_plan.__doc__
+Planner.plan = _plan_and_remember
+
+
+def timed(self: Plan, scenario: Optional[ScenarioSource] = None, max_velocity: Any = None,
+          max_acceleration: Any = None, sample_period: float = DEFAULT_SAMPLE_PERIOD):
+    """The plan timed under joint limits: a hgaplan.timing.TimedTrajectory (``times``,
+    ``positions``, ``velocities``, ``accelerations``, ``duration``), the plan's document kept in
+    its ``plan`` for the viewer. ``scenario`` defaults to the one the plan was made for
+    (hgaplan.plan or Planner.plan); the limits (rad/s, rad/s^2, one value or one per joint) to the
+    robot's ``max_velocity`` and ``max_acceleration``. See hgaplan.timing.retime for what is
+    certified. Needs toppra: ``pip install hgaplan[timing]``."""
+    from .timing import retime
+
+    if scenario is None:
+        scenario = _PLANNED_FOR.get(self)
+        if scenario is None:
+            raise ScenarioError("scenario: this Plan was not made by hgaplan.plan or Planner.plan here: "
+                                "give the scenario it was planned for (plan.timed(scenario))")
+    return retime(scenario, self.configurations, max_velocity=max_velocity, max_acceleration=max_acceleration,
+                  sample_period=sample_period, plan=json.loads(self.to_json()))
+
+
+Plan.timed = timed
 
 __all__ = ["Plan", "Planner", "ProgressCallback", "plan", "planner"]

@@ -12,6 +12,7 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from .._core import ScenarioError
+from ..timing.trajectory import is_timed_document
 
 PlanSource = Union[dict, str, "os.PathLike[str]", Any]
 
@@ -19,15 +20,17 @@ PlanSource = Union[dict, str, "os.PathLike[str]", Any]
 _REQUIRED = ("success", "reason", "configurations", "intermediate_goals", "route", "free_links", "per_goal")
 
 
-def load_plan_document(plan: PlanSource, where: str = "plan") -> dict:
-    """The result document of ``plan``: a Plan (its ``to_json()``), a dict, or a path to a JSON
-    file. Raises ScenarioError naming the file and the missing or malformed key."""
-    if isinstance(plan, dict):
-        doc = plan
-    elif hasattr(plan, "to_json") and hasattr(plan, "configurations"):
-        doc = json.loads(plan.to_json())
-    elif isinstance(plan, (str, os.PathLike)):
-        path = Path(plan)
+def read_document(source: PlanSource, where: str = "plan") -> tuple:
+    """(document, where) of a Plan (its ``to_json()``), a TimedTrajectory (its ``to_dict()``), a
+    dict, or a path to a JSON file (``where`` is then the path). Raises ScenarioError naming it."""
+    if isinstance(source, dict):
+        doc = source
+    elif hasattr(source, "to_dict") and hasattr(source, "times"):
+        doc = source.to_dict()
+    elif hasattr(source, "to_json") and hasattr(source, "configurations"):
+        doc = json.loads(source.to_json())
+    elif isinstance(source, (str, os.PathLike)):
+        path = Path(source)
         where = str(path)
         try:
             text = path.read_text(encoding="utf-8")
@@ -38,12 +41,34 @@ def load_plan_document(plan: PlanSource, where: str = "plan") -> dict:
         except json.JSONDecodeError as e:
             raise ScenarioError(f"{where}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
     else:
-        raise ScenarioError(f"{where}: expected a Plan, a result dict or a path, got {type(plan).__name__}")
+        raise ScenarioError(f"{where}: expected a Plan, a result dict or a path, got {type(source).__name__}")
     if not isinstance(doc, dict):
         raise ScenarioError(f"{where}: a plan result is a JSON object, got {type(doc).__name__}")
+    return doc, where
+
+
+def check_plan_document(doc: dict, where: str) -> dict:
     missing = [k for k in _REQUIRED if k not in doc]
     if missing:
         raise ScenarioError(f"{where}: not a plan result (hga_plan plan -o): missing {', '.join(missing)}")
+    return doc
+
+
+def load_plan_document(plan: PlanSource, where: str = "plan") -> dict:
+    """The result document of ``plan``: a Plan (its ``to_json()``), a dict, or a path to a JSON
+    file. Raises ScenarioError naming the file and the missing or malformed key."""
+    return check_plan_document(*read_document(plan, where))
+
+
+def load_path_document(source: PlanSource, where: str = "plan") -> dict:
+    """A document with the path's ``configurations``: a plan result, the plan kept in a timed
+    trajectory document, or any JSON object with "configurations" (rows of joint angles)."""
+    doc, where = read_document(source, where)
+    if is_timed_document(doc) and isinstance(doc.get("plan"), dict):
+        doc = doc["plan"]
+    if "configurations" not in doc:
+        raise ScenarioError(f"{where}: has no \"configurations\" (a plan result of hga_plan plan -o, or rows of "
+                            "joint angles)")
     return doc
 
 
@@ -93,4 +118,5 @@ def label(doc: dict, index: int) -> str:
     return ", ".join(parts) or f"plan {index + 1}"
 
 
-__all__ = ["PlanSource", "label", "load_plan_document", "number", "points", "stopped_at"]
+__all__ = ["PlanSource", "check_plan_document", "label", "load_path_document", "load_plan_document", "number",
+           "points", "read_document", "stopped_at"]
