@@ -49,6 +49,7 @@ PALETTE = {
     "final": "#1f77b4",  # the arm: the final pose in the picture, the moving arm in the animation and viewer
     "trace": "#9467bd",  # the end effector's path through the configurations
     "goal": "#ffd700",  # the goal, a star
+    "region": "#2ca02c",  # the free regions of the decomposition (the viewer's toggle), translucent
 }
 
 OBSTACLE_STYLE = {"facecolor": PALETTE["obstacle_face"], "edgecolor": PALETTE["obstacle_edge"], "linewidth": 1.0,

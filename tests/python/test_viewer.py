@@ -181,3 +181,113 @@ def test_in_chromium_the_screenshot_shows_the_scene(scene, plans, tmp_path):
     # The free links are off by default (only their legend swatch) and drawn with the toggle on.
     links = _screenshot(tmp_path, page, "#frame=last&free_links=1", "links.png")
     assert _pixels(links, "free_link") > 10 * max(1, _pixels(plain, "free_link"))
+
+
+# --- timed plans and the free regions --------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def timed(scene, plans):
+    pytest.importorskip("toppra", reason="toppra is not installed (pip install 'hgaplan[timing]')")
+    return plans[0].timed(scene, max_velocity=1.0, max_acceleration=[2.0, 2.0, 3.0, 3.0, 4.0, 4.0])
+
+
+def test_a_timed_plan_brings_its_samples_and_a_bare_timed_path_a_panel_of_its_own(scene, plans, timed):
+    data = viewer.page_data(scene, [timed, {**json.loads(plans[0].to_json()), "timed": timed.to_dict()}])
+    for panel in data["panels"]:
+        assert panel["timed"]["times"] == timed.times.tolist()
+        assert panel["timed"]["velocities"] == timed.velocities.tolist()
+        assert panel["timed"]["max_velocity"] == [1.0] * 6
+        assert panel["configurations"] == np.asarray(plans[0].configurations).tolist()  # the plan came along
+        assert panel["success"] is True and panel["route"]
+    from hgaplan.timing import retime
+
+    bare = retime(scene, plans[0].configurations[:3], 1.0, 2.0)
+    panel = viewer.page_data(scene, bare)["panels"][0]
+    assert panel["plan"] is False and panel["label"] == "timed path 1" and panel["route"] == []
+    assert viewer.page_data(scene, plans[0])["panels"][0]["timed"] is None
+    bad = {**timed.to_dict(), "velocities": timed.velocities[:, :3].tolist()}
+    with pytest.raises(hgaplan.ScenarioError, match=r"plans\[0\]: velocities: expected rows of 6 numbers"):
+        viewer.page_data(scene, bad)
+
+
+def test_the_page_carries_the_free_regions_of_the_decomposition(scene, plans):
+    from shapely.geometry import Polygon, box
+    from shapely.ops import unary_union
+
+    regions = viewer.page_data(scene, plans[0])["scene"]["regions"]
+    assert len(regions) == hgaplan.decompose(scene).region_count
+    # Independent check: the regions tile the free space (shapely: the bounds minus the obstacles).
+    free = box(*scene.bounds).difference(unary_union([Polygon(o) for o in scene.obstacles]))
+    tiles = [Polygon(r) for r in regions]
+    assert all(t.is_valid and t.area > 0 for t in tiles)
+    assert abs(sum(t.area for t in tiles) - free.area) < 1e-9 * free.area
+    assert unary_union(tiles).symmetric_difference(free).area < 1e-9 * free.area
+
+
+def test_view_command_takes_a_timed_trajectory_file(scene, timed, tmp_path):
+    path = tmp_path / "timed.json"
+    path.write_text(timed.to_json())
+    out = tmp_path / "view.html"
+    r = subprocess.run([sys.executable, "-m", "hgaplan", "view", "three_obstacles", str(path), "-o", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "timed.json: hga, seed 1" in out.read_text()
+
+
+def _dom_state(tmp_path, page, fragment, *extra):
+    dom = _chromium(tmp_path, *extra, "--dump-dom", page.resolve().as_uri() + fragment).stdout
+    assert re.search(r'<div id="status" [^>]*data-ready="1">', dom), "the page's script did not finish"
+    return dom
+
+
+@needs_chromium
+def test_in_chromium_a_timed_plan_is_shown_at_its_time_with_a_velocity_plot(scene, plans, timed, tmp_path):
+    page = plotting.save_plan_html(scene, [timed, plans[0]], tmp_path / "timed.html", labels=["timed", "plan"])
+    at = 1.5
+    dom = _dom_state(tmp_path, page, f"#time={at}")
+    state = _state(dom, 0)
+    assert state["timeline"] == "time" and state["time"] == at and state["duration"] == timed.duration
+    # What a controller does between samples: linear interpolation (numpy's, per joint).
+    expected = np.array([np.interp(at, timed.times, timed.positions[:, j]) for j in range(6)])
+    np.testing.assert_allclose(state["configuration"], expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(state["joints"], forward(scene.base, scene.links, expected), rtol=0, atol=1e-9)
+    assert _state(dom, 1)["timeline"] == "frames" and _state(dom, 1)["frame"] == 0  # the untimed panel
+    plot = re.search(r'<svg [^>]*id="velocity-plot-0".*?</svg>', dom, re.S).group(0)
+    assert len(re.findall(r'class="velocity-line"', plot)) == 6
+    assert len(re.findall(r'class="velocity-limit"', plot)) == 2  # +-1 rad/s, dashed
+    assert "velocity-plot-1" not in dom
+    summary = html.unescape(re.search(r'id="timed-summary-0">(.*?)</div>', dom, re.S).group(1))
+    assert summary.startswith(f"timed: {timed.duration:.4g} s, {timed.samples} samples every 0.01 s")
+    # The end: #frame=last opens a timed panel at its duration too.
+    state = _state(_dom_state(tmp_path, page, "#frame=last"), 0)
+    assert state["time"] == timed.duration
+    np.testing.assert_array_equal(state["configuration"], timed.positions[-1])
+
+
+@needs_chromium
+def test_in_chromium_a_timed_plan_plays_in_real_time(scene, timed, tmp_path):
+    page = plotting.save_plan_html(scene, timed, tmp_path / "play.html")
+    dom = _dom_state(tmp_path, page, "#time=0&play=1", "--virtual-time-budget=1500")
+    state = _state(dom, 0)
+    # Played for a while on the page's clock, one second of the trajectory per second of it.
+    assert state["playing"] is True and state["played_for"] > 0
+    assert abs(state["time"] - state["played_from"] - state["played_for"]) < 1e-9
+    expected = np.array([np.interp(state["time"], timed.times, timed.positions[:, j]) for j in range(6)])
+    np.testing.assert_allclose(state["configuration"], expected, rtol=0, atol=1e-12)
+
+
+@needs_chromium
+def test_in_chromium_the_regions_toggle_shows_the_free_regions(scene, plans, tmp_path):
+    page = plotting.save_plan_html(scene, plans[0], tmp_path / "regions.html")
+    n = hgaplan.decompose(scene).region_count
+    dom = _dom_state(tmp_path, page, "#frame=last&regions=1")
+    group = re.search(r'<g class="regions" display="([a-z]+)">(.*?)</g>', dom, re.S)
+    assert group.group(1) == "inline" and len(re.findall(r'class="region"', group.group(2))) == n
+    assert re.search(r'<g class="regions" display="none">', _dom_state(tmp_path, page, "#frame=last"))
+    # The screenshot: the regions' translucent green (#2ca02c at 16% on white) only with the toggle on.
+    plain = _screenshot(tmp_path, page, "#frame=last", "plain.png")
+    shown = _screenshot(tmp_path, page, "#frame=last&regions=1", "regions.png")
+    tint = np.array([221, 240, 221])
+    count = lambda rgb: int((np.abs(rgb - tint).max(axis=2) <= 3).sum())  # noqa: E731  (the banner is 6 off)
+    assert count(shown) > 20000 and count(plain) < 100, (count(shown), count(plain))

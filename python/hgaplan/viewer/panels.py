@@ -1,4 +1,5 @@
-"""What the page embeds: the scene, and one panel per plan, checked against the scene."""
+"""What the page embeds: the scene with the free regions of its decomposition, and one panel per
+plan (or timed trajectory), checked against the scene."""
 
 from __future__ import annotations
 
@@ -9,9 +10,15 @@ from typing import Optional, Sequence, Union
 import numpy as np
 
 from .._core import ScenarioError
+from .. import _core
 from ..scenario import ScenarioSource, load_scenario
-from .documents import PlanSource, load_plan_document, number, points, stopped_at
+from ..timing.trajectory import from_dict, is_timed_document
+from .documents import PlanSource, check_plan_document, number, points, read_document, stopped_at
 from .documents import label as default_label
+
+#: The colour of joint j's line in the velocity plot (matplotlib's tab10, cycled).
+JOINT_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+                 "#bcbd22", "#17becf"]
 
 
 def panel_data(scenario, doc: dict, where: str, label: str) -> dict:
@@ -50,6 +57,61 @@ def panel_data(scenario, doc: dict, where: str, label: str) -> dict:
     }
 
 
+def timed_data(timed) -> dict:
+    """A timed trajectory's part of a panel: the samples, the velocities and the limits."""
+    return {
+        "times": timed.times.tolist(),
+        "positions": timed.positions.tolist(),
+        "velocities": timed.velocities.tolist(),
+        "max_velocity": timed.max_velocity.tolist(),
+        "duration": timed.duration,
+        "sample_period": timed.sample_period,
+        "corners": timed.corners,
+        "blended": timed.blended,
+        "tightened": timed.tightened,
+        "stops": list(timed.stops),
+        "chords": timed.chords,
+    }
+
+
+def path_panel(scenario, timed, label: str) -> dict:
+    """A panel of a timed path that came without a plan (retime of a user's or OMPL's path)."""
+    configs = timed.waypoints.tolist()
+    clearance = np.asarray(scenario.clearance_batch(np.ascontiguousarray(timed.waypoints)), dtype=float)
+    return {"label": label, "success": True, "plan": False, "reason": "", "stopped_at": None,
+            "configurations": configs, "clearance": [number(c) for c in clearance], "intermediate_goals": [],
+            "route": [], "free_links": [], "per_goal": [], "seconds": None, "metrics": {}, "options": {}}
+
+
+def source_panel(scenario, source: PlanSource, where: str, label: Optional[str], index: int) -> dict:
+    """The panel of a plan result, a plan result with a "timed" document attached, or a timed
+    trajectory (with its plan when it was timed from one)."""
+    doc, where = read_document(source, where)
+    k = int(scenario.dof)
+    timed = None
+    if is_timed_document(doc):
+        timed = from_dict(doc, where, dof=k)
+        doc = doc.get("plan") if isinstance(doc.get("plan"), dict) else None
+    elif isinstance(doc.get("timed"), dict):
+        timed = from_dict(doc["timed"], f"{where}: timed", dof=k)
+    if doc is not None:
+        check_plan_document(doc, where)
+    if label is None:
+        label = default_label(doc, index) if doc is not None else f"timed path {index + 1}"
+        if isinstance(source, (str, os.PathLike)):
+            label = f"{Path(source).name}: {label}"
+    panel = panel_data(scenario, doc, where, label) if doc is not None else path_panel(scenario, timed, label)
+    panel["timed"] = timed_data(timed) if timed is not None else None
+    return panel
+
+
+def scene_regions(scenario) -> list:
+    """The convex free regions of the scenario's MAKLINK decomposition, each a list of points.
+    The viewer computes them from the scene (a few milliseconds) instead of reading them from
+    the plan: they depend on the scene alone, and plan files stay as hga_plan writes them."""
+    return [np.asarray(r, dtype=float).tolist() for r in _core.decompose(scenario).regions]
+
+
 def page_data(scenario: ScenarioSource, plans: Union[PlanSource, Sequence[PlanSource]],
               labels: Optional[Sequence[str]] = None) -> dict:
     """The data the page embeds: the scene and one panel per plan (checked against the scene)."""
@@ -64,11 +126,7 @@ def page_data(scenario: ScenarioSource, plans: Union[PlanSource, Sequence[PlanSo
     panels = []
     for i, p in enumerate(plans):
         where = str(p) if isinstance(p, (str, os.PathLike)) else f"plans[{i}]"
-        doc = load_plan_document(p, where)
-        label = labels[i] if labels is not None else default_label(doc, i)
-        if isinstance(p, (str, os.PathLike)) and labels is None:
-            label = f"{Path(p).name}: {label}"
-        panels.append(panel_data(s, doc, where, label))
+        panels.append(source_panel(s, p, where, labels[i] if labels is not None else None, i))
     return {
         "scene": {
             "name": s.name,
@@ -79,9 +137,11 @@ def page_data(scenario: ScenarioSource, plans: Union[PlanSource, Sequence[PlanSo
             "links": np.asarray(s.links, dtype=float).tolist(),
             "width": float(s.width),
             "goal": np.asarray(s.goal, dtype=float).tolist(),
+            "regions": scene_regions(s),
         },
+        "joint_colours": JOINT_COLOURS,
         "panels": panels,
     }
 
 
-__all__ = ["page_data", "panel_data"]
+__all__ = ["JOINT_COLOURS", "page_data", "panel_data", "scene_regions", "source_panel", "timed_data"]

@@ -46,10 +46,69 @@ function configurationAt(configs, t) {
   return a.map((v, j) => v + f * (b[j] - v));
 }
 
+// A timed trajectory as a controller follows it: linear between consecutive samples.
+function sampleAt(times, t) {
+  let lo = 0, hi = times.length - 1;
+  if (t >= times[hi]) return hi;
+  while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (times[mid] <= t) lo = mid; else hi = mid; }
+  return lo + (t - times[lo]) / (times[lo + 1] - times[lo]);
+}
+function timedConfigurationAt(timed, t) { return configurationAt(timed.positions, sampleAt(timed.times, t)); }
+
+// Joint velocity against time, inline SVG: one line per joint, the limits dashed, a cursor at t.
+function velocityPlot(timed, index, parent) {
+  const PW = W, PH = 190, L = 52, R = 10, T = 10, B = 30;
+  const k = timed.velocities.length ? timed.velocities[0].length : 0;
+  const limit = Math.max(...timed.max_velocity, 1e-12);
+  const top = 1.08 * Math.max(limit, ...timed.velocities.map(v => Math.max(...v.map(Math.abs))));
+  const duration = Math.max(timed.duration, 1e-12);
+  const px = t => L + t / duration * (PW - L - R);
+  const py = v => T + (top - v) / (2 * top) * (PH - T - B);
+  const svg = el("svg", {viewBox: "0 0 " + PW + " " + PH, class: "velocity-plot", id: "velocity-plot-" + index,
+                         role: "img", "aria-label": "joint velocity against time"});
+  parent.appendChild(svg);
+  el("rect", {x: L, y: T, width: PW - L - R, height: PH - T - B, fill: "none", stroke: "#888", "stroke-width": 0.8}, svg);
+  el("line", {x1: L, y1: py(0), x2: PW - R, y2: py(0), stroke: "#bbb", "stroke-width": 0.8}, svg);
+  const limits = [...new Set(timed.max_velocity)].sort((a, b) => b - a).slice(0, 3);
+  for (const v of limits) for (const sgn of [1, -1]) {
+    el("line", {x1: L, y1: py(sgn * v), x2: PW - R, y2: py(sgn * v), stroke: "#d62728", "stroke-width": 0.8,
+                "stroke-dasharray": "5 3", class: "velocity-limit"}, svg);
+  }
+  const text = (x, y, s, anchor) => { el("text", {x: x, y: y, "font-size": 10, "text-anchor": anchor || "middle", fill: "#333"}, svg).textContent = s; };
+  text(L - 4, py(limit) + 3, "+" + fmt(limit, 3), "end");
+  text(L - 4, py(-limit) + 3, "-" + fmt(limit, 3), "end");
+  text(L - 4, py(0) + 3, "0", "end");
+  text(L, PH - B + 12, "0 s");
+  text(PW - R, PH - B + 12, fmt(timed.duration, 4) + " s", "end");
+  text((L + PW - R) / 2, PH - 4, "time (s); joint velocity (rad/s), limits dashed");
+  const stride = Math.max(1, Math.ceil(timed.times.length / 1500));
+  for (let j = 0; j < k; j++) {
+    const pts = [];
+    for (let i = 0; i < timed.times.length; i += stride) pts.push(px(timed.times[i]).toFixed(1) + "," + py(timed.velocities[i][j]).toFixed(1));
+    const last = timed.times.length - 1;
+    if (last % stride) pts.push(px(timed.times[last]).toFixed(1) + "," + py(timed.velocities[last][j]).toFixed(1));
+    const line = el("polyline", {points: pts.join(" "), fill: "none", stroke: DATA.joint_colours[j % DATA.joint_colours.length],
+                                 "stroke-width": 1.1, class: "velocity-line"}, svg);
+    el("title", {}, line).textContent = "joint " + (j + 1);
+  }
+  const cursor = el("line", {y1: T, y2: PH - B, stroke: "#000", "stroke-width": 1, id: "velocity-cursor-" + index}, svg);
+  const key = document.createElement("div");
+  key.className = "legend velocity-legend";
+  for (let j = 0; j < Math.min(k, 12); j++) {
+    const s = document.createElement("span");
+    s.style.setProperty("--c", DATA.joint_colours[j % DATA.joint_colours.length]);
+    s.textContent = "joint " + (j + 1);
+    key.appendChild(s);
+  }
+  if (k > 12) key.appendChild(document.createTextNode("... joint " + k + " (the colours repeat)"));
+  parent.appendChild(key);
+  return {set(t) { cursor.setAttribute("x1", px(t).toFixed(2)); cursor.setAttribute("x2", px(t).toFixed(2)); }};
+}
+
 const legend = document.getElementById("legend");
 for (const [label, colour] of [["start pose", C.start], ["arm / final pose", C.final], ["route", C.route],
                                ["intermediate goals (IGs)", C.ig], ["end-effector trace", C.trace],
-                               ["goal", C.goal], ["free links", C.free_link]]) {
+                               ["goal", C.goal], ["free links", C.free_link], ["free regions", C.region]]) {
   const s = document.createElement("span");
   s.style.setProperty("--c", colour);
   s.textContent = label;
@@ -93,7 +152,11 @@ function makePanel(panel, index) {
   root.appendChild(h2);
   const banner = document.createElement("div");
   const n = panel.intermediate_goals.length;
-  if (panel.success) {
+  const timed = panel.timed;
+  if (panel.plan === false) {
+    banner.className = "banner ok";
+    banner.textContent = "timed path: " + panel.configurations.length + " waypoints, " + fmt(timed.duration, 4) + " s";
+  } else if (panel.success) {
     banner.className = "banner ok";
     banner.textContent = "success: " + n + " of " + n + " IGs reached";
   } else {
@@ -109,16 +172,34 @@ function makePanel(panel, index) {
   const summary = document.createElement("div");
   summary.className = "summary";
   const m = panel.metrics;
-  summary.textContent = panel.configurations.length + " configurations, " + fmt(m.goals_reached, 6) + " of " + n +
-    " IGs reached, " + fmt(m.total_generations, 8) + " generations, average link variation " +
-    fmt(m.average_variation) + " rad, min clearance " + fmt(m.min_clearance) + ", " +
-    (panel.seconds === null ? "time n/a" : fmt(panel.seconds * 1000, 3) + " ms");
+  if (panel.plan !== false) {
+    summary.textContent = panel.configurations.length + " configurations, " + fmt(m.goals_reached, 6) + " of " + n +
+      " IGs reached, " + fmt(m.total_generations, 8) + " generations, average link variation " +
+      fmt(m.average_variation) + " rad, min clearance " + fmt(m.min_clearance) + ", " +
+      (panel.seconds === null ? "time n/a" : fmt(panel.seconds * 1000, 3) + " ms");
+  }
   root.appendChild(summary);
+  if (timed) {
+    const info = document.createElement("div");
+    info.className = "summary timed-summary";
+    info.id = "timed-summary-" + index;
+    info.textContent = "timed: " + fmt(timed.duration, 4) + " s, " + timed.times.length + " samples every " +
+      fmt(timed.sample_period, 3) + " s; " + timed.blended + " of " + timed.corners + " corners blended (" +
+      timed.tightened + " tightened), " + timed.stops.length + " stops; all " + timed.chords +
+      " chords between samples certified by the motion check";
+    root.appendChild(info);
+  }
 
   const svg = el("svg", {viewBox: "0 0 " + W + " " + H, role: "img", "aria-label": "workspace of " + panel.label});
   root.appendChild(svg);
   el("rect", {x: sx(xmin), y: sy(ymax), width: (xmax - xmin) * scale, height: (ymax - ymin) * scale,
               fill: "none", stroke: "#000", "stroke-width": 1.5}, svg);
+  const regions = el("g", {class: "regions", display: "none"}, svg);
+  scene.regions.forEach((r, i) => {
+    el("title", {}, el("polygon", {points: pointsAttr(r), class: "region", fill: C.region, "fill-opacity": 0.16,
+                                   stroke: C.region, "stroke-opacity": 0.7, "stroke-width": 0.8}, regions)).textContent =
+      "free region V" + (i + 1);
+  });
   scene.obstacles.forEach((o, i) => {
     const p = el("polygon", {points: pointsAttr(o), fill: C.obstacle_face, stroke: C.obstacle_edge, "stroke-width": 1}, svg);
     el("title", {}, p).textContent = "obstacles[" + i + "]" + (scene.obstacle_names[i] ? " (\"" + scene.obstacle_names[i] + "\")" : "");
@@ -152,7 +233,7 @@ function makePanel(panel, index) {
     c.addEventListener("mouseenter", e => showTooltip(e, igText(panel, i)));
     c.addEventListener("mousemove", e => showTooltip(e, igText(panel, i)));
     c.addEventListener("mouseleave", hideTooltip);
-    c.addEventListener("click", () => { if (i + 1 < panel.configurations.length) setFrame(i + 1); });
+    c.addEventListener("click", () => { if (i + 1 < panel.configurations.length) jumpTo(i + 1); });
     igDots.push(c);
   });
   const gx = sx(scene.goal[0]), gy = sy(scene.goal[1]);
@@ -171,62 +252,98 @@ function makePanel(panel, index) {
   play.textContent = "play";
   const slider = document.createElement("input");
   slider.type = "range";
+  const end = timed ? timed.duration : panel.configurations.length - 1;
   slider.min = 0;
-  slider.max = panel.configurations.length - 1;
-  slider.step = 1 / SUB;
+  slider.max = end;
+  slider.step = timed ? timed.sample_period / 4 : 1 / SUB;
   slider.value = 0;
-  slider.setAttribute("aria-label", "frame of " + panel.label);
+  slider.setAttribute("aria-label", (timed ? "time of " : "frame of ") + panel.label);
   controls.appendChild(play);
   controls.appendChild(slider);
   root.appendChild(controls);
   const label = document.createElement("div");
   label.className = "frame-label";
   root.appendChild(label);
+  const plot = timed ? velocityPlot(timed, index, root) : null;
   const state = document.createElement("pre");
   state.className = "state";
   state.id = "state-" + index;
   root.appendChild(state);
   document.getElementById("panels").appendChild(root);
 
-  const ee = panel.configurations.map(q => { const f = forward(q); return f[f.length - 1]; });
-  let t = 0, playing = false, last = null;
+  const tip = q => { const f = forward(q); return f[f.length - 1]; };
+  const ee = (timed ? timed.positions : panel.configurations).map(tip);
+  let t = 0, playing = false, last = null, began = null, from = 0;
 
+  function frameText() {
+    const i = Math.floor(t);
+    const n = panel.intermediate_goals.length;
+    if (t === i) {
+      const g = panel.per_goal[i - 1];
+      return "configuration " + (i + 1) + " of " + panel.configurations.length +
+        (i === 0 ? " (the start)" : ": the answer to IG " + i + " of " + n + (g && !g.reached ? " (not reached)" : "")) +
+        ", clearance " + fmt(panel.clearance[i]);
+    }
+    return "motion from configuration " + (i + 1) + " to " + (i + 2) + " (" + Math.round((t - i) * 100) + "%)";
+  }
+  function timeText(sample) {
+    const i = Math.min(Math.round(sample), timed.times.length - 1);
+    const v = timed.velocities[i];
+    const share = Math.max(...v.map((x, j) => Math.abs(x) / timed.max_velocity[j]));
+    return "t = " + t.toFixed(2) + " s of " + timed.duration.toFixed(2) + " s, sample " + (i + 1) + " of " +
+      timed.times.length + ", fastest joint at " + Math.round(100 * share) + "% of its velocity limit";
+  }
   function draw() {
-    const q = configurationAt(panel.configurations, t);
+    const sample = timed ? sampleAt(timed.times, t) : t;
+    const q = timed ? configurationAt(timed.positions, sample) : configurationAt(panel.configurations, t);
     const pts = forward(q);
     arm.setAttribute("points", pointsAttr(pts));
     pts.forEach((p, j) => { jointDots[j].setAttribute("cx", sx(p[0])); jointDots[j].setAttribute("cy", sy(p[1])); });
-    const i = Math.floor(t);
+    const i = Math.floor(sample);
     const tr = ee.slice(0, i + 1);
-    if (t > i) tr.push(pts[pts.length - 1]);
+    if (sample > i) tr.push(pts[pts.length - 1]);
     trace.setAttribute("points", pointsAttr(tr));
-    const n = panel.intermediate_goals.length;
-    let text;
-    if (t === i) {
-      const g = panel.per_goal[i - 1];
-      text = "configuration " + (i + 1) + " of " + panel.configurations.length +
-        (i === 0 ? " (the start)" : ": the answer to IG " + i + " of " + n + (g && !g.reached ? " (not reached)" : "")) +
-        ", clearance " + fmt(panel.clearance[i]);
-    } else {
-      text = "motion from configuration " + (i + 1) + " to " + (i + 2) + " (" + Math.round((t - i) * 100) + "%)";
-    }
-    label.textContent = text;
-    igDots.forEach((d, j) => d.setAttribute("r", j + 1 === Math.round(t) && t > 0 ? 6.5 : 4.5));
-    state.textContent = JSON.stringify({frame: t, configuration: q, joints: pts});
+    label.textContent = timed ? timeText(sample) : frameText();
+    if (!timed) igDots.forEach((d, j) => d.setAttribute("r", j + 1 === Math.round(t) && t > 0 ? 6.5 : 4.5));
+    if (plot) plot.set(t);
+    // played_for: seconds of the page's animation clock since play began (with from, the time it
+    // began at, it shows the rate: a timed panel plays in real time).
+    const s = timed ? {timeline: "time", time: t, duration: timed.duration, sample: sample}
+                    : {timeline: "frames", frame: t};
+    s.playing = playing;
+    if (began !== null) { s.played_for = (last - began) / 1000; s.played_from = from; }
+    s.configuration = q;
+    s.joints = pts;
+    state.textContent = JSON.stringify(s);
     state.setAttribute("data-frame", String(t));
     framesDrawn += 1;
     status.setAttribute("data-frames-drawn", String(framesDrawn));
   }
   function setFrame(value) {
-    t = Math.max(0, Math.min(panel.configurations.length - 1, value));
+    t = Math.max(0, Math.min(end, value));
     slider.value = t;
     draw();
   }
+  // Clicking IG i: its configuration, or in a timed panel the sample nearest to it.
+  function jumpTo(row) {
+    if (!timed) { setFrame(row); return; }
+    const target = panel.configurations[row];
+    let best = 0, bestD = Infinity;
+    timed.positions.forEach((q, s) => {
+      const d = q.reduce((acc, x, j) => acc + (x - target[j]) * (x - target[j]), 0);
+      if (d < bestD) { bestD = d; best = s; }
+    });
+    setFrame(timed.times[best]);
+  }
   function step(now) {
     if (!playing) return;
-    if (last !== null) {
-      const next = t + (now - last) / 1000 * 4;  // four configurations per second
-      if (next >= panel.configurations.length - 1) { setFrame(panel.configurations.length - 1); stop(); return; }
+    if (last === null) {
+      began = now; from = t;
+    } else {
+      // Timed: real time, one second a second; otherwise four configurations a second.
+      const next = t + (now - last) / 1000 * (timed ? 1 : 4);
+      last = now;
+      if (next >= end) { playing = false; setFrame(end); stop(); return; }
       t = next;
       slider.value = t;
       draw();
@@ -235,16 +352,16 @@ function makePanel(panel, index) {
     requestAnimationFrame(step);
   }
   function start() {
-    if (panel.configurations.length < 2) return;
-    if (t >= panel.configurations.length - 1) setFrame(0);
-    playing = true; last = null; play.textContent = "pause";
+    if (end <= 0) return;
+    if (t >= end) setFrame(0);
+    playing = true; last = null; began = null; play.textContent = "pause";
     requestAnimationFrame(step);
   }
   function stop() { playing = false; play.textContent = "play"; }
   play.addEventListener("click", () => (playing ? stop() : start()));
   slider.addEventListener("input", () => { stop(); t = Number(slider.value); draw(); });
-  const api = {setFrame, start, stop, freeLinks, routeGroup, trace, startPose,
-               get last() { return panel.configurations.length - 1; }};
+  const api = {setFrame, start, stop, freeLinks, regions, routeGroup, trace, startPose, timed: Boolean(timed),
+               get last() { return end; }};
   panels.push(api);
   return api;
 }
@@ -258,24 +375,34 @@ function toggle(id, pick) {
   apply();
 }
 toggle("show-free-links", p => p.freeLinks);
+toggle("show-regions", p => p.regions);
 toggle("show-route", p => p.routeGroup);
 toggle("show-trace", p => p.trace);
 toggle("show-start", p => p.startPose);
 document.getElementById("play-all").addEventListener("click", () => panels.forEach(p => p.start()));
 
+function hashValue(name) {
+  const m = new RegExp("(?:^#|&)" + name + "=([^&]+)").exec(location.hash);
+  return m ? m[1] : null;
+}
 function fromHash() {
-  const links = /(?:^#|&)free_links=([01])/.exec(location.hash);
-  if (links) {
-    const box = document.getElementById("show-free-links");
-    box.checked = links[1] === "1";
-    box.dispatchEvent(new Event("change"));
+  for (const [name, id] of [["free_links", "show-free-links"], ["regions", "show-regions"]]) {
+    const v = hashValue(name);
+    if (v === "0" || v === "1") {
+      const box = document.getElementById(id);
+      box.checked = v === "1";
+      box.dispatchEvent(new Event("change"));
+    }
   }
-  const m = /(?:^#|&)frame=([^&]+)/.exec(location.hash);
+  // frame= (configurations, from 0) for plans, time= (seconds) for timed panels; "last" for the end.
+  const frame = hashValue("frame"), time = hashValue("time");
   panels.forEach(p => {
-    if (!m) { p.setFrame(0); return; }
-    const v = m[1] === "last" ? p.last : Number(m[1]);
+    const given = p.timed ? (time !== null ? time : (frame === "last" ? "last" : null)) : frame;
+    if (given === null) { p.setFrame(0); return; }
+    const v = given === "last" ? p.last : Number(given);
     p.setFrame(Number.isFinite(v) ? v : 0);
   });
+  if (hashValue("play") === "1") panels.forEach(p => p.start());
 }
 window.addEventListener("hashchange", fromHash);
 fromHash();
