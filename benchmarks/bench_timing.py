@@ -8,8 +8,9 @@ seed 1, one thread, 10 s limit), then time two paths by hgaplan.timing.retime: t
 configurations ("plan", many short motions, one per IG) and the same path with vertices removed
 where one certified straight motion joins them ("shortcut", a few long motions, as a refined
 path has). Per path: the duration, the samples, the corners blended without stopping, those
-whose blend had to be tightened (the fallback's first step), the stops (its last resort), and
-the seconds retime took (toppra already imported). Then, per kind of path, the totals.
+whose blend had to be tightened (the fallback), the stops (at reversals, by design, and where
+a tightened blend still failed: the fallback's last resort), and the seconds retime took (toppra
+already imported). Then, per kind of path, the totals.
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ def main() -> None:
     print(f"limits: {args.max_velocity:g} rad/s, {args.max_acceleration:g} rad/s^2 per joint; "
           f"sample period {args.sample_period:g} s")
     print(f"{'scene':<16} {'path':<9} {'wayp.':>6} {'seconds':>8} {'samples':>8} {'corners':>8} {'blended':>8} "
-          f"{'tightened':>9} {'stops':>6} {'retime ms':>10}")
+          f"{'tightened':>9} {'stops':>6} {'revers.':>7} {'retime ms':>10}")
     totals: dict = {}
     classes = [c for c in args.classes.split(",") if c]
     for name, s in scenes(classes, args.instances):
@@ -77,19 +78,23 @@ def main() -> None:
             timed = retime(s, path, args.max_velocity, args.max_acceleration, args.sample_period)
             ms = 1e3 * (time.perf_counter() - t)
             print(f"{name:<16} {kind:<9} {len(path):>6} {timed.duration:>8.2f} {timed.samples:>8} {timed.corners:>8} "
-                  f"{timed.blended:>8} {timed.tightened:>9} {len(timed.stops):>6} {ms:>10.0f}")
-            total = totals.setdefault(kind, {"paths": 0, "corners": 0, "tightened": 0, "stops": 0, "ms": [],
-                                             "with_fallback": 0})
+                  f"{timed.blended:>8} {timed.tightened:>9} {len(timed.stops):>6} {timed.reversals:>7} {ms:>10.0f}")
+            total = totals.setdefault(kind, {"paths": 0, "corners": 0, "tightened": 0, "stops": 0, "reversals": 0,
+                                             "ms": [], "seconds": [], "samples": [], "with_fallback": 0})
             total["paths"] += 1
             total["corners"] += timed.corners
             total["tightened"] += timed.tightened
             total["stops"] += len(timed.stops)
-            total["with_fallback"] += bool(timed.tightened or timed.stops)
+            total["reversals"] += timed.reversals
+            total["with_fallback"] += bool(timed.tightened)
             total["ms"].append(ms)
+            total["seconds"].append(timed.duration)
+            total["samples"].append(timed.samples)
     for kind, t in totals.items():
-        print(f"{kind}: {t['paths']} paths, {t['corners']} corners, {t['tightened']} tightened, {t['stops']} stops; "
-              f"{t['with_fallback']} paths needed the fallback; retime median {statistics.median(t['ms']):.0f} ms, "
-              f"slowest {max(t['ms']):.0f} ms")
+        print(f"{kind}: {t['paths']} paths, {t['corners']} corners, {t['tightened']} tightened, {t['stops']} stops "
+              f"({t['reversals']} at reversals); {t['with_fallback']} paths needed the fallback; median duration "
+              f"{statistics.median(t['seconds']):.2f} s, median samples {statistics.median(t['samples']):.0f}; retime "
+              f"median {statistics.median(t['ms']):.0f} ms, slowest {max(t['ms']):.0f} ms")
     print(f"load average after: {load_average()}")
 
 

@@ -178,6 +178,43 @@ def test_a_corner_that_stays_in_collision_becomes_a_stop_on_the_exact_polyline(m
     assert invalid_chords(s, t.positions) == 0
 
 
+def test_the_blended_path_is_smooth_and_each_blend_stays_in_its_corners_triangle():
+    rng = np.random.default_rng(0)
+    w = np.cumsum(rng.normal(0, 1, (7, 4)), axis=0)
+    radii = initial_radii(w)
+    path = BlendedPath(w, radii)
+    # Derivatives against central differences of the positions; continuity across the pieces (C2).
+    s, h = np.linspace(1e-3, path.length - 1e-3, 3000), 1e-5
+    np.testing.assert_allclose(path(s, 1), (path(s + h) - path(s - h)) / (2 * h), rtol=0, atol=1e-8)
+    np.testing.assert_allclose(path(s, 2), (path(s + h) - 2 * path(s) + path(s - h)) / h**2, rtol=0, atol=1e-3)
+    joins = path.breaks[1:-1]
+    for order in (0, 1, 2):
+        np.testing.assert_allclose(path(joins - 1e-10, order), path(joins + 1e-10, order), rtol=0, atol=1e-7)
+    # Unit speed on the straight pieces, which lie on the waypoints' motions.
+    assert np.allclose(np.linalg.norm(path(s[~path.is_blend[np.searchsorted(path.breaks, s) - 1]], 1), axis=1), 1)
+    for j, s0, s1 in path.blend_intervals():
+        corner = np.stack([w[j] - radii[j] * (w[j] - w[j - 1]) / np.linalg.norm(w[j] - w[j - 1]), w[j],
+                           w[j] + radii[j] * (w[j + 1] - w[j]) / np.linalg.norm(w[j + 1] - w[j])])
+        q = path(np.linspace(s0, s1, 50))
+        # Barycentric weights of each point in the triangle (least squares with the weights summing to 1).
+        system = np.vstack([corner.T, np.ones(3)])
+        weights, *_ = np.linalg.lstsq(system, np.vstack([q.T, np.ones(len(q))]), rcond=None)
+        np.testing.assert_allclose(system @ weights, np.vstack([q.T, np.ones(len(q))]), rtol=0, atol=1e-12)
+        assert (weights >= -1e-12).all()
+
+
+def test_a_path_that_turns_back_stops_where_it_turns():
+    s = hgaplan.load_scenario(OPEN_SCENE)
+    start = np.asarray(s.start)
+    there = start + np.array([0.4, 0.2, 0, 0, 0, 0])
+    back = start + np.array([0.1, 0.1, 0.02, 0, 0, 0])
+    t = retime(s, [start, there, back], 1.0, 2.0)
+    assert t.stops == (1,) and t.reversals == 1 and t.tightened == 0 and t.blended == 0
+    at = np.flatnonzero((t.positions == there).all(axis=1))
+    assert len(at) == 1 and np.all(t.velocities[at[0]] == 0)
+    check_limits(t, 1.0, 2.0)
+
+
 def random_walk(scene, seed: int, steps: int) -> np.ndarray:
     """A path of random certified straight motions from the start (corners of every sharpness)."""
     rng = np.random.default_rng(seed)

@@ -137,6 +137,7 @@ def retime(scenario: ScenarioSource, configurations: Any, max_velocity: Optional
                                sample_period=period, max_velocity=v, max_acceleration=a, waypoints=q,
                                seconds=time.perf_counter() - started, plan=plan)
     radii = initial_radii(w)
+    reversals = int((radii[1:-1] == 0).sum())
     tightened = np.zeros(len(w), dtype=int)
     cache: dict = {}
     while True:
@@ -177,7 +178,7 @@ def retime(scenario: ScenarioSource, configurations: Any, max_velocity: Optional
         accelerations=joined("accelerations"),
         sample_period=period, max_velocity=v, max_acceleration=a, waypoints=q,
         corners=max(interior, 0), blended=max(interior, 0) - len(stops), tightened=int((tightened > 0).sum()),
-        stops=tuple(int(kept[j]) for j in stops), chords=count - 1,
+        stops=tuple(int(kept[j]) for j in stops), reversals=reversals, chords=count - 1,
         seconds=time.perf_counter() - started, plan=plan)
 
 

@@ -83,7 +83,7 @@ class BlendedPath:
             line[0], line[1] = start, end - start
             coefficients.append(line)
             spans.append(lengths[j] - d[j] - d[j + 1])
-        self._coefficients = np.asarray(coefficients)  # (pieces, 6, k)
+        self._coefficients = np.ascontiguousarray(np.asarray(coefficients).transpose(1, 0, 2))  # (6, pieces, k)
         self._spans = np.asarray(spans)
         self._breaks = np.concatenate([[0.0], np.cumsum(self._spans)])
         self._blends = blends
@@ -141,17 +141,17 @@ class BlendedPath:
         piece = np.clip(np.searchsorted(self._breaks, s, side="right") - 1, 0, len(self._spans) - 1)
         span = self._spans[piece]
         tau = np.clip((s - self._breaks[piece]) / span, 0.0, 1.0)
-        c = self._coefficients[piece]  # (n, 6, k)
-        powers = np.arange(6)
-        if order == 0:
-            weights = tau[:, None] ** powers
-        elif order == 1:
-            weights = powers * tau[:, None] ** np.maximum(powers - 1, 0) / span[:, None]
-        elif order == 2:
-            weights = powers * (powers - 1) * tau[:, None] ** np.maximum(powers - 2, 0) / (span ** 2)[:, None]
-        else:
+        # Horner's scheme on the pieces' power-basis coefficients, differentiated as asked.
+        c = self._coefficients
+        if order not in (0, 1, 2):
             raise ValueError(f"order {order} is not supported (0, 1 or 2)")
-        out = np.einsum("nj,njk->nk", weights, c)
+        factors = [np.ones(6), np.arange(6.0), np.arange(6.0) * np.arange(-1.0, 5.0)][order]
+        t = tau[:, None]
+        out = factors[5] * c[5][piece]
+        for j in range(4, order - 1, -1):
+            out = out * t + factors[j] * c[j][piece]
+        if order:
+            out = out / (span ** order)[:, None]
         if order == 0 and self._limits is not None:
             out = np.clip(out, self._limits[:, 0], self._limits[:, 1])
         return out[0] if scalar else out

@@ -25,8 +25,10 @@ class TimedTrajectory:
     that moves linearly from each position to the next executes motions that each passed the
     certified motion check (``chords`` of them). ``waypoints`` are the path's configurations;
     of its ``corners`` (interior waypoints) the arm passes ``blended`` on a rounded curve
-    without stopping and stops at ``stops`` (indices into the waypoints); ``tightened`` corners
-    had their curve pulled closer to the corner because a chord failed the check.
+    without stopping and stops at ``stops`` (indices into the waypoints): at ``reversals`` of
+    them because the path turns back there (not blended by design), at the others because their
+    blend still failed the check after it was tightened; ``tightened`` corners had their curve
+    pulled closer to the corner because a chord failed the check (the fallback).
     ``plan`` is the plan's result document when the path came from a plan.
     """
 
@@ -42,6 +44,7 @@ class TimedTrajectory:
     blended: int = 0
     tightened: int = 0
     stops: tuple = ()
+    reversals: int = 0
     chords: int = 0
     seconds: float = 0.0
     plan: Optional[dict] = field(default=None, repr=False, compare=False)
@@ -86,6 +89,7 @@ class TimedTrajectory:
                 "blended": self.blended,
                 "tightened": self.tightened,
                 "stops": list(self.stops),
+                "reversals": self.reversals,
             },
             "seconds": self.seconds,
         }
@@ -141,6 +145,7 @@ def from_dict(doc: dict, where: str = "timed", dof: Optional[int] = None) -> Tim
         waypoints=_rows(doc.get("waypoints") or positions[[0, -1]], f"{where}: waypoints", k),
         corners=int(certification.get("corners", 0)), blended=int(certification.get("blended", 0)),
         tightened=int(certification.get("tightened", 0)), stops=tuple(certification.get("stops", ())),
+        reversals=int(certification.get("reversals", 0)),
         chords=int(certification.get("chords", 0)), seconds=float(doc.get("seconds") or 0.0),
         plan=doc.get("plan") if isinstance(doc.get("plan"), dict) else None)
 
