@@ -262,6 +262,12 @@ class Plan:
         """
         The result document, the same as hga_plan plan writes (indent < 0: one line).
         """
+    def timed(self, scenario: typing.Any = None, max_velocity: typing.Any = None, max_acceleration: typing.Any = None,
+              sample_period: float = 0.01) -> typing.Any:
+        """
+        Added in Python (hgaplan.planning.timed): the plan timed under joint limits, a
+        hgaplan.timing.TimedTrajectory. Needs toppra (pip install 'hgaplan[timing]').
+        """
     @property
     def configurations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """

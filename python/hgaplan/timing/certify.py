@@ -122,12 +122,12 @@ def retime(scenario: ScenarioSource, configurations: Any, max_velocity: Optional
     document to keep with the result (for the viewer). Raises ScenarioError naming a bad input,
     MissingExtra without toppra (``pip install hgaplan[timing]``).
     """
+    toppra()  # first, so a missing toppra is said before anything else, and its import is not timed
     started = time.perf_counter()
     s = load_scenario(scenario)
     q = _configurations(s, configurations)
     v, a = resolve_limits(s, max_velocity, max_acceleration)
     period = _period(sample_period)
-    toppra()
     _check_path(s, q)
     kept = _distinct(q)
     w = q[kept]
