@@ -96,6 +96,16 @@ class Scenario:
     def links(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
+    def max_acceleration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:
+        """
+        Joint acceleration limits, rad/s^2: a (k,) array, or None when the robot gives none.
+        """
+    @property
+    def max_velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:
+        """
+        Joint velocity limits, rad/s: a (k,) array, or None when the robot gives none.
+        """
+    @property
     def name(self) -> str:
         ...
     @property
@@ -251,6 +261,12 @@ class Plan:
     def to_json(self, indent: typing.SupportsInt | typing.SupportsIndex = 2) -> str:
         """
         The result document, the same as hga_plan plan writes (indent < 0: one line).
+        """
+    def timed(self, scenario: typing.Any = None, max_velocity: typing.Any = None, max_acceleration: typing.Any = None,
+              sample_period: float = 0.01) -> typing.Any:
+        """
+        Added in Python (hgaplan.planning.timed): the plan timed under joint limits, a
+        hgaplan.timing.TimedTrajectory. Needs toppra (pip install 'hgaplan[timing]').
         """
     @property
     def chain_configurations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
