@@ -23,13 +23,17 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalLazySamples.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -64,7 +68,9 @@ a goal region of inverse-kinematics solutions for the scenario's end-effector go
 simplifier. Writes a JSON result (success, configurations, metrics, timings).
 
 options:
-  --planner NAME        rrtconnect (default), kpiece1, prm, stride, est
+  --planner NAME        rrtconnect (default), kpiece1, prm, stride, est; or an optimising planner,
+                        bitstar, abitstar, rrtstar, which minimises the joint-space path length
+                        and so uses the whole time limit
   --time-limit S        seconds for IK + planning (default 10)
   --simplify-time S     seconds for OMPL's path simplifier (default 1)
   --seed N              seed of OMPL's and the IK's random numbers (default 1)
@@ -135,10 +141,12 @@ Arguments parse_arguments(int argc, char** argv) {
     }
     if (a.scenario.empty()) throw hgaplan::ScenarioError("no scenario given");
     if (a.time_limit <= 0) throw hgaplan::ScenarioError("--time-limit must be > 0");
-    static const std::vector<std::string> planners = {"rrtconnect", "kpiece1", "prm", "stride", "est"};
+    static const std::vector<std::string> planners = {"rrtconnect", "kpiece1", "prm",     "stride",
+                                                      "est",        "bitstar", "abitstar", "rrtstar"};
     if (std::find(planners.begin(), planners.end(), a.planner) == planners.end())
-        throw hgaplan::ScenarioError("--planner must be one of rrtconnect, kpiece1, prm, stride, est; \"" + a.planner +
-                                     "\" was given");
+        throw hgaplan::ScenarioError(
+            "--planner must be one of rrtconnect, kpiece1, prm, stride, est, bitstar, abitstar, rrtstar; \"" +
+            a.planner + "\" was given");
     return a;
 }
 
@@ -294,7 +302,17 @@ private:
     double tolerance_;
 };
 
+// The asymptotically optimal planners: they refine their solution until the time limit.
+bool optimising(const std::string& name) { return name == "bitstar" || name == "abitstar" || name == "rrtstar"; }
+
 ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si, double range) {
+    if (name == "bitstar") return std::make_shared<og::BITstar>(si);
+    if (name == "abitstar") return std::make_shared<og::ABITstar>(si);
+    if (name == "rrtstar") {
+        auto p = std::make_shared<og::RRTstar>(si);
+        if (range > 0) p->setRange(range);
+        return p;
+    }
     if (name == "rrtconnect") {
         auto p = std::make_shared<og::RRTConnect>(si);
         if (range > 0) p->setRange(range);
@@ -328,6 +346,7 @@ json metrics(const hgaplan::CollisionChecker& checker, const std::vector<std::ve
             {"average_variation", number(m.average_variation)},
             {"joint_variation", m.joint_variation},
             {"total_joint_change", number(m.total_joint_change)},
+            {"joint_path_length", number(m.joint_path_length)},
             {"max_joint_change", number(m.max_joint_change)},
             {"end_effector_path_length", number(m.end_effector_path_length)},
             {"min_clearance", number(m.min_clearance)},
@@ -392,6 +411,8 @@ int run(const Arguments& args) {
     auto goal = std::make_shared<EndEffectorGoal>(si, sampler, robot, scenario.goal, tolerance);
     goal_ptr = goal.get();
     ss.setGoal(goal);
+    // Path length in joint space (the L2 norm), the cost the optimising planners minimise.
+    if (optimising(args.planner)) ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
     ss.setPlanner(make_planner(args.planner, si, args.range));
     ss.setup();
     const double setup_seconds = seconds_since(t0);
