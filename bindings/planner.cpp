@@ -51,6 +51,7 @@ py::dict progress_dict(const Progress& p) {
     d["best_distance"] = p.best_distance;
     d["best_valid"] = p.best_valid;
     d["reached"] = p.reached;
+    d["connected"] = p.connected;
     d["elapsed"] = p.elapsed;
     return d;
 }
@@ -318,7 +319,7 @@ serialised; use one per thread to plan in parallel.)pbdoc")
              py::arg("scenario"), py::arg("progress") = py::none(),
              R"pbdoc(Plans the scenario. progress, if given, is called on this thread with a dict: event
 ("global_done", "goal_started", "generation" at most every 20 ms, "goal_finished", "verified"),
-goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, elapsed
+goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, connected (a direct connection reached the goal), elapsed
 (seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc")
         .def("plan_many", [](Planner& planner, const ScenarioHandle& h, const py::object& goals, const py::object& progress) {
                  const std::vector<Planner::Goal> wanted = goals_of(goals);

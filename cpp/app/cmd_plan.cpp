@@ -203,9 +203,12 @@ int run_plan(const std::vector<std::string>& args) {
                     }
                     break;
                 case Progress::Event::goal_finished:
-                    line << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": "
-                         << (p.reached ? "reached" : "NOT reached") << " after " << p.generation
-                         << " generations, distance " << p.best_distance;
+                    line << "IG " << p.goal_index + 1 << " of " << p.goal_count << ": ";
+                    if (p.connected)
+                        line << "reached by a direct connection, distance " << p.best_distance;
+                    else
+                        line << (p.reached ? "reached" : "NOT reached") << " after " << p.generation
+                             << " generations, distance " << p.best_distance;
                     // In a log every IG gets its line. On a terminal a reached IG is overwritten by the
                     // next; one not reached, and the last, stay on screen.
                     if (status.terminal() && p.reached && p.goal_index + 1 < p.goal_count)

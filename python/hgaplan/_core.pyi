@@ -370,7 +370,7 @@ class Planner:
         """
         Plans the scenario. progress, if given, is called on this thread with a dict: event
         ("global_done", "goal_started", "generation" at most every 20 ms, "goal_finished", "verified"),
-        goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, elapsed
+        goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, connected (a direct connection reached the goal), elapsed
         (seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.
         """
     @property

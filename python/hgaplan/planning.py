@@ -15,7 +15,7 @@ from .timing import DEFAULT_SAMPLE_PERIOD
 ProgressCallback = Callable[[dict], Any]
 """Called on the planning thread with a dict: event ("global_done", "goal_started",
 "generation" (at most every 20 ms), "goal_finished", "verified"), goal_index (0-based),
-goal_count, generation, best_distance, best_valid, reached, elapsed (seconds)."""
+goal_count, generation, best_distance, best_valid, reached, connected (a direct connection reached the goal), elapsed (seconds)."""
 
 
 def _options_json(options: dict) -> Optional[str]:

@@ -94,7 +94,9 @@ def test_plan_progress_redraws_on_a_terminal_only():
     assert r.returncode in (0, 1), r.stderr
     assert b"\r" not in r.stderr
     finished = r.stderr.count(b": reached after ") + r.stderr.count(b": NOT reached after ")
-    assert finished == len(json.loads(r.stdout)["per_goal"]) > 0  # one plain line per IG
+    assert finished == len(json.loads(r.stdout)["per_goal"]) > 0  # one plain line per IG the GA searched
+    # A direct connection that ends the chain has a line of its own, the last one.
+    assert r.stderr.count(b": reached by a direct connection") <= 1
 
     code, terminal = _run_on_a_terminal(args)
     assert code == r.returncode

@@ -35,6 +35,9 @@ struct Progress {
     double best_distance = 0.0;
     bool best_valid = false;
     bool reached = false;
+    /// goal_finished only: the goal was reached by a direct joint-space connection from the
+    /// chain's posture (options.direct), not by the GA (generation is then 0).
+    bool connected = false;
     /// Seconds since the plan started.
     double elapsed = 0.0;
 };
@@ -83,7 +86,14 @@ public:
     /// Plans `problem` once for each goal (its own goal is not planned), from the same start:
     /// many goals in one workspace. The checker and the workspace's decompositions are made once
     /// and shared; each plan is the plan that plan(problem.with_goal(...)) gives (the same options
-    /// and seed), in the goals' order. `control` is used for every plan.
+    /// and seed), in the goals' order. With one thread (options.threads), the goals are planned
+    /// one after the other with `control` as for plan(). With more, that many goals are planned
+    /// at once, each by a planner of one thread (the same plans: they do not depend on the thread
+    /// count); control.progress is then still called on the calling thread only: with the
+    /// verified event of each plan as the goals finish in order (goal_index the goal's index,
+    /// goal_count the number of goals), and while it waits a generation event every 20 ms
+    /// (goal_index the first goal not finished), so that it may throw to stop them all;
+    /// control.cancel stops them all (Cancelled).
     /// @throws ScenarioError naming the goal ("goals[3]: goal: ... is beyond reach ...") before
     /// anything is planned.
     std::vector<Plan> plan_many(const Problem& problem, const std::vector<Goal>& goals, const PlanControl& control = {});
