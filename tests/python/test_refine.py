@@ -173,6 +173,9 @@ def test_plan_many_gives_the_plans_separate_calls_give():
         assert plan.success == alone.success and plan.reason == alone.reason
         if plan.success:
             assert recheck(hgaplan.load_scenario({**doc, "goal": goal}), plan) == (0, 0)
+    # Goals side by side on both cores give the plans of one thread.
+    for plan, one in zip(many, hgaplan.plan_many(s, goals, seed=2, threads=1)):
+        np.testing.assert_array_equal(plan.configurations, one.configurations)
     # A reusable planner, and goals given with their postures.
     posture = many[0].configurations[-1].tolist()
     again = hgaplan.planner(seed=2).plan_many(s, [{"goal": goals[0], "goal_configuration": posture}])

@@ -15,7 +15,11 @@
 #include "hgaplan/refine/refine.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -200,7 +204,10 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                     progress.reached = true;
                     progress.best_distance = (end_effector(robot, path->back().data()) - scenario.goal).norm();
                     progress.best_valid = true;
+                    progress.generation = 0;
+                    progress.connected = true;
                     report(Progress::Event::goal_finished);
+                    progress.connected = false;
                 }
                 return path;
             };
@@ -390,9 +397,86 @@ std::vector<Plan> Planner::plan_many(const Problem& problem, const std::vector<G
             throw ScenarioError("goals[" + std::to_string(g) + "]: " + e.what());
         }
     }
-    std::vector<Plan> plans;
-    plans.reserve(goals.size());
-    for (const Problem& p : problems) plans.push_back(plan(p, control));
+    const std::size_t workers = std::min<std::size_t>(pool_->size(), problems.size());
+    if (workers <= 1) {
+        std::vector<Plan> plans;
+        plans.reserve(goals.size());
+        for (const Problem& p : problems) plans.push_back(plan(p, control));
+        return plans;
+    }
+    // Both cores (our extension): whole goals planned side by side, each by a planner of one
+    // thread. A plan is the same for any thread count, so these are the plans of separate calls.
+    PlannerOptions single = options_;
+    single.genetic.threads = 1;
+    std::vector<Plan> plans(problems.size());
+    std::exception_ptr failed;  // the first error, in time (later plans are then cancelled)
+    std::vector<char> finished(problems.size(), 0);
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> stop{false};
+    std::mutex m;
+    std::condition_variable changed;
+    std::size_t running = workers;
+    auto work = [&] {
+        Planner planner(single);
+        PlanControl own;
+        own.cancel = &stop;
+        for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < problems.size();) {
+            std::exception_ptr error;
+            try {
+                plans[i] = planner.plan(problems[i], own);
+            } catch (...) {
+                error = std::current_exception();
+            }
+            std::lock_guard<std::mutex> lock(m);
+            if (error && !failed) failed = error;
+            if (error) stop = true;
+            finished[i] = 1;
+            changed.notify_all();
+        }
+        std::lock_guard<std::mutex> lock(m);
+        --running;
+        changed.notify_all();
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t w = 0; w < workers; ++w) threads.emplace_back(work);
+    // The calling thread reports (the hooks' contract: progress is called on it alone) and
+    // watches for cancellation: each finished plan's verified event, in the goals' order as they
+    // finish, and every 20 ms a generation event, so that the caller may throw to stop.
+    std::exception_ptr caller;
+    std::size_t reported = 0;
+    const Clock::time_point t0 = Clock::now();
+    auto tell = [&](Progress::Event event, std::size_t goal) {
+        if (!control.progress || caller) return;
+        Progress p;
+        p.event = event;
+        p.goal_index = goal;
+        p.goal_count = problems.size();
+        p.elapsed = seconds_since(t0);
+        try {
+            control.progress(p);
+        } catch (...) {
+            caller = std::current_exception();
+            stop = true;
+        }
+    };
+    for (;;) {
+        std::vector<std::size_t> done;
+        bool all_stopped;
+        {
+            std::unique_lock<std::mutex> lock(m);
+            changed.wait_for(lock, std::chrono::milliseconds(20));
+            while (reported < problems.size() && finished[reported]) done.push_back(reported++);
+            all_stopped = running == 0;
+        }
+        for (std::size_t i : done) tell(Progress::Event::verified, i);
+        if (all_stopped) break;
+        tell(Progress::Event::generation, reported);
+        if (control.cancel && control.cancel->load(std::memory_order_relaxed)) stop = true;
+    }
+    for (std::thread& t : threads) t.join();
+    if (caller) std::rethrow_exception(caller);
+    if (control.cancel && control.cancel->load()) throw Cancelled();
+    if (failed) std::rethrow_exception(failed);
     return plans;
 }
 
