@@ -47,7 +47,8 @@ double window_length(const Path& path, std::size_t first, std::size_t last) {
 PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
     : checker_(checker), options_(std::move(options)), rng_(derive_seed(options_.seed, refine_stream)),
       xy_(2 * (checker.robot().dof() + 1)) {
-    if (!options_.max_queries) options_.max_queries = options_.queries_per_link * checker.robot().dof();
+    if (!options_.max_queries)
+        options_.max_queries = std::min(options_.queries_per_link * checker.robot().dof(), options_.queries_cap);
     if (options_.goal && !(options_.goal_tolerance > 0.0))
         throw ScenarioError("refine: goal_tolerance must be > 0 with a point goal, got " + fmt(options_.goal_tolerance));
     if (!(options_.time_limit > 0.0))

@@ -53,10 +53,12 @@ struct RefineOptions {
     /// Budget of distance queries of the certified motion checks (MotionResult::queries), the
     /// unit of work that bounds the refinement deterministically. Each query is one link's (or
     /// one link pair's) distance, and a motion needs more of them the more links the arm has, so
-    /// the default scales with the arm: queries_per_link x links. Explicitly 0: no budget (only
-    /// the rounds end it).
+    /// the default scales with the arm: queries_per_link x links, at most queries_cap (long arms:
+    /// a query costs more there, and the budget, not time_limit, must end a refinement for the
+    /// plan to be the same for any thread count). Explicitly 0: no budget (only the rounds end it).
     std::optional<std::size_t> max_queries;
     std::size_t queries_per_link = 3000;
+    std::size_t queries_cap = 150000;
     /// Most queries one candidate motion may spend; a motion that needs more counts as not free.
     std::size_t motion_queries = 4000;
     /// Rounds of all operations at most; a round that changes nothing ends the refinement.
@@ -68,7 +70,9 @@ struct RefineOptions {
     /// stays exactly as it is.
     std::optional<Vec2> goal;
     double goal_tolerance = 0.0;
-    /// Wall-clock safety net, seconds: refinement stops when reached, keeping its best path.
+    /// Wall-clock safety net, seconds: refinement stops when reached, keeping its best path
+    /// (RefineStats::timed_out). A refinement stopped by it depends on the machine's speed, so
+    /// the query budget is sized to end refinements first.
     double time_limit = std::numeric_limits<double>::infinity();
 };
 
