@@ -135,7 +135,7 @@ def test_robot_start_and_goal_errors(change, message):
 
 
 def test_size_limits_are_errors_not_memory_exhaustion():
-    with pytest.raises(hgaplan.ScenarioError, match=r"robot.links: has 5000 entries, at most 1000"):
+    with pytest.raises(hgaplan.ScenarioError, match=r"robot.links: has 5000 entries, at most 2000"):
         load_with(lambda d: d["robot"].update(links=[0.001] * 5000))
     with pytest.raises(hgaplan.ScenarioError, match=r"vertices: has 5000 vertices, at most 4096"):
         load_with(set_vertices(0, [[3 + 1e-4 * i, 5] for i in range(5000)]))

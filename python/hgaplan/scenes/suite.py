@@ -14,6 +14,7 @@ from ._common import _loads, _rect, _rotate, _smooth_pose, _suite_document, _tip
 from .benchmark import horn_scene, passage_scene
 from .constructed import door_optimum, door_scene
 from .corridors import coiled_start_scene, s_bend_scene, teeth_scene
+from .long_arms import LONG_ARM_CLASSES
 
 
 def clutter_scene(instance: int, links: int) -> dict:
@@ -180,9 +181,11 @@ the instance (see :mod:`hgaplan.scenes.constructed`)."""
 
 
 def general_suite(instances: int = 10, classes: Optional[list[str]] = None) -> list[tuple[str, int, dict]]:
-    """(class, instance, scenario) for `instances` instances of each class (all by default)."""
+    """(class, instance, scenario) for `instances` instances of each class (by default all of
+    SUITE_CLASSES; the long-arm classes of LONG_ARM_CLASSES when named)."""
+    known = {**SUITE_CLASSES, **LONG_ARM_CLASSES}
     names = classes or list(SUITE_CLASSES)
-    unknown = [c for c in names if c not in SUITE_CLASSES]
+    unknown = [c for c in names if c not in known]
     if unknown:
-        raise ValueError(f"unknown scene class {unknown[0]!r}; known: {', '.join(SUITE_CLASSES)}")
-    return [(c, i, SUITE_CLASSES[c](i)) for c in names for i in range(instances)]
+        raise ValueError(f"unknown scene class {unknown[0]!r}; known: {', '.join(known)}")
+    return [(c, i, known[c](i)) for c in names for i in range(instances)]

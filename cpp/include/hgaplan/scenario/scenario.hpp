@@ -17,7 +17,7 @@ class DecompositionCache;
 
 /// Size limits, so that absurd input gets a message rather than exhausting memory.
 struct ScenarioLimits {
-    static constexpr std::size_t max_links = 1000;
+    static constexpr std::size_t max_links = 2000;
     static constexpr std::size_t max_obstacles = 10000;
     static constexpr std::size_t max_vertices_per_obstacle = 4096;
     static constexpr std::size_t max_total_vertices = 100000;

@@ -1,0 +1,122 @@
+"""Long arms (issue 22): hga on the long-arm classes (``hgaplan.scenes.LONG_ARM_CLASSES``: posts at
+200, 500 and 1500 links, a corridor at 200), one ``hga_plan plan`` process a run, with its time,
+its peak memory (the child's own maximum resident set, from wait4) and, for each run at every
+thread count asked for, whether the plans are bit-identical. Prints a table per class: success,
+median time [interquartile range] and slowest, peak memory, how the plans were found, and the
+median ratio of one thread's time to two threads' on the runs both solved.
+
+The scenes are made once (their witness paths are certified, which takes minutes at 1500 links)
+and kept in OUT/scenes.
+
+    .venv/bin/python benchmarks/bench_long_arms.py --instances 10 --time-limit 10 --threads 1,2
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from hgaplan.experiments import find_tool
+from hgaplan.scenes import LONG_ARM_CLASSES
+
+
+def scene_file(out: Path, cls: str, instance: int) -> tuple[Path, float]:
+    """The scene's JSON in out/scenes (made on first use) and the seconds it took to make."""
+    path = out / "scenes" / f"{cls}-{instance}.json"
+    if path.exists():
+        return path, 0.0
+    t0 = time.perf_counter()
+    doc = LONG_ARM_CLASSES[cls](instance)
+    seconds = time.perf_counter() - t0
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc))
+    return path, seconds
+
+
+def run(hga_plan: str, scene: Path, seed: int, threads: int, limit: float) -> dict:
+    """One plan in its own process: the result document's figures, wall time and peak memory."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "plan.json"
+        args = [hga_plan, "plan", str(scene), "--seed", str(seed), "--threads", str(threads), "--time-limit",
+                str(limit), "-q", "-o", str(out)]
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        stderr = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
+        if not out.exists():
+            raise SystemExit(f"hga_plan failed on {scene} (exit {proc.returncode}): {stderr[-500:]}")
+        doc = json.loads(out.read_text())
+    configs = np.asarray(doc.get("configurations") or [], dtype=float)
+    return {"success": bool(doc["success"]), "reason": doc.get("reason", ""), "method": doc.get("method", ""),
+            "seconds": doc["timings"]["total_seconds"], "wall": wall, "peak_mb": usage.ru_maxrss / 1024,
+            "hash": hashlib.sha256(configs.tobytes()).hexdigest()[:16],
+            "joint_change": doc["metrics"].get("total_joint_change")}
+
+
+def quartiles(values: list[float]) -> str:
+    if not values:
+        return "-"
+    q = np.percentile(values, [25, 50, 75])
+    return f"{q[1]:.3g} s [{q[0]:.3g}-{q[2]:.3g}]"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--classes", default=",".join(LONG_ARM_CLASSES))
+    parser.add_argument("--instances", type=int, default=10)
+    parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--time-limit", type=float, default=10.0)
+    parser.add_argument("--threads", default="1,2", help="comma-separated thread counts (the first is the reference)")
+    parser.add_argument("--out", default="bench-long-arms")
+    parser.add_argument("--bin-dir", default=None)
+    args = parser.parse_args()
+    hga_plan = find_tool("hga_plan", args.bin_dir)
+    if hga_plan is None:
+        raise SystemExit("hga_plan not found (build the project, or pass --bin-dir)")
+    threads = [int(t) for t in args.threads.split(",")]
+    out = Path(args.out)
+    print(f"{args.instances} instance(s) a class, {args.seeds} seed(s), {args.time_limit:g} s a run, threads {threads}")
+    for cls in args.classes.split(","):
+        made, rows = [], {t: [] for t in threads}
+        for i in range(args.instances):
+            scene, seconds = scene_file(out, cls, i)
+            if seconds:
+                made.append(seconds)
+            for seed in range(1, args.seeds + 1):
+                for t in threads:
+                    rows[t].append(run(hga_plan, scene, seed, t, args.time_limit))
+        print(f"\n{cls}" + (f" (scenes made in a median {statistics.median(made):.1f} s)" if made else ""))
+        for t in threads:
+            r = rows[t]
+            ok = [x for x in r if x["success"]]
+            methods = {m: sum(x["method"] == m for x in ok) for m in sorted({x["method"] for x in ok})}
+            print(f"  threads {t}: {len(ok)}/{len(r)} planned, {quartiles([x['seconds'] for x in ok])}, slowest "
+                  f"{max((x['seconds'] for x in ok), default=float('nan')):.3g} s; peak memory median "
+                  f"{statistics.median(x['peak_mb'] for x in r):.0f} MiB (max {max(x['peak_mb'] for x in r):.0f}); "
+                  f"by {methods}; median joint change "
+                  f"{statistics.median(x['joint_change'] for x in ok) if ok else float('nan'):.3g} rad")
+            for x in r:
+                if not x["success"]:
+                    print(f"    failed after {x['seconds']:.3g} s: {x['reason'][:160]}")
+        ref = rows[threads[0]]
+        for t in threads[1:]:
+            same = sum(a["hash"] == b["hash"] for a, b in zip(ref, rows[t]))
+            both = [(a["seconds"], b["seconds"]) for a, b in zip(ref, rows[t]) if a["success"] and b["success"]]
+            ratio = statistics.median(a / b for a, b in both) if both else float("nan")
+            print(f"  threads {threads[0]} / threads {t}: median time ratio {ratio:.2f}x on {len(both)} runs both "
+                  f"planned; identical plans {same}/{len(ref)}")
+
+
+if __name__ == "__main__":
+    main()

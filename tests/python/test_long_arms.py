@@ -1,0 +1,52 @@
+"""The long-arm classes (hgaplan.scenes.long_arms): feasible by construction, and planned."""
+
+import json
+
+import numpy as np
+import pytest
+
+import hgaplan
+from hgaplan._core import check_motion
+from hgaplan.scenes import LONG_ARM_CLASSES, long_arm_witness, long_corridor_scene, long_posts_scene
+from test_planner import recheck
+
+
+class Path:
+    def __init__(self, configurations):
+        self.configurations = np.asarray(configurations)
+
+
+def _certified(scenario, path) -> bool:
+    return all(check_motion(scenario, a, b, max_queries=2_000_000)["status"] == "free" for a, b in zip(path[:-1], path[1:]))
+
+
+@pytest.mark.parametrize("kind, make, links", [("posts", long_posts_scene, 60), ("corridor", long_corridor_scene, 40)])
+def test_a_long_arm_scene_has_its_witness_and_is_planned(kind, make, links):
+    # The classes' generators at fewer links (shapely's check of a 200-link swing takes a minute).
+    doc = make(0, links)
+    s = hgaplan.load_scenario(doc)
+    assert s.dof == links
+    witness = long_arm_witness(kind, 0, links)
+    np.testing.assert_allclose(witness[0], s.start)
+    assert np.linalg.norm(s.forward(witness[-1])[-1] - s.goal) < 1e-9
+    # The construction's certificate, and shapely's sampled check of the witness.
+    assert _certified(s, witness)
+    assert recheck(s, Path(witness), resolution=0.2 * float(s.links[0])) == (0, 0)
+    plans = [hgaplan.plan(doc, seed=1, time_limit=30, threads=t) for t in (1, 2)]
+    assert plans[0].success, plans[0].reason
+    np.testing.assert_array_equal(plans[0].configurations, plans[1].configurations)
+    assert recheck(s, plans[0], resolution=0.2 * float(s.links[0])) == (0, 0)
+
+
+def test_the_classes_and_the_size_limit():
+    assert set(LONG_ARM_CLASSES) == {"posts-200", "posts-500", "posts-1500", "corridor-200"}
+    doc = long_posts_scene(0, 200)
+    # 2000 links load (the limit), 2001 do not; the scene is made for the limit's arm as well.
+    big = {**doc, "obstacles": [], "robot": {**doc["robot"], "links": [10.0 / 2000] * 2000}, "start": [0.0] * 2000}
+    big["goal"] = [9.0, 0.0]
+    assert hgaplan.load_scenario(json.dumps(big)).dof == 2000
+    too_big = {**big, "robot": {**big["robot"], "links": [10.0 / 2001] * 2001}, "start": [0.0] * 2001}
+    with pytest.raises(hgaplan.ScenarioError, match=r"robot.links: has 2001 entries, at most 2000"):
+        hgaplan.load_scenario(json.dumps(too_big))
+    with pytest.raises(ValueError, match="unknown long-arm kind"):
+        long_arm_witness("spiral", 0, 200)
