@@ -51,7 +51,7 @@ def refine(scenario: ScenarioSource, configurations, *, seed: int = 1, keep_end:
     it move with the end effector held within ``goal_tolerance`` (default: the planner's, 2% of the
     shortest link) of the scenario's goal. Deterministic for a seed, unless ``time_limit`` (seconds)
     ends it first; ``max_queries`` bounds the work (distance queries of the motion checks; default
-    3000 a link, as the planner's; 0: no bound but the rounds).
+    3000 a link up to 150000, as the planner's; 0: no bound but the rounds).
     """
     handle = load_scenario(scenario)
     rows = np.ascontiguousarray(np.asarray(configurations, dtype=float))

@@ -127,12 +127,21 @@ def _tools(args) -> Optional[bool]:
 
 def _run_general(args, out: Path) -> int:
     """bench --suite general: the scene suite against OMPL, its report as OUT/general.md (or
-    --report); with --report-from GENERAL_JSON, the report of an earlier run."""
+    --report); with --report-from GENERAL_JSON..., the report of earlier runs (several: their runs
+    together, e.g. an optimising planner run apart at one seed)."""
     report = Path(args.report) if args.report else out / "general.md"
     if args.report_from:
-        doc = json.loads(Path(args.report_from[0]).read_text())
+        docs = [json.loads(Path(p).read_text()) for p in args.report_from]
+        doc = docs[0]
+        if len(docs) > 1:
+            planners = [p for d in docs for p in d["settings"]["planners"]]
+            doc = {**docs[0], "runs": [r for d in docs for r in d["runs"]],
+                   "elapsed_seconds": sum(d["elapsed_seconds"] for d in docs),
+                   "runner": " and ".join(dict.fromkeys(d["runner"] for d in docs)) + f" ({len(docs)} runs merged)",
+                   "settings": {**docs[0]["settings"], "planners": list(dict.fromkeys(planners)),
+                                "seeds": max(d["settings"]["seeds"] for d in docs)}}
         write_general_report(doc, report)
-        print(f"hgaplan bench: report {report} from {args.report_from[0]}", file=sys.stderr)
+        print(f"hgaplan bench: report {report} from {', '.join(args.report_from)}", file=sys.stderr)
         return 0
     have_ompl = _tools(args)
     if have_ompl is None:
