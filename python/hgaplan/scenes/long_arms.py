@@ -3,7 +3,8 @@ path of certified straight joint-space motions from the start to a posture on th
 when the scene is made (it is not given to the planner; :func:`long_arm_witness` returns it).
 
 - ``posts-N``: an arm of reach 10 among three to five square posts, swinging from one smooth
-  posture to another; the witness is two straight motions through a third smooth posture (the
+  posture to another (the base turned by 0.8 to 2.2 rad, the arm's curvature changed by up to 1.5
+  rad over its length); the witness is two straight motions through the posture half way (the
   scene the issue on long arms describes: "two straight joint motions would do").
 - ``corridor-N``: an arm crumpled in a long straight corridor of its own length (half width 4.5
   links), as a wave of 3 links' amplitude and 12 to 14 links' wavelength; the goal is where the
@@ -12,8 +13,8 @@ when the scene is made (it is not given to the planner; :func:`long_arm_witness`
 
 The certificate is hgaplan's own motion check (``hgaplan._core.check_motion``), the check every
 plan is verified with. It is what makes these scenes slow to make: a certified swing of a long arm
-takes millions of configuration checks (a posts-500 scene about 20 s, a corridor-500 witness
-about 10 minutes), so the corridor class is made at 200 links only, and the classes are not in
+takes many configuration checks (a corridor-500 witness about 10 minutes), so the corridor
+class is made at 200 links only, and the classes are not in
 the general suite's default list: ``bench --suite general --classes posts-200,...`` or
 ``benchmarks/bench_long_arms.py`` run them.
 """
@@ -59,13 +60,22 @@ def _posts(instance: int, links: int) -> tuple[dict, list[np.ndarray]]:
             obstacles.append({"name": f"post-{i}",
                               "vertices": [[d * math.cos(a) + r * math.cos(a + t * math.pi / 2),
                                             d * math.sin(a) + r * math.sin(a + t * math.pi / 2)] for t in range(4)]})
-        # A few draws of postures for each set of posts: most draws through posts fail.
+        # A few draws of postures for each set of posts: most draws through posts fail. The three
+        # postures differ by a turn of the base and a uniform change of curvature (a bend spread
+        # over all joints), so that the motions are simple swings, cheap to certify: a fresh
+        # random shape for each would move every joint, and the certified check's bound on the
+        # links' sweep adds up all those changes.
         for _ in range(20):
             heading = rng.uniform(-math.pi, math.pi)
             turn = rng.uniform(0.8, 2.2) * rng.choice([-1.0, 1.0])
             start = _smooth_pose(rng, links, heading, 1.5)
-            via = _smooth_pose(rng, links, heading + turn / 2, 1.5)
-            goal_pose = _smooth_pose(rng, links, heading + turn, 1.5)
+            bends = rng.uniform(-1.5, 1.5, 2) / links
+            via = start.copy()
+            via[0] += turn / 2
+            via[1:] += bends[0]
+            goal_pose = via.copy()
+            goal_pose[0] += turn / 2
+            goal_pose[1:] += bends[1]
             start = np.array([math.remainder(q, 2 * math.pi) for q in start])
             via = np.array([math.remainder(q, 2 * math.pi) for q in via])
             goal_pose = np.array([math.remainder(q, 2 * math.pi) for q in goal_pose])
