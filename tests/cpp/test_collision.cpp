@@ -5,12 +5,14 @@
 #include "hgaplan/kinematics/forward.hpp"
 
 #include "../../cpp/src/collision/fast_trig.hpp"  // the filter's sin and cos (private to the library)
+#include "../../cpp/src/collision/filter.hpp"     // the filter itself, for its frames
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -376,4 +378,85 @@ TEST_CASE("the filter decides only what the exact check decides the same way, an
     CHECK(handed_over > total / 2);  // the boundary is within the error bound: mostly handed over
     CHECK(decided > total);  // and near it the filter decides
     MESSAGE("boundary configurations: ", total, ", decided by the filter ", decided, ", handed over ", handed_over);
+}
+
+TEST_CASE("the SoA batch agrees with the scalar checker on contact and near-contact configurations (issue 22)") {
+    // Configurations on the free/colliding boundary (bisection to the last bit along random
+    // joint-space lines) and 1e-14 to 1e-8 of the line either side, stored one row per joint and
+    // checked in one collides_batch call: every answer must be collides_reference's, touching
+    // included.
+    int boundary = 0, hits = 0;
+    for (const std::size_t pieces : {std::size_t{3}, std::size_t{30}}) {
+        const Workspace w = scattered(pieces + 11, pieces);
+        for (const std::size_t k : {std::size_t{12}, std::size_t{50}, std::size_t{100}}) {
+            Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+            r.limits.assign(k, JointLimit{-3.2, 3.2});
+            const CollisionChecker checker(w, r);
+            Rng rng(k * 7 + pieces);
+            std::vector<std::vector<double>> configurations;
+            std::vector<double> q0(k), q1(k), qt(k);
+            for (int line = 0; line < 300; ++line) {
+                for (std::size_t i = 0; i < k; ++i) {
+                    q0[i] = 0.1 * (2 * rng.uniform() - 1);
+                    q1[i] = q0[i] + 2.0 * (2 * rng.uniform() - 1) / std::sqrt(static_cast<double>(k));
+                }
+                if (collides_reference(checker, q0.data()) || !collides_reference(checker, q1.data())) continue;
+                double lo = 0.0, hi = 1.0;
+                for (int it = 0; it < 60; ++it) {
+                    const double mid = 0.5 * (lo + hi);
+                    for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + mid * (q1[i] - q0[i]);
+                    (collides_reference(checker, qt.data()) ? hi : lo) = mid;
+                }
+                ++boundary;
+                for (const double off : {0.0, 1e-14, 1e-12, 1e-10, 1e-8})
+                    for (const double t : {lo - off, hi + off}) {
+                        for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + t * (q1[i] - q0[i]);
+                        configurations.push_back(qt);
+                    }
+            }
+            const std::size_t count = configurations.size();
+            std::vector<double> soa(k * count);
+            for (std::size_t n = 0; n < count; ++n)
+                for (std::size_t i = 0; i < k; ++i) soa[i * count + n] = configurations[n][i];
+            std::vector<std::uint8_t> out(count, 7);
+            checker.collides_batch(soa.data(), count, out.data());
+            for (std::size_t n = 0; n < count; ++n) {
+                const bool expected = collides_reference(checker, configurations[n].data());
+                REQUIRE(out[n] == static_cast<std::uint8_t>(expected));
+                REQUIRE(checker.collides(configurations[n].data()) == expected);
+                hits += expected;
+            }
+        }
+    }
+    MESSAGE("boundary lines: ", boundary, ", colliding answers: ", hits);
+    CHECK(boundary > 100);
+    CHECK(hits > 0);
+}
+
+TEST_CASE("the filter's four-lane frames are positions()'s, bit for bit") {
+    const Workspace w = scattered(5, 12);
+    std::vector<std::vector<Vec2>> rings;
+    for (const Polygon& p : w.obstacles) rings.push_back(p.vertices);
+    for (const std::size_t k : {std::size_t{3}, std::size_t{8}, std::size_t{13}, std::size_t{100}, std::size_t{150}}) {
+        Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+        r.limits.assign(k, JointLimit{-3.2, 3.2});
+        const detail::PositionFilter filter(r, w.bounds, rings, detail::PieceGrid{}, 8);
+        REQUIRE(filter.enabled());
+        const std::size_t count = 37, lanes = detail::PositionFilter::lanes, fs = filter.frame_size();
+        const std::vector<double> soa = soa_configurations(k, count, k);
+        std::vector<double> frames(lanes * fs), single(fs), q(k);
+        int compared = 0;
+        for (std::size_t first = 0; first + lanes <= count; first += lanes) {
+            detail::FrameStatus status[lanes];
+            filter.positions_lanes(soa.data(), count, first, frames.data(), status);
+            for (std::size_t l = 0; l < lanes; ++l) {
+                for (std::size_t i = 0; i < k; ++i) q[i] = soa[i * count + first + l];
+                REQUIRE(status[l] == filter.positions(q.data(), single.data()));
+                if (status[l] != detail::FrameStatus::ok) continue;
+                REQUIRE(std::memcmp(frames.data() + l * fs, single.data(), fs * sizeof(double)) == 0);
+                ++compared;
+            }
+        }
+        CHECK(compared > 10);
+    }
 }

@@ -246,12 +246,9 @@ struct CollisionChecker::Impl {
     /// collides()'s fast path: approximate positions, every test with a proven margin (filter.hpp).
     detail::PositionFilter filter;
 
-    int cell_x(double x) const {
-        return std::clamp(static_cast<int>(std::floor((x - grid_x0) * grid_inv)), 0, grid_nx - 1);
-    }
-    int cell_y(double y) const {
-        return std::clamp(static_cast<int>(std::floor((y - grid_y0) * grid_inv)), 0, grid_ny - 1);
-    }
+    // The filter's formula (detail::grid_cell), so both file and look up pieces alike.
+    int cell_x(double x) const { return detail::grid_cell(x, grid_x0, grid_inv, grid_nx); }
+    int cell_y(double y) const { return detail::grid_cell(y, grid_y0, grid_inv, grid_ny); }
     std::size_t cell_index(int cx, int cy) const {
         return static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) + static_cast<std::size_t>(cx);
     }

@@ -201,6 +201,95 @@ HGAPLAN_VECTOR_CLONES FrameStatus PositionFilter::positions(const double* q, dou
 HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, std::size_t count, std::size_t first,
                                                            double* frames, FrameStatus* status) const {
     const std::size_t k = k_;
+#if HGAPLAN_FAST_TRIG_VECTORS
+    static_assert(lanes == 4, "one f64x4 per joint");
+    // Structure of arrays all the way (issue 22): lane l of every vector is configuration
+    // first + l, so the limits, the headings, sin and cos, the running sums and the chunks' boxes
+    // and monotone bits are each one vector operation for the four configurations. Lane by lane
+    // the arithmetic is positions()'s and running_sums()'s, in the same order (std::min(a, b) is
+    // b < a ? b : a, and so on), so each lane's frame is the one positions() makes, bit for bit.
+    Buffer<double, 2 * 4 * 128> buffer(2 * lanes * k);
+    double* c = buffer.data();
+    double* s = c + lanes * k;
+    using mask4 = decltype(f64x4{} < f64x4{});
+    auto load = [](const double* p) {
+        f64x4 v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    };
+    auto splat = [](double x) { return f64x4{x, x, x, x}; };
+    auto vmin = [](f64x4 a, f64x4 b) { return b < a ? b : a; };  // std::min(a, b)
+    auto vmax = [](f64x4 a, f64x4 b) { return a < b ? b : a; };  // std::max(a, b)
+    f64x4 heading = splat(0.0), worst = splat(0.0);
+    mask4 inside = heading == heading;  // all true
+    constexpr std::uint64_t magnitude = 0x7fffffffffffffffULL;
+    for (std::size_t i = 0; i < k; ++i) {
+        const f64x4 qi = load(q_soa + i * count + first);
+        // The rows are count doubles apart: k streams, more than the hardware prefetcher follows,
+        // so each row's next lanes are asked for two cache lines ahead.
+        __builtin_prefetch(q_soa + i * count + first + 16);
+        inside &= (qi >= splat(limits_[2 * i])) & (qi <= splat(limits_[2 * i + 1]));  // NaN is outside
+        heading += qi;
+        u64x4 bits;
+        std::memcpy(&bits, &heading, sizeof bits);
+        bits &= magnitude;
+        f64x4 a;
+        std::memcpy(&a, &bits, sizeof a);  // std::abs(heading)
+        worst = vmax(worst, a);
+        f64x4 sv, cv;
+        fast_sincos_of<f64x4, u64x4>(heading, sv, cv);
+        std::memcpy(s + lanes * i, &sv, sizeof sv);
+        std::memcpy(c + lanes * i, &cv, sizeof cv);
+    }
+    const mask4 in_range = worst <= splat(trig_max_argument);
+    for (std::size_t l = 0; l < lanes; ++l)
+        status[l] = !inside[l] ? FrameStatus::outside_limits : (in_range[l] ? FrameStatus::ok : FrameStatus::out_of_range);
+    // The running sums of all four lanes at once (lanes that are not ok get a frame nobody reads).
+    const std::size_t fs = frame_size();
+    const f64x4 e2 = splat(2.0 * slack_);
+    f64x4 x = splat(base_x_), y = splat(base_y_);
+    for (std::size_t l = 0; l < lanes; ++l) {
+        frames[l * fs] = base_x_;
+        frames[l * fs + k + 1] = base_y_;
+    }
+    double* cd = frames + 2 * (k + 1);
+    for (std::size_t i0 = 0; i0 < k; i0 += chunk, cd += 5) {
+        const std::size_t i1 = std::min(k, i0 + chunk);
+        f64x4 x0 = x, x1 = x, y0 = y, y1 = y;
+        f64x4 dxlo = splat(std::numeric_limits<double>::infinity()), dxhi = -dxlo, dylo = dxlo, dyhi = -dxlo;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const f64x4 len = splat(links_[i]);
+            const f64x4 xn = x + len * load(c + lanes * i);
+            const f64x4 yn = y + len * load(s + lanes * i);
+            const f64x4 dx = xn - x, dy = yn - y;
+            x0 = vmin(x0, xn);
+            x1 = vmax(x1, xn);
+            y0 = vmin(y0, yn);
+            y1 = vmax(y1, yn);
+            dxlo = vmin(dxlo, dx);
+            dxhi = vmax(dxhi, dx);
+            dylo = vmin(dylo, dy);
+            dyhi = vmax(dyhi, dy);
+            x = xn;
+            y = yn;
+            for (std::size_t l = 0; l < lanes; ++l) {
+                frames[l * fs + i + 1] = x[l];
+                frames[l * fs + k + 2 + i] = y[l];
+            }
+        }
+        const mask4 mono[4] = {dxlo > e2, dxhi < -e2, dylo > e2, dyhi < -e2};
+        for (std::size_t l = 0; l < lanes; ++l) {
+            double* out = cd + l * fs;
+            const unsigned monotone = (mono[0][l] != 0) | ((mono[1][l] != 0) << 1) | ((mono[2][l] != 0) << 2) |
+                                      ((mono[3][l] != 0) << 3);
+            out[0] = x0[l];
+            out[1] = y0[l];
+            out[2] = x1[l];
+            out[3] = y1[l];
+            out[4] = static_cast<double>(monotone);
+        }
+    }
+#else
     // As positions(), with four lanes in place of four links: headings, then sin and cos of all
     // of them (independent, so they pipeline), then the running sums.
     Buffer<double, 3 * 4 * 128> buffer(3 * lanes * k);
@@ -226,6 +315,7 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
                                : (worst[l] <= trig_max_argument ? FrameStatus::ok : FrameStatus::out_of_range);
         if (status[l] == FrameStatus::ok) running_sums(c + l, s + l, lanes, frames + l * frame_size());
     }
+#endif
 }
 
 Verdict PositionFilter::segment_piece(double ax, double ay, double bx, double by, const FPiece& p) const {
@@ -306,9 +396,9 @@ Verdict PositionFilter::classify(const double* xy) const {
         return false;
     };
     // The pieces filed in the cells a box (grown by e) meets, each once (up to 32 remembered).
-    auto grid_pass = [&](double x0, double y0, double x1, double y1, std::size_t i0, std::size_t i1) {
-        const int cx0 = grid_.cell_x(x0 - e), cx1 = grid_.cell_x(x1 + e);
-        const int cy0 = grid_.cell_y(y0 - e), cy1 = grid_.cell_y(y1 + e);
+    // cx0..cy1: the cells of the box grown by e.
+    auto grid_cells = [&](double x0, double y0, double x1, double y1, int cx0, int cx1, int cy0, int cy1,
+                          std::size_t i0, std::size_t i1) {
         std::array<int, 32> seen;
         std::size_t n_seen = 0;
         for (int cy = cy0; cy <= cy1; ++cy) {
@@ -327,6 +417,10 @@ Verdict PositionFilter::classify(const double* xy) const {
         }
         return false;
     };
+    auto grid_pass = [&](double x0, double y0, double x1, double y1, std::size_t i0, std::size_t i1) {
+        return grid_cells(x0, y0, x1, y1, grid_.cell_x(x0 - e), grid_.cell_x(x1 + e), grid_.cell_y(y0 - e),
+                          grid_.cell_y(y1 + e), i0, i1);
+    };
     for (std::size_t c = 0; c < chunks; ++c) {
         const Chunk& b = ch[c];
         const std::size_t i0 = c * chunk, i1 = std::min(k, i0 + chunk);
@@ -340,8 +434,9 @@ Verdict PositionFilter::classify(const double* xy) const {
         }
         // A chunk that spans more than a few cells (long links among small pieces) would meet
         // pieces near none of its links: then link by link.
-        const int span = (grid_.cell_x(b.xmax + e) - grid_.cell_x(b.xmin - e) + 1) *
-                         (grid_.cell_y(b.ymax + e) - grid_.cell_y(b.ymin - e) + 1);
+        const int cx0 = grid_.cell_x(b.xmin - e), cx1 = grid_.cell_x(b.xmax + e);
+        const int cy0 = grid_.cell_y(b.ymin - e), cy1 = grid_.cell_y(b.ymax + e);
+        const int span = (cx1 - cx0 + 1) * (cy1 - cy0 + 1);
         if (span > 4) {
             for (std::size_t i = i0; i < i1; ++i) {
                 if (grid_pass(std::min(px[i], px[i + 1]), std::min(py[i], py[i + 1]), std::max(px[i], px[i + 1]),
@@ -350,7 +445,7 @@ Verdict PositionFilter::classify(const double* xy) const {
             }
             continue;
         }
-        if (grid_pass(b.xmin, b.ymin, b.xmax, b.ymax, i0, i1)) return Verdict::hit;
+        if (grid_cells(b.xmin, b.ymin, b.xmax, b.ymax, cx0, cx1, cy0, cy1, i0, i1)) return Verdict::hit;
     }
 
     if (!self_ || k < 3) return unsure ? Verdict::unsure : Verdict::free;

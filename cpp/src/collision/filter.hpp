@@ -36,12 +36,22 @@ enum class FrameStatus { ok, outside_limits, out_of_range };
 
 /// The configuration check's uniform grid over the pieces' boxes (see checker.cpp): cells found
 /// by one monotone formula, cell -> pieces in CSR form.
+/// The cell of coordinate x on a grid from x0 with cells 1 / inv wide, n of them: floor((x - x0) *
+/// inv) clamped to [0, n - 1] (NaN to 0), without std::floor (a libm call on baseline x86-64, the
+/// larger part of the filter's grid lookups, issue 22): below 0 it is 0, and from 0 on the
+/// truncation is the floor. Monotone in x, which is all the grid needs.
+inline int grid_cell(double x, double x0, double inv, int n) {
+    const double v = (x - x0) * inv;
+    if (!(v >= 0.0)) return 0;
+    return v < static_cast<double>(n) ? static_cast<int>(v) : n - 1;
+}
+
 struct PieceGrid {
     double x0 = 0.0, y0 = 0.0, inv = 1.0;
     int nx = 1, ny = 1;
     std::vector<int> start, items;
-    int cell_x(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) * inv)), 0, nx - 1); }
-    int cell_y(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) * inv)), 0, ny - 1); }
+    int cell_x(double x) const { return grid_cell(x, x0, inv, nx); }
+    int cell_y(double y) const { return grid_cell(y, y0, inv, ny); }
 };
 
 /// Thread safety: const members may be called from many threads at once.
