@@ -9,6 +9,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <iomanip>
 #include <optional>
 #include <sstream>
@@ -182,6 +183,34 @@ with its collision checker. Build one with hgaplan.load_scenario().)pbdoc")
             for (Eigen::Index n = 0; n < Q.rows(); ++n) out(n) = h.checker->collides(Q.row(n).data());
             return out;
         }, py::arg("Q"), "collides() for each row of an (N, k) array: an (N,) bool array.")
+        .def("collides_soa", [](const ScenarioHandle& h,
+                                const py::array_t<double, py::array::c_style | py::array::forcecast>& Q_soa) {
+            const std::size_t k = h.scenario.robot.dof();
+            auto shape_text = [&] {
+                std::string t = "(";
+                for (py::ssize_t d = 0; d < Q_soa.ndim(); ++d)
+                    t += (d ? ", " : "") + std::to_string(Q_soa.shape(d));
+                return t + (Q_soa.ndim() == 1 ? ",)" : ")");
+            };
+            if (Q_soa.ndim() != 2 || static_cast<std::size_t>(Q_soa.shape(0)) != k) {
+                throw ScenarioError("Q_soa: needs shape (k, N) = (" + std::to_string(k) +
+                                    ", N), one row per joint, got shape " + shape_text());
+            }
+            const std::size_t n = static_cast<std::size_t>(Q_soa.shape(1));
+            py::array_t<bool> out(static_cast<py::ssize_t>(n));
+            static_assert(sizeof(bool) == sizeof(std::uint8_t), "bool must be one byte");
+            const double* in = Q_soa.data();
+            auto* o = reinterpret_cast<std::uint8_t*>(out.mutable_data());
+            {
+                py::gil_scoped_release release;
+                if (n > 0) h.checker->collides_batch(in, n, o);
+            }
+            return out;
+        }, py::arg("Q_soa"), R"pbdoc(collides() for N configurations stored one row per joint (structure of
+arrays): Q_soa[i, n] is joint i of configuration n, shape (k, N). An (N,) bool array, the same
+answers as collides_batch(Q_soa.T) bit for bit, computed four configurations side by side
+(CollisionChecker::collides_batch; one thread, GIL released). Q_soa is converted to a C-ordered
+float64 array if it is not one.)pbdoc")
         .def("clearance_batch", [](const ScenarioHandle& h, const Eigen::Ref<const RowMatrix>& Q) {
             check_batch(h, Q);
             Eigen::VectorXd out(Q.rows());

@@ -61,6 +61,14 @@ class Scenario:
         """
         collides() for each row of an (N, k) array: an (N,) bool array.
         """
+    def collides_soa(self, Q_soa: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        collides() for N configurations stored one row per joint (structure of
+        arrays): Q_soa[i, n] is joint i of configuration n, shape (k, N). An (N,) bool array, the same
+        answers as collides_batch(Q_soa.T) bit for bit, computed four configurations side by side
+        (CollisionChecker::collides_batch; one thread, GIL released). Q_soa is converted to a C-ordered
+        float64 array if it is not one.
+        """
     def forward(self, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         Joint positions of configuration q: a (k+1, 2) array, base first, end effector last.
