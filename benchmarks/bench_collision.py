@@ -2,7 +2,18 @@
 
     python benchmarks/bench_collision.py [--links 6 20 50 100] [--obstacles 3 30 300]
         [--evaluations N] [--motions M] [--repeats R] [--kinds step mutated random]
-        [--skip-configurations] [--skip-motions]
+        [--skip-configurations] [--skip-motions] [--targets] [--base DIR]
+
+--targets prints only issue 22's figures: configuration checks per second at 100 links among 30
+obstacles, scalar (Scenario.collides_batch: collides() per row) against the SoA batch
+(Scenario.collides_soa: CollisionChecker::collides_batch, one call, one thread), and certified
+motions per second at 50 links among 30 obstacles (the step and mutated families below), each a
+median over --repeats. With --base DIR (a directory holding another build's hgaplan package, e.g.
+a copy of site-packages/hgaplan made at the base commit) every repeat measures both builds, each
+in its own process, in turn (base first on even repeats, this build first on odd ones), and the
+ratios this/base are printed: the load of a shared machine falls on both alike. These figures are
+per CPU second of the process (time.process_time; the checks run on one thread), not per wall second: on a machine with
+more runnable threads than cores that is what the check costs, not how long it waited for a core.
 
 Configuration checks, on the same configurations (the report's scenes and perturbations of the
 start pose: a mix of valid and colliding): "old" is the checker as it was before issue 11
@@ -38,6 +49,11 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # numpy's BLAS threads would spin beside the timed loops
 
 import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
 
 import numpy as np
 
@@ -191,6 +207,105 @@ def motion_rows(links, obstacles, count, repeats, kinds=("step", "mutated", "ran
     return rows
 
 
+def cpu_medians(fns, repeats: int) -> list[float]:
+    """paired_medians with the process's CPU time (time.process_time) in place of wall time: on a
+    shared machine with more runnable threads than cores the wall time mostly measures waiting
+    for a core, the CPU time what the call itself costs (the checks run on the calling thread)."""
+    for fn in fns:
+        fn()
+    times: list[list[float]] = [[] for _ in fns]
+    walls: list[list[float]] = [[] for _ in fns]
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0, w0 = time.process_time(), time.perf_counter()
+            fn()
+            times[i].append(time.process_time() - t0)
+            walls[i].append(time.perf_counter() - w0)
+    cpu_medians.wall = [statistics.median(t) for t in walls]  # the wall-time medians of the last call
+    return [statistics.median(t) for t in times]
+
+
+def target_rates(inner: int = 5) -> dict:
+    """One measurement of issue 22's figures in this process (the build on sys.path): the median
+    CPU time of `inner` calls of each, after a warm-up call."""
+    out = {}
+    s = scene(100, 30)
+    Q = start_perturbations(s, 6000, np.random.default_rng(0))
+    Q_soa = np.ascontiguousarray(Q.T)
+    if hasattr(s, "collides_soa"):
+        def batch():
+            return s.collides_soa(Q_soa)
+    else:  # a build before issue 22: the same CollisionChecker::collides_batch, one block
+        blocks = Q_soa[None]
+
+        def batch():
+            return _core.collides_soa_blocks(s, blocks)
+    expected = s.collides_batch(Q)
+    if not np.array_equal(np.asarray(batch()).astype(bool), expected):
+        raise SystemExit("the SoA batch and the scalar check disagree")
+    t_scalar, t_batch = cpu_medians([lambda: s.collides_batch(Q), batch], inner)
+    out["configurations_scalar"] = len(Q) / t_scalar
+    out["configurations_batch"] = len(Q) / t_batch
+    out["wall_configurations_scalar"], out["wall_configurations_batch"] = (len(Q) / t for t in cpu_medians.wall)
+    s = scene(50, 30)
+    for kind in ("step", "mutated"):
+        q0, Q1 = motions(s, 300, np.random.default_rng(1), kind)
+        (t,) = cpu_medians([lambda: _core.check_motions_batch(s, q0, Q1)], inner)
+        out[f"motions_{kind}"] = len(Q1) / t
+        out[f"wall_motions_{kind}"] = len(Q1) / cpu_medians.wall[0]
+    return out
+
+
+TARGET_ROWS = [("configurations_scalar", "configuration checks/s, 100 links, 30 obstacles, scalar", None),
+               ("configurations_batch", "configuration checks/s, 100 links, 30 obstacles, SoA batch", 1e6),
+               ("motions_step", "certified motions/s, 50 links, 30 obstacles, step", 2e5),
+               ("motions_mutated", "certified motions/s, 50 links, 30 obstacles, mutated", 2e5)]
+
+
+def target_rows(repeats: int, base: str | None) -> dict:
+    """Issue 22's figures, medians over `repeats`, this build against `base` when given."""
+    variants = {"this": None} if base is None else {"base": base, "this": None}
+    runs: dict[str, list[dict]] = {v: [] for v in variants}
+    for r in range(repeats):
+        order = list(variants) if r % 2 == 0 else list(variants)[::-1]
+        for v in order:
+            if base is None:
+                runs[v].append(target_rates())
+                continue
+            env = dict(os.environ)
+            if variants[v] is not None:
+                env["PYTHONPATH"] = os.pathsep.join([variants[v], env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+            done = subprocess.run([sys.executable, os.path.abspath(__file__), "--targets-worker"], env=env,
+                                  check=True, capture_output=True, text=True)
+            runs[v].append(json.loads(done.stdout.strip().splitlines()[-1]))
+    print(f"\nIssue 22 targets, one thread, per CPU second (process_time), medians of {repeats} repeats"
+          + (f" (base: {base}, each repeat both builds in turn)" if base else ""))
+    header = f"{'':<68}" + (f"{'base':>12}" if base else "") + f"{'this':>12}" + (f"{'this/base':>10}" if base else "")
+    print(header + f"{'target':>10}")
+    result = {}
+    rows = TARGET_ROWS + [("wall_" + key, label + " (wall)", target) for key, label, target in TARGET_ROWS]
+    for key, label, target in rows:
+        if key == "wall_" + TARGET_ROWS[0][0]:
+            print("per wall-clock second (the same calls; on a loaded machine, waiting for a core counts):")
+        med = {v: statistics.median(run[key] for run in runs[v]) for v in variants}
+        line = f"{label:<68}"
+        if base:
+            line += f"{med['base']:>12,.0f}"
+        line += f"{med['this']:>12,.0f}"
+        if base:
+            line += f"{med['this'] / med['base']:>9.2f}x"
+        line += f"{'' if target is None else f'{target:,.0f}':>10}"
+        print(line)
+        result[key] = med
+    if base is None or "base" not in runs:
+        return result
+    # The spread of the per-repeat ratios (repeat r of this against repeat r of base).
+    for key, label, _ in TARGET_ROWS:
+        ratios = sorted(a[key] / b[key] for a, b in zip(runs["this"], runs["base"]))
+        print(f"  {key}: per-repeat ratios {' '.join(f'{x:.2f}' for x in ratios)}")
+    return result
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--links", type=int, nargs="+", default=[6, 20, 50, 100])
@@ -203,7 +318,19 @@ def main() -> None:
                         help="motion families (random: long sweeps, the slowest rows)")
     parser.add_argument("--skip-configurations", action="store_true")
     parser.add_argument("--skip-motions", action="store_true")
+    parser.add_argument("--targets", action="store_true", help="only issue 22's figures (see above)")
+    parser.add_argument("--base", help="another build's hgaplan package directory to compare with (--targets)")
+    parser.add_argument("--targets-worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.targets_worker:
+        print(json.dumps(target_rates()))
+        return
+    if args.targets or args.base:
+        print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+        t0 = time.perf_counter()
+        target_rows(args.repeats, args.base)
+        print(f"\nload average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({time.perf_counter() - t0:.0f} s)")
+        return
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     seg_ns = plain_segment_ns()
     if not args.skip_configurations:
