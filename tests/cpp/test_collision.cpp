@@ -460,3 +460,33 @@ TEST_CASE("the filter's four-lane frames are positions()'s, bit for bit") {
         CHECK(compared > 10);
     }
 }
+
+TEST_CASE("link_pair_distances gives link_pair_distance's values bit for bit, in the motion start's order") {
+    const Workspace w = scattered(3, 5);
+    for (const double width : {0.0, 0.03}) {
+        for (const std::size_t k : {std::size_t{3}, std::size_t{7}, std::size_t{60}, std::size_t{140}}) {
+            Robot r = line_arm(k, 4.0 / static_cast<double>(k));
+            r.width = width;
+            const CollisionChecker checker(w, r);
+            Rng rng(k + 17);
+            std::vector<double> q(k), xy(2 * (k + 1)), all((k - 1) * (k - 2) / 2, -1.0);
+            int zeros = 0;
+            for (int n = 0; n < 20; ++n) {
+                const double spread = n % 2 ? 2.5 : 0.3;  // folded arms: touching and crossing pairs too
+                for (std::size_t i = 0; i < k; ++i) q[i] = spread * (2 * rng.uniform() - 1);
+                forward_into(r, q.data(), xy.data());
+                checker.link_pair_distances(xy.data(), all.data());
+                std::size_t p = 0;
+                for (std::size_t a = 0; a + 2 < k; ++a) {
+                    for (std::size_t b = a + 2; b < k; ++b, ++p) {
+                        const double one = checker.link_pair_distance(xy.data(), a, b);
+                        REQUIRE(std::memcmp(&one, &all[p], sizeof one) == 0);
+                        zeros += one == 0.0;
+                    }
+                }
+                REQUIRE(p == all.size());
+            }
+            if (k >= 60) CHECK(zeros > 0);
+        }
+    }
+}

@@ -169,6 +169,13 @@ double point_segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
 /// taken once, of the smallest square: sqrt is monotone and correctly rounded, so this is
 /// exactly the minimum of the edge pairs' distances.
 double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
+    if (na == 2 && nb == 2) {
+        // Two segments (issue 22: the motion start measures every link pair): the loops below
+        // make these four calls; min is exact, so the answer is theirs bit for bit.
+        const double d = std::min(std::min(point_segment_distance2(a[0], b[0], b[1]), point_segment_distance2(a[1], b[0], b[1])),
+                                  std::min(point_segment_distance2(b[0], a[0], a[1]), point_segment_distance2(b[1], a[0], a[1])));
+        return std::sqrt(d);
+    }
     double best = std::numeric_limits<double>::infinity();
     const int ea = na == 2 ? 1 : na;
     const int eb = nb == 2 ? 1 : nb;
@@ -928,6 +935,27 @@ bool CollisionChecker::links_cross(const double* xy, std::size_t a, std::size_t 
     const LinkShape sa = link_shape(xy, a, impl_->half_width);
     const LinkShape sb = link_shape(xy, b, impl_->half_width);
     return sa.box.overlaps(sb.box) && links_overlap(sa, sb);
+}
+
+void CollisionChecker::link_pair_distances(const double* xy, double* out) const {
+    const Impl& m = *impl_;
+    const std::size_t k = m.robot.dof();
+    Scratch<LinkShape, 128> scratch(k);
+    LinkShape* shapes = scratch.data();
+    for (std::size_t i = 0; i < k; ++i) shapes[i] = link_shape(xy, i, m.half_width);
+    // link_pair_distance's steps on the same shapes (link_shape is a function of xy alone).
+    for (std::size_t a = 0; a + 2 < k; ++a) {
+        const LinkShape& sa = shapes[a];
+        for (std::size_t b = a + 2; b < k; ++b) {
+            const LinkShape& sb = shapes[b];
+            double d = 0.0;
+            if (!links_overlap(sa, sb)) {
+                d = outline_distance(sa.points.data(), sa.count, sb.points.data(), sb.count);
+                if (d <= m.tolerance) d = 0.0;
+            }
+            *out++ = d;
+        }
+    }
 }
 
 double CollisionChecker::link_pair_distance(const double* xy, std::size_t a, std::size_t b) const {

@@ -33,15 +33,19 @@ Contact limits_contact(const Robot& robot, const double* q) {
 // (a, b), b >= a + 2, listed (0,2), (0,3), ..., (1,3), ...; offset[a] is the index of (a, a + 2).
 void list_pairs(const Robot& robot, MotionScratch& s) {
     const std::size_t k = robot.dof();
-    s.pair_a.clear();
-    s.pair_b.clear();
     s.offset.assign(k, 0);
+    const std::size_t pairs = robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
+    // Sized once and written in place: a fresh scratch (the GA makes one per task) no longer
+    // grows two vectors pair by pair (issue 22: 11% of a 100-link plan's instructions).
+    s.pair_a.resize(pairs);
+    s.pair_b.resize(pairs);
     if (!robot.self_collision) return;
+    std::size_t p = 0;
     for (std::size_t a = 0; a < k; ++a) {
-        s.offset[a] = s.pair_a.size();
-        for (std::size_t b = a + 2; b < k; ++b) {
-            s.pair_a.push_back(static_cast<int>(a));
-            s.pair_b.push_back(static_cast<int>(b));
+        s.offset[a] = p;
+        for (std::size_t b = a + 2; b < k; ++b, ++p) {
+            s.pair_a[p] = static_cast<int>(a);
+            s.pair_b[p] = static_cast<int>(b);
         }
     }
 }
@@ -155,9 +159,8 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     start.planes.resize(k);
     for (std::size_t j = 0; j < k; ++j) start.planes[j] = checker.link_clearance_directional(xy.data(), j, infinity);
-    for (std::size_t p = 0; p < s.pair_a.size(); ++p)
-        start.distance[k + p] = checker.link_pair_distance(xy.data(), static_cast<std::size_t>(s.pair_a[p]),
-                                                           static_cast<std::size_t>(s.pair_b[p]));
+    // Every pair at once, in list_pairs' order: link_pair_distance's values, outlines built once.
+    if (!s.pair_a.empty()) checker.link_pair_distances(xy.data(), start.distance.data() + k);
     if (robot.self_collision) {
         for (std::size_t a = 0; a < k; ++a) {
             const std::size_t n = k > a + 2 ? k - a - 2 : 0;

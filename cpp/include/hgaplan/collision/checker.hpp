@@ -102,6 +102,11 @@ public:
     double link_wall_distance(const double* xy, std::size_t link) const;
     /// Distance between links a and b (positions xy); 0 when they touch.
     double link_pair_distance(const double* xy, std::size_t a, std::size_t b) const;
+    /// link_pair_distance for every non-adjacent pair a < b - 1, in the order (0,2), (0,3), ...,
+    /// (0,k-1), (1,3), ...: (k-1)(k-2)/2 doubles into out, the same values bit for bit, with each
+    /// link's outline built once (the motion start's O(k^2) part, issue 22). Allocation free
+    /// for arms of up to 128 links.
+    void link_pair_distances(const double* xy, double* out) const;
     /// Whether link `link` (positions xy) leaves the bounds or touches an obstacle: the
     /// configuration check's tests for one link, with the same answers.
     bool link_collides(const double* xy, std::size_t link) const;
