@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace hgaplan;
@@ -170,4 +171,31 @@ TEST_CASE("approach_target keeps the joint limits, caps its steps and never move
     const double d = approach_target(free_arm, p.data(), far, o, xy.data());
     CHECK(d < initial - 0.1);
     CHECK(d >= far.x() - 0.5 - 3.0 - 1e-12);
+}
+
+TEST_CASE("forward_update recomputes the tip side only and gives forward_into's positions bit for bit") {
+    std::mt19937_64 gen(22);
+    std::uniform_real_distribution<double> angle(-3.0, 3.0), length(0.05, 1.5);
+    for (const std::size_t k : {std::size_t{1}, std::size_t{2}, std::size_t{9}, std::size_t{100}, std::size_t{1500}}) {
+        std::vector<double> links(k);
+        for (double& l : links) l = length(gen);
+        const Robot r = arm(links);
+        std::vector<double> q(k), xy(2 * (k + 1)), heading(k), fresh(2 * (k + 1)), fresh_heading(k);
+        for (double& a : q) a = angle(gen);
+        forward_into(r, q.data(), xy.data(), heading.data());
+        forward_into(r, q.data(), fresh.data());
+        REQUIRE(std::memcmp(xy.data(), fresh.data(), xy.size() * sizeof(double)) == 0);
+        // A chain of changes, each to the joints from `first` on (as a mutation of the tip side),
+        // some from joint 0, some touching nothing (first = k).
+        std::uniform_int_distribution<std::size_t> first_of(0, k);
+        for (int step = 0; step < 40; ++step) {
+            const std::size_t first = step % 7 == 0 ? 0 : first_of(gen);
+            for (std::size_t i = first; i < k; ++i)
+                if (gen() % 3 == 0) q[i] = angle(gen);
+            forward_update(r, q.data(), first, xy.data(), heading.data());
+            forward_into(r, q.data(), fresh.data(), fresh_heading.data());
+            REQUIRE(std::memcmp(xy.data(), fresh.data(), xy.size() * sizeof(double)) == 0);
+            REQUIRE(std::memcmp(heading.data(), fresh_heading.data(), heading.size() * sizeof(double)) == 0);
+        }
+    }
 }

@@ -23,6 +23,30 @@ void forward_into(const Robot& robot, const double* q, double* xy) {
     }
 }
 
+void forward_into(const Robot& robot, const double* q, double* xy, double* heading) {
+    xy[0] = robot.base.x();
+    xy[1] = robot.base.y();
+    forward_update(robot, q, 0, xy, heading);
+}
+
+void forward_update(const Robot& robot, const double* q, std::size_t first, double* xy, double* heading) {
+    const std::size_t k = robot.links.size();
+    if (first >= k) return;
+    // forward_into's loop from joint `first` on, started from its own state there: the position
+    // of joint `first` and the heading of link first - 1 (0 before link 0).
+    double x = first == 0 ? robot.base.x() : xy[2 * first];
+    double y = first == 0 ? robot.base.y() : xy[2 * first + 1];
+    double h = first == 0 ? 0.0 : heading[first - 1];
+    for (std::size_t i = first; i < k; ++i) {
+        h += q[i];
+        heading[i] = h;
+        x += robot.links[i] * std::cos(h);
+        y += robot.links[i] * std::sin(h);
+        xy[2 * i + 2] = x;
+        xy[2 * i + 3] = y;
+    }
+}
+
 Vec2 end_effector(const Robot& robot, const double* q) {
     double x = robot.base.x();
     double y = robot.base.y();

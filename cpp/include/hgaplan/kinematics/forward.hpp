@@ -19,6 +19,17 @@ JointPositions forward(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
 /// Allocation-free form for hot loops: writes 2(k+1) doubles x0 y0 x1 y1 ... into xy.
 void forward_into(const Robot& robot, const double* q, double* xy);
 
+/// forward_into that also writes the k link headings (the running sums q_0 + ... + q_i, as
+/// forward_into sums them) into heading: the state forward_update starts from.
+void forward_into(const Robot& robot, const double* q, double* xy, double* heading);
+
+/// Incremental forward kinematics (issue 22): xy and heading hold forward_into(robot, p, xy,
+/// heading) of a configuration p that agrees with q in joints 0..first-1; only the tip side,
+/// joints first..k-1, is computed again (k - first sin/cos pairs instead of k). The base-side
+/// prefix of the headings and positions is the same sum in the same order either way, so xy and
+/// heading end up bit for bit forward_into(robot, q, ...)'s. first >= k leaves them unchanged.
+void forward_update(const Robot& robot, const double* q, std::size_t first, double* xy, double* heading);
+
 /// End-effector position of q (the last joint position).
 Vec2 end_effector(const Robot& robot, const double* q);
 
