@@ -277,16 +277,15 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
                 frames[l * fs + k + 2 + i] = y[l];
             }
         }
-        const mask4 mono[4] = {dxlo > e2, dxhi < -e2, dylo > e2, dyhi < -e2};
+        // running_sums' four bits, for the four lanes at once (the masks are all ones or zero).
+        const mask4 monotone = ((dxlo > e2) & 1) | ((dxhi < -e2) & 2) | ((dylo > e2) & 4) | ((dyhi < -e2) & 8);
         for (std::size_t l = 0; l < lanes; ++l) {
             double* out = cd + l * fs;
-            const unsigned monotone = (mono[0][l] != 0) | ((mono[1][l] != 0) << 1) | ((mono[2][l] != 0) << 2) |
-                                      ((mono[3][l] != 0) << 3);
             out[0] = x0[l];
             out[1] = y0[l];
             out[2] = x1[l];
             out[3] = y1[l];
-            out[4] = static_cast<double>(monotone);
+            out[4] = static_cast<double>(static_cast<unsigned>(monotone[l]));
         }
     }
 #else
