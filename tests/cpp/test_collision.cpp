@@ -462,6 +462,8 @@ TEST_CASE("the filter's four-lane frames are positions()'s, bit for bit") {
 }
 
 TEST_CASE("link_pair_distances gives link_pair_distance's values bit for bit, in the motion start's order") {
+    // (For segment arms it runs four pairs side by side in vector types: the lanes must do the
+    // scalar arithmetic exactly.)
     const Workspace w = scattered(3, 5);
     for (const double width : {0.0, 0.03}) {
         for (const std::size_t k : {std::size_t{3}, std::size_t{7}, std::size_t{60}, std::size_t{140}}) {
@@ -474,6 +476,11 @@ TEST_CASE("link_pair_distances gives link_pair_distance's values bit for bit, in
             for (int n = 0; n < 20; ++n) {
                 const double spread = n % 2 ? 2.5 : 0.3;  // folded arms: touching and crossing pairs too
                 for (std::size_t i = 0; i < k; ++i) q[i] = spread * (2 * rng.uniform() - 1);
+                // Collinear links: a straight arm (apart only along the line), one folded back on
+                // itself at every joint (overlapping on the line), and right-angle zigzags.
+                if (n == 0) std::fill(q.begin(), q.end(), 0.0);
+                if (n == 2) for (std::size_t i = 1; i < k; ++i) q[i] = 3.141592653589793;
+                if (n == 4) for (std::size_t i = 0; i < k; ++i) q[i] = i % 2 ? 1.5707963267948966 : -1.5707963267948966;
                 forward_into(r, q.data(), xy.data());
                 checker.link_pair_distances(xy.data(), all.data());
                 std::size_t p = 0;

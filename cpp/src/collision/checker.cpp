@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hgaplan {
@@ -937,9 +938,106 @@ bool CollisionChecker::links_cross(const double* xy, std::size_t a, std::size_t 
     return sa.box.overlaps(sb.box) && links_overlap(sa, sb);
 }
 
+#if defined(__GNUC__)  // GCC and Clang vector extensions (see fast_trig.hpp)
+namespace {
+
+// Two lanes: one SSE2 register on the baseline x86-64 target (four spilled registers and had
+// their selects split into scalar code there).
+constexpr std::size_t pair_lanes = 2;
+typedef double pair_f64x4 __attribute__((vector_size(8 * pair_lanes)));
+
+/// point_segment_distance2 with four lanes: the same operations in the same order per lane (as
+/// Eigen evaluates them on Vec2: x first, then + y), so the same bits.
+inline pair_f64x4 point_segment_distance2x4(pair_f64x4 px, pair_f64x4 py, pair_f64x4 ax, pair_f64x4 ay,
+                                             pair_f64x4 bx, pair_f64x4 by) {
+    const pair_f64x4 dx = bx - ax, dy = by - ay;
+    const pair_f64x4 len2 = dx * dx + dy * dy;
+    const pair_f64x4 zero{}, one = zero + 1.0;
+    pair_f64x4 t = len2 > zero ? ((px - ax) * dx + (py - ay) * dy) / len2 : zero;
+    t = t < zero ? zero : (one < t ? one : t);  // std::clamp(t, 0, 1)
+    const pair_f64x4 ex = px - (ax + t * dx), ey = py - (ay + t * dy);
+    return ex * ex + ey * ey;
+}
+
+/// Whether the projections of segments a (lane-invariant) and b on axis (ux, uy) are apart, as
+/// convex_overlap tests one axis.
+inline auto apart_on(pair_f64x4 ux, pair_f64x4 uy, pair_f64x4 a0x, pair_f64x4 a0y, pair_f64x4 a1x, pair_f64x4 a1y,
+                     pair_f64x4 b0x, pair_f64x4 b0y, pair_f64x4 b1x, pair_f64x4 b1y) {
+    const pair_f64x4 pa0 = a0x * ux + a0y * uy, pa1 = a1x * ux + a1y * uy;
+    const pair_f64x4 pb0 = b0x * ux + b0y * uy, pb1 = b1x * ux + b1y * uy;
+    const pair_f64x4 alo = pa1 < pa0 ? pa1 : pa0, ahi = pa0 < pa1 ? pa1 : pa0;
+    const pair_f64x4 blo = pb1 < pb0 ? pb1 : pb0, bhi = pb0 < pb1 ? pb1 : pb0;
+    return (ahi < blo) | (bhi < alo);
+}
+
+}  // namespace
+#endif
+
 void CollisionChecker::link_pair_distances(const double* xy, double* out) const {
     const Impl& m = *impl_;
     const std::size_t k = m.robot.dof();
+#if defined(__GNUC__)
+    if (m.half_width == 0.0 && k >= 3) {
+        // Segments: row a against four links b at a time (structure of arrays, issue 22), the
+        // steps of links_overlap (both normals, then a's direction) and of outline_distance's
+        // four point-segment distances, lane by lane the scalar arithmetic; the tail scalar.
+        Scratch<double, 2 * 132> joints(2 * (k + 1));
+        double* X = joints.data();
+        double* Y = X + (k + 1);
+        for (std::size_t i = 0; i <= k; ++i) {
+            X[i] = xy[2 * i];
+            Y[i] = xy[2 * i + 1];
+        }
+        auto load = [](const double* p) {
+            pair_f64x4 v;
+            std::memcpy(&v, p, sizeof v);
+            return v;
+        };
+        auto splat = [](double x) {
+            pair_f64x4 v;
+            for (std::size_t l = 0; l < pair_lanes; ++l) v[l] = x;
+            return v;
+        };
+        for (std::size_t a = 0; a + 2 < k; ++a) {
+            const double a0x = X[a], a0y = Y[a], a1x = X[a + 1], a1y = Y[a + 1];
+            const double dax = a1x - a0x, day = a1y - a0y;
+            const pair_f64x4 A0x = splat(a0x), A0y = splat(a0y), A1x = splat(a1x), A1y = splat(a1y);
+            const pair_f64x4 Nx = splat(-day), Ny = splat(dax), Dx = splat(dax), Dy = splat(day);
+            std::size_t b = a + 2;
+            for (; b + pair_lanes <= k; b += pair_lanes, out += pair_lanes) {
+                const pair_f64x4 B0x = load(X + b), B0y = load(Y + b), B1x = load(X + b + 1), B1y = load(Y + b + 1);
+                const pair_f64x4 dbx = B1x - B0x, dby = B1y - B0y;
+                const auto apart = apart_on(Nx, Ny, A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y) |
+                                   apart_on(-dby, dbx, A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y) |
+                                   apart_on(Dx, Dy, A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y);
+                const pair_f64x4 d1 = point_segment_distance2x4(A0x, A0y, B0x, B0y, B1x, B1y);
+                const pair_f64x4 d2 = point_segment_distance2x4(A1x, A1y, B0x, B0y, B1x, B1y);
+                const pair_f64x4 d3 = point_segment_distance2x4(B0x, B0y, A0x, A0y, A1x, A1y);
+                const pair_f64x4 d4 = point_segment_distance2x4(B1x, B1y, A0x, A0y, A1x, A1y);
+                const pair_f64x4 m12 = d2 < d1 ? d2 : d1, m34 = d4 < d3 ? d4 : d3;
+                const pair_f64x4 best = m34 < m12 ? m34 : m12;  // std::min(std::min(d1, d2), std::min(d3, d4))
+                for (std::size_t l = 0; l < pair_lanes; ++l) {
+                    double d = 0.0;
+                    if (apart[l]) {
+                        d = std::sqrt(best[l]);
+                        if (d <= m.tolerance) d = 0.0;
+                    }
+                    out[l] = d;
+                }
+            }
+            for (; b < k; ++b) {
+                const LinkShape sa = link_shape(xy, a, 0.0), sb = link_shape(xy, b, 0.0);
+                double d = 0.0;
+                if (!links_overlap(sa, sb)) {
+                    d = outline_distance(sa.points.data(), sa.count, sb.points.data(), sb.count);
+                    if (d <= m.tolerance) d = 0.0;
+                }
+                *out++ = d;
+            }
+        }
+        return;
+    }
+#endif
     Scratch<LinkShape, 128> scratch(k);
     LinkShape* shapes = scratch.data();
     for (std::size_t i = 0; i < k; ++i) shapes[i] = link_shape(xy, i, m.half_width);
