@@ -173,8 +173,9 @@ double outline_distance(const Vec2* a, int na, const Vec2* b, int nb) {
     if (na == 2 && nb == 2) {
         // Two segments (issue 22: the motion start measures every link pair): the loops below
         // make these four calls; min is exact, so the answer is theirs bit for bit.
-        const double d = std::min(std::min(point_segment_distance2(a[0], b[0], b[1]), point_segment_distance2(a[1], b[0], b[1])),
-                                  std::min(point_segment_distance2(b[0], a[0], a[1]), point_segment_distance2(b[1], a[0], a[1])));
+        const double da = std::min(point_segment_distance2(a[0], b[0], b[1]), point_segment_distance2(a[1], b[0], b[1]));
+        const double db = std::min(point_segment_distance2(b[0], a[0], a[1]), point_segment_distance2(b[1], a[0], a[1]));
+        const double d = std::min(da, db);
         return std::sqrt(d);
     }
     double best = std::numeric_limits<double>::infinity();

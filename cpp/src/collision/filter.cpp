@@ -198,6 +198,12 @@ HGAPLAN_VECTOR_CLONES FrameStatus PositionFilter::positions(const double* q, dou
     return FrameStatus::ok;
 }
 
+// The lambdas below take and return f64x4 by value; in the baseline clone GCC warns that such
+// a function's ABI differs with AVX (at the end of the file, so the warning is off from here
+// on). They are local and inlined, so no ABI is crossed.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, std::size_t count, std::size_t first,
                                                            double* frames, FrameStatus* status) const {
     const std::size_t k = k_;
@@ -243,7 +249,8 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
     }
     const mask4 in_range = worst <= splat(trig_max_argument);
     for (std::size_t l = 0; l < lanes; ++l)
-        status[l] = !inside[l] ? FrameStatus::outside_limits : (in_range[l] ? FrameStatus::ok : FrameStatus::out_of_range);
+        status[l] = !inside[l] ? FrameStatus::outside_limits
+                               : (in_range[l] ? FrameStatus::ok : FrameStatus::out_of_range);
     // The running sums of all four lanes at once (lanes that are not ok get a frame nobody reads).
     const std::size_t fs = frame_size();
     const f64x4 e2 = splat(2.0 * slack_);
@@ -316,7 +323,6 @@ HGAPLAN_VECTOR_CLONES void PositionFilter::positions_lanes(const double* q_soa, 
     }
 #endif
 }
-
 Verdict PositionFilter::segment_piece(double ax, double ay, double bx, double by, const FPiece& p) const {
     // As link_hits_piece: the piece's edge normals, then the segment's own normal.
     bool unsure = false;
