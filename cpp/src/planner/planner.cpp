@@ -43,9 +43,13 @@ void add_dropped_work(ChainResult& into, const ChainResult& dropped) {
 }
 
 // The direct connections' budget: a few long motions, never much against a plan.
-DirectOptions direct_options(const PlannerOptions& o) {
+DirectOptions direct_options(const PlannerOptions& o, std::size_t links) {
     DirectOptions d;
     d.seed = o.genetic.seed;
+    // A certified motion of a long arm needs more distance queries (a simple swing about 10 a
+    // link): beyond 200 links the budgets grow with the arm (a posts-500 swing needs 5000).
+    d.motion_queries = std::max(d.motion_queries, 20 * links);
+    d.max_queries = std::max(d.max_queries, 5 * d.motion_queries);
     return d;
 }
 
@@ -125,7 +129,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
 
     // The cheap thing first (our extension, PlannerOptions::direct): one straight motion, or two,
     // from the start to a goal posture. Where it works the global stage is not needed at all.
-    DirectConnector direct(checker, direct_options(opts));
+    DirectConnector direct(checker, direct_options(opts, robot.dof()));
     std::uint64_t direct_attempts = 0;
     std::optional<Path> shortcut;
     if (opts.direct && stuck.empty()) {

@@ -63,7 +63,8 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
 struct DirectOptions {
     /// Seed of the intermediate postures' random part.
     std::uint64_t seed = 1;
-    /// Distance-query budget of one connect() call (0: none), and of one motion.
+    /// Distance-query budget of one connect() call (0: none), and of one motion. The planner
+    /// raises both for arms beyond 200 links (20 queries a link a motion, five motions a call).
     std::size_t max_queries = 20000;
     std::size_t motion_queries = 4000;
     /// Goal postures tried for one straight motion, and for two pieces (the nearest first).
