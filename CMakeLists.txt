@@ -11,6 +11,7 @@ endif()
 option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${HGAPLAN_PYTHON_DEFAULT})
 option(HGAPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HGAPLAN_WERROR "Treat compiler warnings as errors" OFF)
+option(HGAPLAN_BUILD_OMPL "Build hga_ompl, the benchmarks' OMPL peer, when OMPL is found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -52,12 +53,15 @@ endif()
 
 add_subdirectory(cpp)
 
-# The benchmarks' OMPL peer is optional (Debian's libompl-dev).
-find_package(ompl CONFIG QUIET)
-if(ompl_FOUND)
-  add_subdirectory(cpp/ompl)
-else()
-  message(STATUS "OMPL not found: hga_ompl is skipped")
+# The benchmarks' OMPL peer is optional (Debian's libompl-dev). The sanitizer build turns it off:
+# ctest does not run it.
+if(HGAPLAN_BUILD_OMPL)
+  find_package(ompl CONFIG QUIET)
+  if(ompl_FOUND)
+    add_subdirectory(cpp/ompl)
+  else()
+    message(STATUS "OMPL not found: hga_ompl is skipped")
+  endif()
 endif()
 
 if(HGAPLAN_BUILD_TESTS)

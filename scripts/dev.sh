@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # One entry point for a fresh clone on Debian 12 or 13 (run as root, or with sudo available):
 #   bash scripts/dev.sh demo   install what is missing, then plan the built-in example
-#   bash scripts/dev.sh test   install what is missing, then run ctest and pytest
-# Safe to run again: each step skips what is already done and the build is incremental.
+#   bash scripts/dev.sh test   install what is missing (OMPL and ccache too), then run ctest, the
+#                              sanitizer ctest and pytest, and print each phase's seconds
+# Safe to run again: each step skips what is already done and the build is incremental (ccache,
+# its cache in build/ccache, makes a rebuild after a one-file change cheap).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,11 +19,46 @@ APT_PACKAGES=(build-essential cmake ninja-build git pkg-config python3 python3-v
 # pybind11 >= 2.12 comes from PyPI: Debian 12's 2.10 crashes with numpy 2 when returning Eigen arrays.
 PIP_BUILD=("scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22")
 PIP_RUN=("matplotlib>=3.5" "pillow>=9" "tqdm>=4.60")
-PIP_TEST=("pytest>=7" "shapely>=2" "hypothesis>=6" "dask[distributed]" "toppra>=0.6")
-# The plan viewer's test loads the page in a real headless browser (tests/python/test_viewer.py).
-APT_TEST=(chromium)
+PIP_TEST=("pytest>=7" "pytest-xdist>=3" "shapely>=2" "hypothesis>=6" "dask[distributed]" "toppra>=0.6")
+# The test command only: the viewer's test loads the page in a real headless browser
+# (tests/python/test_viewer.py); OMPL builds hga_ompl, the benchmarks' peer, so that its tests run
+# (the demo and `pip install .` keep it optional); ccache makes rebuilds cheap.
+APT_TEST=(chromium libompl-dev ccache)
 
 log() { printf '\033[1m[hgaplan]\033[0m %s\n' "$*" >&2; }
+
+# The phases' seconds, printed at the end (also when a phase fails): a regression in any of them
+# is then visible in every CI log.
+PHASES=()
+PHASE_START=$SECONDS
+RUN_START=$SECONDS
+CURRENT_PHASE=""
+phase() {
+    [ -z "$CURRENT_PHASE" ] || PHASES+=("$CURRENT_PHASE $((SECONDS - PHASE_START))")
+    CURRENT_PHASE="$1"
+    PHASE_START=$SECONDS
+}
+print_phases() {
+    local status=$? entry
+    [ -z "$CURRENT_PHASE" ] || PHASES+=("$CURRENT_PHASE $((SECONDS - PHASE_START))$([ "$status" -eq 0 ] || echo " (failed)")")
+    CURRENT_PHASE=""
+    [ ${#PHASES[@]} -gt 0 ] || return "$status"
+    printf '\033[1m[hgaplan]\033[0m phases (seconds):\n' >&2
+    for entry in "${PHASES[@]}"; do
+        printf '  %-16s %s\n' "${entry%% *}" "${entry#* }" >&2
+    done
+    printf '  %-16s %s%s\n' total "$((SECONDS - RUN_START))" "$([ "$status" -eq 0 ] || echo " (exit $status)")" >&2
+    return "$status"
+}
+
+# ccache as the compiler launcher of both builds when it is installed (the test command installs
+# it), with its cache in the build directory: a rebuild after a one-file change recompiles one file,
+# even in pip's build, which reconfigures.
+launcher_args() {
+    command -v ccache >/dev/null 2>&1 && printf '%s\n' "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
+    return 0
+}
+export CCACHE_DIR="${CCACHE_DIR:-$ROOT/build/ccache}"
 
 # apt-get, waiting for a lock that someone else's apt or unattended-upgrades holds: dpkg's lock
 # by apt's own timeout, the package lists' lock (apt-get update) by retrying.
@@ -66,25 +103,38 @@ setup_python() {
 build_package() {
     # One CMake build tree serves the wheel and ctest, so the C++ is compiled once.
     log "building and installing hgaplan (build tree: $BUILD_DIR)"
+    local extra=()
+    command -v ccache >/dev/null 2>&1 && extra+=(--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
     "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps \
-        --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.HGAPLAN_BUILD_TESTS=ON --config-settings=cmake.build-type=Release "$ROOT"
+        --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.HGAPLAN_BUILD_TESTS=ON \
+        --config-settings=cmake.build-type=Release "${extra[@]}" "$ROOT"
 }
 
 sanitizer_tests() {
-    # The core, hga_plan and the C++ tests again with AddressSanitizer + UndefinedBehaviorSanitizer
-    # (cmake option HGAPLAN_SANITIZE, no Python module); any report aborts its test with exit code 86,
-    # distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
+    # What ctest runs, again with AddressSanitizer + UndefinedBehaviorSanitizer (cmake option
+    # HGAPLAN_SANITIZE): the core, hga_plan and the C++ tests; not the Python module nor hga_ompl,
+    # which ctest does not run. At -O1 (with line tables for the reports' stack traces), which
+    # compiles the CGAL-heavy core in much less time than -O2. Any report aborts its test with
+    # exit code 86, distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
     if [ "${HGAPLAN_SKIP_SANITIZE:-0}" = 1 ]; then
         log "sanitizer build skipped (HGAPLAN_SKIP_SANITIZE=1)"
         return
     fi
     log "sanitizer build and ctest (build tree: $SANITIZE_DIR)"
-    cmake -S "$ROOT" -B "$SANITIZE_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHGAPLAN_SANITIZE=ON \
-        -DHGAPLAN_BUILD_PYTHON=OFF -DHGAPLAN_BUILD_TESTS=ON >/dev/null
+    cmake -S "$ROOT" -B "$SANITIZE_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHGAPLAN_SANITIZE=ON \
+        -DHGAPLAN_BUILD_PYTHON=OFF -DHGAPLAN_BUILD_OMPL=OFF -DHGAPLAN_BUILD_TESTS=ON $(launcher_args) >/dev/null
     cmake --build "$SANITIZE_DIR" -j2
+    phase "sanitizer-ctest"
     ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=86:detect_stack_use_after_return=1:check_initialization_order=1:strict_string_checks=1 \
     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86 \
         ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j2
+}
+
+workers() {
+    local n
+    n="$(nproc 2>/dev/null || echo 1)"
+    echo $((n < 2 ? 1 : 2))
 }
 
 case "$MODE" in
@@ -96,15 +146,23 @@ case "$MODE" in
         "$VENV/bin/python" -m hgaplan demo --out "$ROOT/out" "$@"
         ;;
     test)
+        trap print_phases EXIT
+        phase install
         install_system_packages
         setup_python
+        phase build
         build_package
+        phase ctest
         log "ctest"
         ctest --test-dir "$BUILD_DIR" --output-on-failure -j2
+        phase sanitizer-build
         sanitizer_tests
+        phase pytest
         log "pytest"
         cd "$ROOT"
-        PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest "$@"
+        # Over the cores (at most 2: the machines CI runs on have 2). HGAPLAN_PYTEST_WORKERS=1
+        # runs in one process.
+        PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest -n "${HGAPLAN_PYTEST_WORKERS:-$(workers)}" "$@"
         ;;
     *)
         echo "usage: bash scripts/dev.sh demo|test [extra arguments]" >&2
