@@ -21,7 +21,7 @@ else()
   target_include_directories(hga_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(hga_ompl PRIVATE ${HGAPLAN_OMPL_LIBRARIES})
 endif()
-target_link_libraries(hga_ompl PRIVATE hgaplan::core nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(hga_ompl PRIVATE hgaplan::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 hgaplan_set_warnings(hga_ompl)
 
 if(SKBUILD)

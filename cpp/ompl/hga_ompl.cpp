@@ -17,6 +17,7 @@
 #include "hgaplan/planner/trajectory.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/config.h>
@@ -61,27 +62,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr const char* usage = R"(usage: hga_ompl SCENARIO.json [-o RESULT.json] [options]
-
-Plans SCENARIO with an OMPL planner, using hgaplan's collision checker and certified motion check,
+constexpr const char* description = R"(Plans SCENARIO with an OMPL planner, using hgaplan's collision checker and certified motion check,
 a goal region of inverse-kinematics solutions for the scenario's end-effector goal, and OMPL's path
-simplifier. Writes a JSON result (success, configurations, metrics, timings).
+simplifier. Writes a JSON result (success, configurations, metrics, timings).)";
 
-options:
-  --planner NAME        rrtconnect (default), kpiece1, prm, stride, est; or an optimising planner,
-                        bitstar, abitstar, rrtstar, which minimises the joint-space path length
-                        and so uses the whole time limit
-  --time-limit S        seconds for IK + planning (default 10)
-  --simplify-time S     seconds for OMPL's path simplifier (default 1)
-  --seed N              seed of OMPL's and the IK's random numbers (default 1)
-  --range R             the planner's range (default: OMPL's, 0.2 of the space's extent)
-  --ik-solutions N      goal samples the IK thread produces before it stops (default 8)
-  -o, --output FILE     write the result JSON to FILE ('-': stdout)
-  -q, --quiet           no summary on stderr
-  -v, --verbose         OMPL's own log messages
+constexpr const char* footer = "exit codes: 0 success, 1 planning failed (the result is still written), 2 bad input";
 
-exit codes: 0 success, 1 planning failed (the result is still written), 2 bad input
-)";
+const std::vector<std::string> planners = {"rrtconnect", "kpiece1", "prm", "stride", "est", "bitstar", "abitstar", "rrtstar"};
 
 struct Arguments {
     std::string scenario, output, planner = "rrtconnect";
@@ -91,63 +78,74 @@ struct Arguments {
     bool quiet = false, verbose = false;
 };
 
-Arguments parse_arguments(int argc, char** argv) {
-    Arguments a;
-    auto value = [&](int& i) -> std::string {
-        if (i + 1 >= argc) throw hgaplan::ScenarioError(std::string(argv[i]) + " needs a value");
-        return argv[++i];
-    };
-    auto number = [&](int& i) {
-        const std::string flag = argv[i], text = value(i);
-        try {
-            std::size_t used = 0;
-            const double v = std::stod(text, &used);
-            if (used != text.size() || !std::isfinite(v) || v < 0) throw std::invalid_argument(text);
-            return v;
-        } catch (const std::exception&) {
-            throw hgaplan::ScenarioError(flag + " must be a non-negative number, while \"" + text + "\" was given");
-        }
-    };
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        if (arg == "-h" || arg == "--help") {
-            std::cout << usage;
-            std::exit(0);
-        } else if (arg == "-o" || arg == "--output") {
-            a.output = value(i);
-        } else if (arg == "--planner") {
-            a.planner = value(i);
-        } else if (arg == "--time-limit") {
-            a.time_limit = number(i);
-        } else if (arg == "--simplify-time") {
-            a.simplify_time = number(i);
-        } else if (arg == "--range") {
-            a.range = number(i);
-        } else if (arg == "--seed") {
-            a.seed = static_cast<std::uint32_t>(number(i));
-        } else if (arg == "--ik-solutions") {
-            a.ik_solutions = static_cast<unsigned>(std::max(1.0, number(i)));
-        } else if (arg == "-q" || arg == "--quiet") {
-            a.quiet = true;
-        } else if (arg == "-v" || arg == "--verbose") {
-            a.verbose = true;
-        } else if (!arg.empty() && arg[0] == '-' && arg != "-") {
-            throw hgaplan::ScenarioError("unknown option " + arg);
-        } else if (a.scenario.empty()) {
-            a.scenario = arg;
-        } else {
-            throw hgaplan::ScenarioError("more than one scenario given");
-        }
+// A flag's value as a non-negative number, or a ScenarioError naming the flag.
+double non_negative(const std::string& flag, const std::string& text) {
+    try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used != text.size() || !std::isfinite(v) || v < 0) throw std::invalid_argument(text);
+        return v;
+    } catch (const std::exception&) {
+        throw hgaplan::ScenarioError(flag + " must be a non-negative number, while \"" + text + "\" was given");
     }
+}
+
+// The command line, parsed by CLI11 (as hga_plan's). The numbers are taken as text and converted
+// here, so that a bad one is named in our words ("--seed must be a non-negative number, ...").
+// Returns false when --help was given (the help is then printed).
+// @throws ScenarioError naming the flag.
+bool parse_arguments(int argc, char** argv, Arguments& a) {
+    CLI::App app(description, "hga_ompl");
+    app.footer(footer);
+    app.allow_extras();
+    app.set_help_flag("-h,--help", "this help");
+    std::string time_limit, simplify_time, seed, range, ik_solutions;
+    app.add_option("scenario", a.scenario, "the scenario (format v1 JSON)")->type_name("SCENARIO.json");
+    app.add_option("-o,--output", a.output, "write the result JSON to FILE ('-': stdout)")->type_name("FILE");
+    app.add_option("--planner", a.planner,
+                   "rrtconnect (default), kpiece1, prm, stride, est; or an optimising planner, bitstar, abitstar, "
+                   "rrtstar, which minimises the joint-space path length and so uses the whole time limit")
+        ->type_name("NAME");
+    app.add_option("--time-limit", time_limit, "seconds for IK + planning (default 10)")->type_name("S");
+    app.add_option("--simplify-time", simplify_time, "seconds for OMPL's path simplifier (default 1)")->type_name("S");
+    app.add_option("--seed", seed, "seed of OMPL's and the IK's random numbers (default 1)")->type_name("N");
+    app.add_option("--range", range, "the planner's range (default: OMPL's, 0.2 of the space's extent)")->type_name("R");
+    app.add_option("--ik-solutions", ik_solutions, "goal samples the IK thread produces before it stops (default 8)")
+        ->type_name("N");
+    app.add_flag("-q,--quiet", a.quiet, "no summary on stderr");
+    app.add_flag("-v,--verbose", a.verbose, "OMPL's own log messages");
+
+    // CLI11 takes whatever follows a flag as its value, so a value can only be missing at the end.
+    if (argc > 1) {
+        const std::string last = argv[argc - 1];
+        const CLI::Option* option = last.rfind("-", 0) == 0 ? app.get_option_no_throw(last) : nullptr;
+        if (option && option->get_expected_min() > 0) throw hgaplan::ScenarioError(last + " needs a value");
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return false;
+    } catch (const CLI::ParseError& e) {
+        throw hgaplan::ScenarioError(e.what());
+    }
+    for (const std::string& extra : app.remaining()) {
+        if (extra.size() > 1 && extra[0] == '-') throw hgaplan::ScenarioError("unknown option " + extra);
+        throw hgaplan::ScenarioError("more than one scenario given");
+    }
+    if (!time_limit.empty()) a.time_limit = non_negative("--time-limit", time_limit);
+    if (!simplify_time.empty()) a.simplify_time = non_negative("--simplify-time", simplify_time);
+    if (!range.empty()) a.range = non_negative("--range", range);
+    if (!seed.empty()) a.seed = static_cast<std::uint32_t>(non_negative("--seed", seed));
+    if (!ik_solutions.empty())
+        a.ik_solutions = static_cast<unsigned>(std::max(1.0, non_negative("--ik-solutions", ik_solutions)));
     if (a.scenario.empty()) throw hgaplan::ScenarioError("no scenario given");
     if (a.time_limit <= 0) throw hgaplan::ScenarioError("--time-limit must be > 0");
-    static const std::vector<std::string> planners = {"rrtconnect", "kpiece1", "prm",     "stride",
-                                                      "est",        "bitstar", "abitstar", "rrtstar"};
     if (std::find(planners.begin(), planners.end(), a.planner) == planners.end())
         throw hgaplan::ScenarioError(
             "--planner must be one of rrtconnect, kpiece1, prm, stride, est, bitstar, abitstar, rrtstar; \"" +
             a.planner + "\" was given");
-    return a;
+    return true;
 }
 
 const double* values(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
@@ -338,21 +336,14 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The metrics of hgaplan's Plan, by the planner's own re-check (measure_trajectory).
+// The metrics of hgaplan's Plan (the same JSON, from the core), by the planner's own re-check
+// (measure_trajectory), and the waypoint count.
 json metrics(const hgaplan::CollisionChecker& checker, const std::vector<std::vector<double>>& configs) {
     hgaplan::PlanMetrics m;
     hgaplan::measure_trajectory(checker, configs, m);
-    return {{"link_variation", m.link_variation},
-            {"average_variation", number(m.average_variation)},
-            {"joint_variation", m.joint_variation},
-            {"total_joint_change", number(m.total_joint_change)},
-            {"joint_path_length", number(m.joint_path_length)},
-            {"max_joint_change", number(m.max_joint_change)},
-            {"end_effector_path_length", number(m.end_effector_path_length)},
-            {"min_clearance", number(m.min_clearance)},
-            {"invalid_configurations", m.invalid_configurations},
-            {"invalid_motions", m.invalid_motions},
-            {"waypoints", configs.size()}};
+    json doc = json::parse(hgaplan::trajectory_metrics_json(m));
+    doc["waypoints"] = configs.size();
+    return doc;
 }
 
 int run(const Arguments& args) {
@@ -516,7 +507,9 @@ int run(const Arguments& args) {
 
 int main(int argc, char** argv) {
     try {
-        return run(parse_arguments(argc, argv));
+        Arguments args;
+        if (!parse_arguments(argc, argv, args)) return 0;
+        return run(args);
     } catch (const hgaplan::ScenarioError& e) {
         std::cerr << "hga_ompl: " << e.what() << "\n";
         return 2;

@@ -1,5 +1,6 @@
 // Plan -> JSON. nlohmann_json is a private dependency of the core, so it stays in this file.
 #include "hgaplan/planner/plan.hpp"
+#include "hgaplan/planner/trajectory.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -49,7 +50,23 @@ json quality(const PathQuality& q) {
             {"waypoints", q.waypoints}};
 }
 
+// The fields measure_trajectory fills, in the plan document's order.
+json trajectory_metrics(const PlanMetrics& m) {
+    return {{"link_variation", numbers(m.link_variation)},
+            {"average_variation", number(m.average_variation)},
+            {"joint_variation", numbers(m.joint_variation)},
+            {"total_joint_change", number(m.total_joint_change)},
+            {"joint_path_length", number(m.joint_path_length)},
+            {"max_joint_change", number(m.max_joint_change)},
+            {"end_effector_path_length", number(m.end_effector_path_length)},
+            {"min_clearance", number(m.min_clearance)},
+            {"invalid_configurations", m.invalid_configurations},
+            {"invalid_motions", m.invalid_motions}};
+}
+
 }  // namespace
+
+std::string trajectory_metrics_json(const PlanMetrics& metrics) { return trajectory_metrics(metrics).dump(); }
 
 const char* status_name(PlanStatus status) {
     switch (status) {
@@ -92,22 +109,14 @@ std::string Plan::to_json(int indent) const {
     }
     doc["per_goal"] = std::move(goals);
     const PlanMetrics& m = metrics;
-    doc["metrics"] = {{"link_variation", numbers(m.link_variation)},
-                      {"average_variation", number(m.average_variation)},
-                      {"joint_variation", numbers(m.joint_variation)},
-                      {"total_joint_change", number(m.total_joint_change)},
-                      {"joint_path_length", number(m.joint_path_length)},
-                      {"max_joint_change", number(m.max_joint_change)},
-                      {"end_effector_path_length", number(m.end_effector_path_length)},
-                      {"min_clearance", number(m.min_clearance)},
-                      {"invalid_configurations", m.invalid_configurations},
-                      {"invalid_motions", m.invalid_motions},
-                      {"goals_reached", m.goals_reached},
-                      {"total_generations", m.total_generations},
-                      {"total_evaluations", m.total_evaluations},
-                      {"backtracks", m.backtracks},
-                      {"evaluations_per_second", number(m.evaluations_per_second)},
-                      {"before_refinement", quality(m.before_refinement)}};
+    json metrics_doc = trajectory_metrics(m);
+    metrics_doc["goals_reached"] = m.goals_reached;
+    metrics_doc["total_generations"] = m.total_generations;
+    metrics_doc["total_evaluations"] = m.total_evaluations;
+    metrics_doc["backtracks"] = m.backtracks;
+    metrics_doc["evaluations_per_second"] = number(m.evaluations_per_second);
+    metrics_doc["before_refinement"] = quality(m.before_refinement);
+    doc["metrics"] = std::move(metrics_doc);
     const RefinementReport& rr = refinement;
     doc["refinement"] = {{"ran", rr.ran},           {"attempts", rr.attempts}, {"accepted", rr.accepted},
                          {"motion_checks", rr.motion_checks}, {"queries", rr.queries}, {"rounds", rr.rounds},

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace hgaplan {
@@ -21,5 +22,10 @@ namespace hgaplan {
 std::size_t measure_trajectory(const CollisionChecker& checker, const std::vector<std::vector<double>>& configs,
                                PlanMetrics& metrics,
                                std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+
+/// The fields measure_trajectory fills, as a JSON object text with the names and order of the
+/// plan document's "metrics" (non-finite numbers as null): one definition for Plan::to_json and
+/// hga_ompl's result, so that both are read by the same code.
+std::string trajectory_metrics_json(const PlanMetrics& metrics);
 
 }  // namespace hgaplan
