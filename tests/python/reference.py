@@ -17,6 +17,15 @@ def forward(base, links, q) -> np.ndarray:
     return np.vstack([np.asarray(base, dtype=float), np.asarray(base, dtype=float) + np.cumsum(steps, axis=0)])
 
 
+def forward_batch(base, links, Q) -> np.ndarray:
+    """forward() for each row of Q at once: (n, k+1, 2), the same numbers (the same running sums)."""
+    Q = np.asarray(Q, dtype=float)
+    headings = np.cumsum(Q, axis=1)
+    steps = np.stack([np.cos(headings), np.sin(headings)], axis=2) * np.asarray(links, dtype=float)[None, :, None]
+    base = np.broadcast_to(np.asarray(base, dtype=float), (len(Q), 1, 2))
+    return np.concatenate([base, base + np.cumsum(steps, axis=1)], axis=1)
+
+
 class Reference:
     """Validity of configurations of one scenario, decided by shapely."""
 

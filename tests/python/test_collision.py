@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import shapely
-from reference import Reference, forward, scaled
+from reference import Reference, forward, forward_batch, scaled
 from scenes import example, random_scene
 
 import hgaplan
@@ -128,13 +128,14 @@ def test_fast_configuration_check_on_long_folded_arms():
     assert "self" in kinds
 
 
-def sampled_hits(ref, s, q0, q1, samples):
-    """Whether shapely sees a collision at any of `samples` evenly spaced configurations of the
-    motion: vectorised shapely for the walls and obstacles, and for a segment arm's
-    self-collision (is_simple: non-adjacent segments neither cross nor touch)."""
-    t = np.linspace(0.0, 1.0, samples)[:, None]
+def sampled_hits(ref, s, q0, q1, samples, t=None):
+    """Whether shapely sees a collision at each of `samples` evenly spaced configurations of the
+    motion (or at the fractions `t`): vectorised shapely for the walls and obstacles, and for a
+    segment arm's self-collision (is_simple: non-adjacent segments neither cross nor touch)."""
+    t = np.linspace(0.0, 1.0, samples)[:, None] if t is None else np.asarray(t, dtype=float).reshape(-1, 1)
+    samples = len(t)
     Q = q0 + t * (q1 - q0)
-    P = np.array([forward(ref.base, ref.links, q) for q in Q])  # (samples, k+1, 2)
+    P = forward_batch(ref.base, ref.links, Q)  # (samples, k+1, 2)
     xmin, ymin, xmax, ymax = ref.bounds
     if ref.width > 0:
         d = P[:, 1:] - P[:, :-1]
@@ -144,23 +145,45 @@ def sampled_hits(ref, s, q0, q1, samples):
         geoms = shapely.polygons(rings.reshape(-1, 4, 2))
         pts = rings.reshape(samples, -1, 2)
     else:
-        geoms = shapely.linestrings(np.stack([P[:, :-1], P[:, 1:]], axis=2).reshape(-1, 2, 2))
+        geoms = None
         pts = P
     x, y = pts[..., 0], pts[..., 1]
     out = ((x < xmin) | (x > xmax) | (y < ymin) | (y > ymax)).any(axis=1)
+    arms = shapely.linestrings(P) if ref.width == 0 else None
     if ref.obstacles is not None:
         shapely.prepare(ref.obstacles)
-        out |= shapely.intersects(geoms, ref.obstacles).reshape(samples, -1).any(axis=1)
+        if arms is not None:
+            # A segment arm meets the obstacles where one of its segments does: one query per sample.
+            out |= shapely.intersects(arms, ref.obstacles)
+        else:
+            # A link meets the obstacles where it meets one of their parts; the tree asks shapely
+            # only about the parts whose boxes the link's box overlaps.
+            if getattr(ref, "obstacle_tree", None) is None:
+                ref.obstacle_tree = shapely.STRtree(shapely.get_parts(ref.obstacles))
+            touching = np.zeros(len(geoms), dtype=bool)
+            touching[ref.obstacle_tree.query(geoms, predicate="intersects")[0]] = True
+            out |= touching.reshape(samples, -1).any(axis=1)
     if ref.self_collision:
         if ref.width > 0:
             G = geoms.reshape(samples, -1)
             k = G.shape[1]
+            lo, hi = rings.min(axis=2), rings.max(axis=2)  # (samples, k, 2): each link's box
             for i in range(k):
                 for j in range(i + 2, k):
-                    out |= shapely.intersects(G[:, i], G[:, j])
+                    # Only links whose boxes overlap can meet: shapely decides those.
+                    near = ((lo[:, i] <= hi[:, j]) & (lo[:, j] <= hi[:, i])).all(axis=1)
+                    if near.any():
+                        out[near] |= shapely.intersects(G[near, i], G[near, j])
         else:
-            out |= ~shapely.is_simple(shapely.linestrings(P))
+            out |= ~shapely.is_simple(arms)
     return out
+
+
+def sampled_hit(ref, s, q0, q1, samples, chunk=200) -> bool:
+    """sampled_hits(...).any(), the same samples in order, a chunk at a time until one collides
+    (a colliding motion usually needs only its first chunks)."""
+    t = np.linspace(0.0, 1.0, samples)
+    return any(sampled_hits(ref, s, q0, q1, 0, t[i : i + chunk]).any() for i in range(0, samples, chunk))
 
 
 MOTION_SCENES = {
@@ -191,7 +214,7 @@ def test_motion_certificate_agrees_with_fine_sampled_shapely(name):
         counts["motions"] += 1
         new = _core.check_motion(s, q0, q1)
         old = _core.check_motion(s, q0, q1, reference=True)
-        hit = bool(sampled_hits(ref, s, q0, q1, 1500).any())
+        hit = sampled_hit(ref, s, q0, q1, 1500)
         counts["sampled"] += hit
         counts["new_free"] += new["status"] == "free"
         counts["old_free"] += old["status"] == "free"
@@ -290,7 +313,7 @@ def test_directional_step_on_grazing_motions_agrees_with_shapely(name):
         counts["motions"] += 1
         new = _core.check_motion(s, q0, q1)
         plain = _core.check_motion(s, q0, q1, directional=False)
-        hit = bool(sampled_hits(ref, s, q0, q1, 2000).any())
+        hit = sampled_hit(ref, s, q0, q1, 2000)
         counts["sampled"] += hit
         counts["free"] += new["status"] == "free"
         counts["plain_free"] += plain["status"] == "free"
