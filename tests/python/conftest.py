@@ -1,6 +1,8 @@
 """Hypothesis profiles: by default every property test runs derandomized (the same examples each
-run, nothing stored), so CI is reproducible, with a bounded number of examples (the same
-properties, fewer draws); HYPOTHESIS_PROFILE=explore draws new examples, and more of them.
+run, nothing stored), so CI is reproducible, with half of hypothesis' 100 examples per property
+(the same properties, fewer draws; tests that set their own count scale it by the same factor:
+see scaled_examples); HYPOTHESIS_PROFILE=explore draws new examples, twice as many as the counts
+the tests name.
 
 HGAPLAN_NO_SKIP=1 (set by CI, .ci/run) turns every skip into a failure: CI installs everything
 the tests need (OMPL for hga_ompl, chromium, the extras), so a skip there means a test that
@@ -11,9 +13,17 @@ import os
 import pytest
 from hypothesis import settings
 
-settings.register_profile("default", derandomize=True, database=None, max_examples=25)
+settings.register_profile("default", derandomize=True, database=None, max_examples=50)
 settings.register_profile("explore", derandomize=False, max_examples=200)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+
+
+def scaled_examples(count: int) -> int:
+    """A test's own example count under the loaded profile: count for hypothesis' default of 100
+    examples, so half of it by default and twice it when exploring."""
+    return max(5, count * settings.default.max_examples // 100)
+
 
 NO_SKIP = os.environ.get("HGAPLAN_NO_SKIP", "") not in ("", "0")
 

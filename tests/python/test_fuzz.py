@@ -28,6 +28,7 @@ import hgaplan
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from conftest import scaled_examples
 from scenes import EXAMPLES, example
 
 FUZZ_DATA = Path(__file__).resolve().parents[1] / "data" / "fuzz"
@@ -45,7 +46,8 @@ _FUZZ = settings(
 
 
 def fuzz(examples: int) -> settings:
-    return settings(_FUZZ, max_examples=examples)
+    """examples for hypothesis' default of 100 per property, scaled as the profile says (conftest)."""
+    return settings(_FUZZ, max_examples=scaled_examples(examples))
 
 
 # Tiny planner budgets: a fuzzed plan must finish in well under a second when it runs at all.

@@ -18,6 +18,8 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.ops import unary_union
 
+from conftest import scaled_examples
+
 import hgaplan
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "three_obstacles.json"
@@ -285,7 +287,7 @@ def float_scene(draw):
     return obstacles
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=scaled_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(grid_scene())
 def test_random_grid_scenes(obstacles):
     d, stats = hgaplan._core.decompose_with_stats(GRID_BOUNDS, obstacles)
@@ -294,7 +296,7 @@ def test_random_grid_scenes(obstacles):
     assert stats["paper_links"] + stats["repair_links"] == d.link_count
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=scaled_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(float_scene(), st.tuples(st.floats(0, 12), st.floats(0, 9)), st.tuples(st.floats(0, 12), st.floats(0, 9)))
 # Found by hypothesis: the heptagon's left edge is vertical to 2e-15, and the free links from its
 # two ends to the top wall bound a convex region of area about 1e-15.
