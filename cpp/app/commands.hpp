@@ -2,6 +2,7 @@
 /// @file
 /// The subcommands of hga_plan. Each takes the arguments after its name and returns the exit
 /// code: 0 success, 1 planning failed, 2 bad input.
+#include "hgaplan/errors.hpp"
 #include "hgaplan/options/options.hpp"
 
 #include <string>
@@ -23,7 +24,7 @@ int report_error(const std::string& message);
 
 /// An argument fit to quote in a message: at most 80 bytes, those outside printable ASCII as '?',
 /// so that a stray byte (invalid UTF-8) never breaks the one-line error.
-std::string printable(const std::string& text);
+inline std::string printable(const std::string& text) { return hgaplan::printable(text, Escape::question_mark, 80); }
 
 /// Sets up `app` for a subcommand: help and errors are hga_plan's own (the usage texts and
 /// report_error), unknown arguments are kept as extras for the subcommand to name, and -h/--help

@@ -12,13 +12,6 @@
 
 namespace hgaplan::app {
 
-std::string printable(const std::string& text) {
-    std::string out = text.substr(0, 80);
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-    return out;
-}
-
 void prepare_app(CLI::App& app, bool& help) {
     app.set_help_flag();
     app.allow_extras();

@@ -35,24 +35,6 @@ std::string type_name(const json& v) {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) { throw ScenarioError(where + ": " + what); }
 
-/// Text from the document (a key, a name, an enum value) for a message: control characters as
-/// \u00XX, since a NUL cuts the message short in Python and a newline splits it.
-std::string shown(const std::string& text) {
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    out.reserve(text.size());
-    for (const char c : text) {
-        const auto b = static_cast<unsigned char>(c);
-        if (b < 0x20 || b == 0x7f) {
-            out += "\\u00";
-            out += hex[b >> 4];
-            out += hex[b & 15];
-        } else {
-            out += c;
-        }
-    }
-    return out;
-}
 
 void expect_object(const json& v, const std::string& where, const std::set<std::string>& allowed,
                    const std::set<std::string>& required = {}) {
@@ -63,7 +45,7 @@ void expect_object(const json& v, const std::string& where, const std::set<std::
             std::string known;
             for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
             // An empty key would make the message start with ": "; quote it.
-            fail(prefix + (it.key().empty() ? "\"\"" : shown(it.key())), "unknown key (expected one of: " + known + ")");
+            fail(prefix + (it.key().empty() ? "\"\"" : printable(it.key(), Escape::control)), "unknown key (expected one of: " + known + ")");
         }
     }
     for (const std::string& key : required) {
@@ -142,24 +124,6 @@ std::string position(const std::string& text, std::size_t byte) {
     return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
-/// The text with bytes outside printable ASCII as \xNN: nlohmann's "last read: '...'" quotes raw
-/// input bytes, and a message that is not valid UTF-8 reaches Python as an empty ScenarioError.
-std::string printable(const std::string& text) {
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    out.reserve(text.size());
-    for (const char c : text) {
-        const auto b = static_cast<unsigned char>(c);
-        if (b >= 0x20 && b < 0x7f) {
-            out += c;
-        } else {
-            out += "\\x";
-            out += hex[b >> 4];
-            out += hex[b & 15];
-        }
-    }
-    return out;
-}
 
 json parse_json(const std::string& text, const std::string& what) {
     if (text.size() > ScenarioLimits::max_document_bytes) {
@@ -178,13 +142,13 @@ json parse_json(const std::string& text, const std::string& what) {
         const auto colon = reason.find(": ", reason.find("parse error"));
         if (colon != std::string::npos) reason = reason.substr(colon + 2);
         throw ScenarioError(what + ": malformed JSON at " + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
-                            printable(reason));
+                            printable(reason, Escape::hex));
     } catch (const json::exception& e) {
         // Number overflow (1e400) and invalid UTF-8 surface here, without a position.
         std::string reason = e.what();
         const auto bracket = reason.find("] ");
         if (bracket != std::string::npos) reason = reason.substr(bracket + 2);
-        throw ScenarioError(what + ": " + printable(reason));
+        throw ScenarioError(what + ": " + printable(reason, Escape::hex));
     }
 }
 
@@ -201,7 +165,7 @@ OptionValue option_value(const OptionRecord& r, const json& x, const std::string
         case OptionType::choice: {
             const std::string name = text(x, at);
             if (const std::string* c = r.find_choice(name)) return *c;
-            fail(at, "expected " + r.choices_text() + ", got \"" + shown(name) + "\"");
+            fail(at, "expected " + r.choices_text() + ", got \"" + printable(name, Escape::control) + "\"");
         }
     }
     fail(at, "unsupported option type");
@@ -286,7 +250,7 @@ Scenario read_scenario(const json& doc) {
             expect_object(o, where, {"name", "vertices"}, {"vertices"});
             Polygon polygon;
             if (o.contains("name")) polygon.name = text(o["name"], where + ".name");
-            const std::string label = polygon.name.empty() ? where : where + " (\"" + shown(polygon.name) + "\")";
+            const std::string label = polygon.name.empty() ? where : where + " (\"" + printable(polygon.name, Escape::control) + "\")";
             const json& vs = o["vertices"];
             if (!vs.is_array()) fail(label + ".vertices", "expected an array of points, got " + type_name(vs));
             if (vs.size() > ScenarioLimits::max_vertices_per_obstacle) {
