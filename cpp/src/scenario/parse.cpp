@@ -325,29 +325,26 @@ std::string read_text_file(const std::string& path) {
     return buffer.str();
 }
 
-}  // namespace
-
-Scenario load_scenario(const std::string& path) {
+// `parse` of the file's text; its errors name the path first ("s.json: obstacles[1]: ...").
+template <class Parse>
+auto load_file(const std::string& path, Parse parse) -> decltype(parse(std::string())) {
     const std::string text = read_text_file(path);
     try {
-        return parse_scenario(text);
+        return parse(text);
     } catch (const ScenarioError& e) {
         throw ScenarioError(path + ": " + e.what());
     }
 }
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) { return load_file(path, parse_scenario); }
 
 Problem parse_problem(const std::string& json_text) {
     return Problem(read_scenario(parse_json(json_text, "scenario")));
 }
 
-Problem load_problem(const std::string& path) {
-    const std::string text = read_text_file(path);
-    try {
-        return parse_problem(text);
-    } catch (const ScenarioError& e) {
-        throw ScenarioError(path + ": " + e.what());
-    }
-}
+Problem load_problem(const std::string& path) { return load_file(path, parse_problem); }
 
 void apply_planner_options(PlannerOptions& options, const std::string& json_object_text, const std::string& context) {
     PlannerOptions updated = options;
