@@ -157,6 +157,14 @@ Plan run(Planner& planner, const Problem& problem, const py::object& progress) {
     return planner.plan(problem, control);
 }
 
+// planner.plan_many with the GIL released (the goals read from Python by goals_of).
+std::vector<Plan> run_many(Planner& planner, const Problem& problem, const std::vector<Planner::Goal>& goals,
+                           const py::object& progress) {
+    PlanControl control = python_control(progress);
+    py::gil_scoped_release release;
+    return planner.plan_many(problem, goals, control);
+}
+
 // The goals of plan_many from Python: rows of (x, y), or dicts {"goal": [x, y],
 // "goal_configuration": [...]} (the scenario format's keys).
 std::vector<Planner::Goal> goals_of(const py::handle& goals) {
@@ -322,10 +330,7 @@ serialised; use one per thread to plan in parallel.)pbdoc")
 goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, connected (a direct connection reached the goal), elapsed
 (seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc")
         .def("plan_many", [](Planner& planner, const ScenarioHandle& h, const py::object& goals, const py::object& progress) {
-                 const std::vector<Planner::Goal> wanted = goals_of(goals);
-                 PlanControl control = python_control(progress);
-                 py::gil_scoped_release release;
-                 return planner.plan_many(h.problem, wanted, control);
+                 return run_many(planner, h.problem, goals_of(goals), progress);
              },
              py::arg("scenario"), py::arg("goals"), py::arg("progress") = py::none(),
              R"pbdoc(Plans the scenario once for each goal (rows of (x, y), or dicts with "goal" and optionally
@@ -335,11 +340,9 @@ raises ScenarioError naming it (goals[3]: ...) before anything is planned.)pbdoc
 
     m.def("_plan_many", [](const ScenarioHandle& h, const py::object& goals, const std::optional<std::string>& options_json,
                            const py::object& progress) {
-              const std::vector<Planner::Goal> wanted = goals_of(goals);
+              const std::vector<Planner::Goal> wanted = goals_of(goals);  // a bad goal raises first
               Planner planner(options_with(h.scenario.options, options_json));
-              PlanControl control = python_control(progress);
-              py::gil_scoped_release release;
-              return planner.plan_many(h.problem, wanted, control);
+              return run_many(planner, h.problem, wanted, progress);
           },
           py::arg("scenario"), py::arg("goals"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
           "Plans the scenario for each goal with its options, overridden by options_json; see hgaplan.plan_many.");
@@ -369,8 +372,7 @@ straight joint-space motions, each certified by check_motion): the trajectory ke
 hga_ompl's paths.)pbdoc");
 
     m.def("_plan", [](const ScenarioHandle& h, const std::optional<std::string>& options_json, const py::object& progress) {
-              const PlannerOptions options = options_with(h.scenario.options, options_json);
-              Planner planner(options);
+              Planner planner(options_with(h.scenario.options, options_json));
               return run(planner, h.problem, progress);
           },
           py::arg("scenario"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
