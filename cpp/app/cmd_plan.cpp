@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace hgaplan::app {
@@ -159,7 +160,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::string& outpu
 
 int run_plan(const std::vector<std::string>& args) {
     Arguments a;
-    Scenario scenario;
+    // One Problem: the scenario validated once, its collision checker built once and used to plan.
+    std::optional<Problem> problem;
     try {
         a = parse_arguments(args);
         if (a.help) {
@@ -171,9 +173,10 @@ int run_plan(const std::vector<std::string>& args) {
             return 0;
         }
         if (a.scenario.empty()) throw ScenarioError("plan needs a SCENARIO.json argument (try 'hga_plan plan --help')");
-        scenario = load_scenario(a.scenario);
-        for (const auto& [record, value] : a.overrides) apply_flag(scenario.options, *record, value);
-        scenario.options.validate();
+        problem.emplace(load_problem(a.scenario));
+        PlannerOptions options = problem->scenario().options;
+        for (const auto& [record, value] : a.overrides) apply_flag(options, *record, value);
+        problem.emplace(problem->with_options(options));
     } catch (const ScenarioError& e) {
         return report_error(e.what());
     }
@@ -224,8 +227,8 @@ int run_plan(const std::vector<std::string>& args) {
 
     Plan plan;
     try {
-        Planner planner(scenario.options);
-        plan = planner.plan(scenario, control);
+        Planner planner(problem->scenario().options);
+        plan = planner.plan(*problem, control);
     } catch (const ScenarioError& e) {
         status.finish();
         return report_error(e.what());
