@@ -1,4 +1,5 @@
-// hga_plan plan SCENARIO.json: plan a trajectory, write the result JSON, print a summary.
+// hga_plan plan SCENARIO.json: plan a trajectory, write the result JSON, print a summary; with
+// --goals FILE, one plan per goal of FILE (Planner::plan_many), written as a JSON list.
 #include "commands.hpp"
 
 #include "hgaplan/errors.hpp"
@@ -7,7 +8,9 @@
 #include "hgaplan/version.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #if defined(_WIN32)
 #include <io.h>
@@ -33,6 +36,11 @@ motion, and writes the result JSON. Options override the scenario's "planner" bl
 output:
   -o, --output FILE         write the result JSON to FILE and the summary to stdout; without -o
                             (or with '-o -') the JSON goes to stdout and the summary to stderr
+  --goals FILE              plan once for each goal of FILE (the scenario's own goal is not
+                            planned), from the same start, sharing the checker and the
+                            decompositions; FILE is a JSON list whose items are a point [x, y]
+                            or {"goal": [x, y], "goal_configuration": [...]}; writes a JSON list
+                            of result documents, one per goal, in FILE's order
   -q, --quiet               no progress on stderr (without -q: a status line redrawn in place on
                             a terminal, one plain line per IG otherwise); the summary is still printed
   -h, --help                this help
@@ -42,8 +50,8 @@ planner options (ranges and defaults: 'hga_plan options'):
 )";
 
 constexpr const char* plan_usage_tail = R"(
-exit codes: 0 success, 1 planning failed (the result is still written, with the reason),
-2 bad input
+exit codes: 0 success, 1 planning failed (the result is still written, with the reason; with
+--goals, any goal's plan), 2 bad input
 )";
 
 std::string plan_usage() {
@@ -55,6 +63,7 @@ std::string plan_usage() {
 struct Arguments {
     std::string scenario;
     std::string output;
+    std::string goals;
     bool quiet = false;
     bool help = false;
     bool version = false;
@@ -69,6 +78,7 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
     app.add_flag("-V,--version", a.version);
     app.add_flag("-q,--quiet", a.quiet);
     CLI::Option* output = app.add_option("-o,--output", a.output);
+    CLI::Option* goals = app.add_option("--goals", a.goals);
     app.add_option("scenario", a.scenario);
     for (const OptionRecord& r : option_table()) {
         app.add_option_function<std::string>(r.flag(), [&a, &r](const std::string& v) { a.overrides.emplace_back(&r, v); })
@@ -80,7 +90,70 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
         throw ScenarioError("plan takes one SCENARIO.json, got also '" + printable(extra) + "'");
     }
     if (output->count() > 0 && a.output.empty()) throw ScenarioError("--output needs a file name");
+    if (goals->count() > 0 && a.goals.empty()) throw ScenarioError("--goals needs a file name");
     return a;
+}
+
+// A goal's two numbers, or a ScenarioError naming `where`.
+Vec2 goal_point(const nlohmann::json& v, const std::string& where) {
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+        throw ScenarioError(where + ": expected a point [x, y]");
+    const Vec2 p(v[0].get<double>(), v[1].get<double>());
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) throw ScenarioError(where + ": expected finite numbers");
+    return p;
+}
+
+/// The goals of a --goals file: a JSON list of points [x, y] or objects {"goal": [x, y],
+/// "goal_configuration": [...]}. Only their form is checked here; Planner::plan_many validates
+/// them against the scenario ("goals[2]: goal: ... is beyond reach").
+/// The messages are those of the Python plan_many's goals.
+/// @throws ScenarioError naming the file and the goal ("goals.json: goals[1]: expected a point [x, y]").
+std::vector<Planner::Goal> load_goals(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ScenarioError(path + ": cannot open the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+    try {
+        if (doc.is_discarded()) throw ScenarioError("not valid JSON");
+        if (!doc.is_array()) throw ScenarioError("expected a JSON list of goals");
+        if (doc.empty()) throw ScenarioError("no goals");
+        std::vector<Planner::Goal> goals;
+        for (std::size_t i = 0; i < doc.size(); ++i) {
+            const std::string where = "goals[" + std::to_string(i) + "]";
+            const nlohmann::json& item = doc[i];
+            Planner::Goal g;
+            if (item.is_array()) {
+                g.point = goal_point(item, where);
+            } else if (item.is_object()) {
+                for (const auto& [key, value] : item.items()) {
+                    if (key != "goal" && key != "goal_configuration")
+                        throw ScenarioError(where + ": unknown key \"" + printable(key) +
+                                            "\" (expected goal, goal_configuration)");
+                }
+                if (!item.contains("goal")) throw ScenarioError(where + ": missing required key \"goal\"");
+                g.point = goal_point(item["goal"], where);
+                if (item.contains("goal_configuration") && !item["goal_configuration"].is_null()) {
+                    const nlohmann::json& q = item["goal_configuration"];
+                    if (!q.is_array()) throw ScenarioError(where + ".goal_configuration: expected a list of joint angles");
+                    std::vector<double> angles;
+                    for (std::size_t j = 0; j < q.size(); ++j) {
+                        if (!q[j].is_number() || !std::isfinite(q[j].get<double>()))
+                            throw ScenarioError(where + ".goal_configuration[" + std::to_string(j) +
+                                                "]: expected a finite number");
+                        angles.push_back(q[j].get<double>());
+                    }
+                    g.configuration = std::move(angles);
+                }
+            } else {
+                throw ScenarioError(where + ": expected a point [x, y] or {\"goal\": [x, y], ...}");
+            }
+            goals.push_back(std::move(g));
+        }
+        return goals;
+    } catch (const ScenarioError& e) {
+        throw ScenarioError(path + ": " + e.what());
+    }
 }
 
 bool stderr_is_terminal() {
@@ -156,6 +229,58 @@ void print_summary(std::ostream& out, const Plan& plan, const std::string& outpu
     if (!output.empty() && output != "-") out << "  result:      " << output << '\n';
 }
 
+// Writes `json` to the output (stdout without -o or with '-o -'); returns false when the file
+// cannot be written.
+bool write_result(const std::string& json, const std::string& output) {
+    if (output.empty() || output == "-") {
+        std::cout << json << '\n' << std::flush;
+        return true;
+    }
+    std::ofstream f(output, std::ios::binary | std::ios::trunc);
+    f << json << '\n';
+    f.close();
+    return static_cast<bool>(f);
+}
+
+// --goals: one plan per goal, a JSON list of the documents, a line per goal in the summary.
+int run_plan_many(const Arguments& a, const Problem& problem) {
+    std::vector<Planner::Goal> goals;
+    std::vector<Plan> plans;
+    PlanControl control;
+    std::size_t verified = 0;
+    try {
+        goals = load_goals(a.goals);
+        if (!a.quiet) {
+            control.progress = [&](const Progress& p) {
+                if (p.event != Progress::Event::verified) return;
+                ++verified;
+                std::cerr << "goal " << verified << " of " << goals.size() << ": planned\n" << std::flush;
+            };
+        }
+        Planner planner(problem.scenario().options);
+        plans = planner.plan_many(problem, goals, control);
+    } catch (const ScenarioError& e) {
+        return report_error(e.what());
+    }
+    nlohmann::ordered_json docs = nlohmann::ordered_json::array();
+    for (const Plan& plan : plans) docs.push_back(nlohmann::ordered_json::parse(plan.to_json()));
+    if (!write_result(docs.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace), a.output))
+        return report_error("cannot write the result to '" + a.output + "'");
+    std::ostream& out = a.output.empty() || a.output == "-" ? std::cerr : std::cout;
+    out << std::setprecision(4);
+    std::size_t failed = 0;
+    for (std::size_t i = 0; i < plans.size(); ++i) {
+        const Plan& plan = plans[i];
+        if (!plan.success) ++failed;
+        out << "goal " << i << ": " << (plan.success ? "success" : "FAILED: " + plan.reason) << ", "
+            << plan.configurations.rows() << " configurations, joint change " << plan.metrics.total_joint_change
+            << " rad, " << plan.timings.total_seconds << " s\n";
+    }
+    out << "plan: " << plans.size() - failed << " of " << plans.size() << " goals planned\n";
+    if (!a.output.empty() && a.output != "-") out << "  result:      " << a.output << '\n';
+    return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int run_plan(const std::vector<std::string>& args) {
@@ -180,6 +305,7 @@ int run_plan(const std::vector<std::string>& args) {
     } catch (const ScenarioError& e) {
         return report_error(e.what());
     }
+    if (!a.goals.empty()) return run_plan_many(a, *problem);
 
     PlanControl control;
     StatusLine status(stderr_is_terminal());
@@ -235,17 +361,8 @@ int run_plan(const std::vector<std::string>& args) {
     }
     status.finish();
 
-    const std::string json = plan.to_json(2);
     const bool json_to_stdout = a.output.empty() || a.output == "-";
-    if (json_to_stdout) {
-        std::cout << json << '\n';
-    } else {
-        std::ofstream f(a.output, std::ios::binary | std::ios::trunc);
-        f << json << '\n';
-        f.close();
-        if (!f) return report_error("cannot write the result to '" + a.output + "'");
-    }
-    std::cout << std::flush;
+    if (!write_result(plan.to_json(2), a.output)) return report_error("cannot write the result to '" + a.output + "'");
     print_summary(json_to_stdout ? std::cerr : std::cout, plan, a.output);
     return plan.success ? 0 : 1;
 }

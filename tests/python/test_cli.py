@@ -156,3 +156,35 @@ def test_demo_progress_has_no_carriage_return_in_a_log(capsys):
     # Complete at the end, also when a direct connection ended the chain before its last IG.
     assert plan.success
     assert re.match(r"planning: (\d+)/\1 IGs", err.splitlines()[-1])
+
+
+def test_plan_goals_equal_separate_plans_and_bad_goals_are_named(tmp_path):
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"))
+    doc = json.loads(hgaplan.example_path("three_link_40").read_text())
+    goals = [list(s.goal), {"goal": list(s.goal + [0.2, -0.1])}]
+    goals_file = tmp_path / "goals.json"
+    goals_file.write_text(json.dumps(goals))
+    out = tmp_path / "many.json"
+    flags = ["--seed", "2", "--threads", "2", "-q"]
+    r = subprocess.run([hga_plan(), "plan", str(hgaplan.example_path("three_link_40")), "--goals", str(goals_file),
+                        "-o", str(out), *flags], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    many = json.loads(out.read_text())
+    assert isinstance(many, list) and len(many) == 2
+    for i, goal in enumerate(goals):
+        one = tmp_path / f"goal{i}.json"
+        one.write_text(json.dumps({**doc, "goal": goal if isinstance(goal, list) else goal["goal"]}))
+        single = subprocess.run([hga_plan(), "plan", str(one), *flags], capture_output=True, text=True, timeout=120)
+        assert single.returncode == 0, single.stderr
+        separate = json.loads(single.stdout)
+        assert many[i]["success"] and many[i]["configurations"] == separate["configurations"]
+        assert set(many[i]) == set(separate)
+
+    for bad, named in (([[1e6, 1e6]], "goals[0]: goal"), ([list(s.goal), [1, "x"]], "goals[1]: expected a point"),
+                       ([{"goal": list(s.goal), "colour": 1}], "goals[0]: unknown key \"colour\""), ({"goal": [1, 2]}, "a JSON list"),
+                       ([{"goal": list(s.goal), "goal_configuration": [0, None]}], "goals[0].goal_configuration[1]")):
+        goals_file.write_text(json.dumps(bad))
+        r = subprocess.run([hga_plan(), "plan", str(hgaplan.example_path("three_link_40")), "--goals", str(goals_file),
+                            *flags], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and named in r.stderr, (bad, r.stderr)
+        assert r.stderr.startswith("hga_plan: error: ") and len(r.stderr.splitlines()) == 1
