@@ -19,26 +19,15 @@ namespace hgaplan::app {
 
 namespace {
 
-constexpr const char* decompose_usage = R"(usage: hga_plan decompose SCENARIO.json [-o FILE] [--route midpoint|optimised] [--ig-spacing X]
-
-Cuts the scenario's free space into convex regions with MAKLINK free links, finds the
+constexpr const char* decompose_description = R"(Cuts the scenario's free space into convex regions with MAKLINK free links, finds the
 end-effector route from the start configuration's end effector to the goal, and resamples it
 into intermediate goals. Writes JSON with the keys free_links ([[x1, y1], [x2, y2]] each),
 regions (counter-clockwise vertex lists), edges ([region_a, region_b, free_link_index] each),
 start_region, goal_region (-1: not in free space), route ([x, y] from start to goal; empty when
-there is none), route_links, route_length and intermediate_goals.
+there is none), route_links, route_length and intermediate_goals.)";
 
-options:
-  -o, --output FILE         write the JSON to FILE (default and '-': stdout)
-  --route midpoint|optimised
-                            cross each free link at its midpoint (the paper) or where the route
-                            is shortest; default: the scenario's planner.route
-  --ig-spacing X            spacing of the intermediate goals (> 0); default: the scenario's
-                            planner.ig_spacing, else half the mean robot link length
-
-exit codes: 0 success, 1 no route from the start's region to the goal's (the JSON is still
-written), 2 bad input
-)";
+constexpr const char* decompose_footer = R"(exit codes: 0 success, 1 no route from the start's region to the goal's (the JSON is still
+written), 2 bad input)";
 
 nlohmann::json point_json(const Vec2& p) { return nlohmann::json::array({p.x(), p.y()}); }
 
@@ -54,12 +43,24 @@ int run_decompose(const std::vector<std::string>& args) {
     std::string scenario_path, output, route_flag, spacing_flag;
     bool help = false;
     try {
-        CLI::App app;
+        // The help is CLI11's, from these descriptions.
+        CLI::App app(decompose_description, "hga_plan decompose");
+        app.footer(decompose_footer);
         prepare_app(app, help);
-        CLI::Option* output_option = app.add_option("-o,--output", output);
-        CLI::Option* route_option = app.add_option(find_option("route")->flag(), route_flag);
-        CLI::Option* spacing_option = app.add_option(find_option("ig_spacing")->flag(), spacing_flag);
-        app.add_option("scenario", scenario_path);
+        app.get_option("--help")->description("this help");
+        app.add_option("scenario", scenario_path, "the scenario (format v1 JSON)")->type_name("SCENARIO.json");
+        CLI::Option* output_option =
+            app.add_option("-o,--output", output, "write the JSON to FILE (default and '-': stdout)")->type_name("FILE");
+        CLI::Option* route_option =
+            app.add_option(find_option("route")->flag(), route_flag,
+                           "cross each free link at its midpoint (the paper) or where the route is shortest; "
+                           "default: the scenario's planner.route")
+                ->type_name("midpoint|optimised");
+        CLI::Option* spacing_option =
+            app.add_option(find_option("ig_spacing")->flag(), spacing_flag,
+                           "spacing of the intermediate goals (> 0); default: the scenario's planner.ig_spacing, "
+                           "else half the mean robot link length")
+                ->type_name("X");
         for (const std::string& extra : parse_command(app, args, "decompose")) {
             if (help) break;
             if (extra.size() > 1 && extra[0] == '-')
@@ -67,7 +68,7 @@ int run_decompose(const std::vector<std::string>& args) {
             return report_error("decompose takes one SCENARIO.json, got also '" + printable(extra) + "'");
         }
         if (help) {
-            std::cout << decompose_usage;
+            std::cout << app.help();
             return 0;
         }
         if (output_option->count() > 0 && output.empty()) return report_error("--output needs a file name");

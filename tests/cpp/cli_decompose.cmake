@@ -13,3 +13,8 @@ add_test(NAME cli_decompose_bad_option
 add_test(NAME cli_decompose_no_scenario
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> -DARGS=decompose
                  -DEXPECT_CODE=2 "-DEXPECT_STDERR=needs a SCENARIO.json" -P ${CMAKE_CURRENT_LIST_DIR}/run_and_expect.cmake)
+
+# The help is CLI11's, generated from the options' descriptions.
+add_test(NAME cli_decompose_help COMMAND hga_plan decompose --help)
+set_tests_properties(cli_decompose_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "Usage: hga_plan decompose.*--route midpoint\\|optimised.*--ig-spacing X.*exit codes")
