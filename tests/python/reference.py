@@ -108,3 +108,53 @@ def scaled(document: dict, factor: float) -> dict:
 
 
 __all__ = ["Reference", "forward", "scaled", "shapely"]
+
+
+def motion_samples(scenario, a, b, resolution):
+    """Configurations along the straight motion a -> b, so close that no point of the arm moves
+    more than `resolution` between two of them (the tip's displacement bound)."""
+    links = np.asarray(scenario.links)
+    reach_from = np.cumsum(links[::-1])[::-1]  # joint i to the tip, along the chain
+    bound = float(np.sum(reach_from * np.abs(b - a)))
+    n = int(min(4000, max(2, np.ceil(bound / resolution))))
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return a + t * (b - a)
+
+
+def invalid_rows(ref: Reference, scenario, configs) -> np.ndarray:
+    """Which configurations collide, decided by shapely on all links at once (vectorised)."""
+    configs = np.asarray(configs, dtype=float)
+    k = configs.shape[1]
+    pts = np.array([forward(ref.base, ref.links, q) for q in configs])  # (N, k+1, 2)
+    bad = np.any(configs < ref.limits[:, 0], axis=1) | np.any(configs > ref.limits[:, 1], axis=1)
+    xmin, ymin, xmax, ymax = ref.bounds
+    half = ref.width / 2
+    out = (pts[..., 0].min(1) - half < xmin) | (pts[..., 1].min(1) - half < ymin)
+    out |= (pts[..., 0].max(1) + half > xmax) | (pts[..., 1].max(1) + half > ymax)
+    bad |= out
+    segs = shapely.linestrings(np.stack([pts[:, :-1], pts[:, 1:]], axis=2).reshape(-1, 2, 2))
+    shapes = shapely.buffer(segs, half, cap_style="flat") if ref.width > 0 else segs
+    shapes = shapes.reshape(len(configs), k)
+    if ref.obstacles is not None:
+        shapely.prepare(ref.obstacles)
+        bad |= shapely.intersects(shapes, ref.obstacles).any(axis=1)
+    if ref.self_collision:
+        for i in range(k):
+            for j in range(i + 2, k):
+                bad |= shapely.intersects(shapes[:, i], shapes[:, j])
+    return bad
+
+
+def recheck(scenario, plan, resolution=None):
+    """(invalid configurations, invalid motions) of a plan, by shapely: every row, and every motion
+    sampled so finely that no point of the arm moves more than `resolution` (default 1% of the
+    shortest link) between samples."""
+    ref = Reference(scenario)
+    configs = np.asarray(plan.configurations)
+    resolution = resolution or 0.01 * float(np.min(scenario.links))
+    bad_configs = int(invalid_rows(ref, scenario, configs).sum())
+    bad_motions = 0
+    for a, b in zip(configs[:-1], configs[1:]):
+        if invalid_rows(ref, scenario, motion_samples(scenario, a, b, resolution)).any():
+            bad_motions += 1
+    return bad_configs, bad_motions
