@@ -27,6 +27,18 @@ const char* kind_name(Contact::Kind kind);
 /// The measures of a path as a dict with the JSON document's keys (before_refinement's).
 pybind11::dict quality_dict(const PathQuality& quality);
 
+/// Adds the work counts a refinement reports, under the JSON document's keys: Plan.refinement
+/// (RefinementReport) and hgaplan.refine's result (RefineStats) share them.
+template <class Counts>
+void add_refinement_counts(pybind11::dict& d, const Counts& c) {
+    d["attempts"] = c.attempts;
+    d["accepted"] = c.accepted;
+    d["motion_checks"] = c.motion_checks;
+    d["queries"] = c.queries;
+    d["rounds"] = c.rounds;
+    d["timed_out"] = c.timed_out;
+}
+
 void init_scenario(pybind11::module_& m);
 void init_global(pybind11::module_& m);
 void init_planner(pybind11::module_& m);

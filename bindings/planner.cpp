@@ -118,12 +118,7 @@ py::dict metrics_dict(const PlanMetrics& m) {
 py::dict refinement_dict(const RefinementReport& r) {
     py::dict d;
     d["ran"] = r.ran;
-    d["attempts"] = r.attempts;
-    d["accepted"] = r.accepted;
-    d["motion_checks"] = r.motion_checks;
-    d["queries"] = r.queries;
-    d["rounds"] = r.rounds;
-    d["timed_out"] = r.timed_out;
+    add_refinement_counts(d, r);
     return d;
 }
 

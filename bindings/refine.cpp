@@ -70,12 +70,7 @@ void init_refine(py::module_& m) {
             d["configurations"] = matrix_of(result.path, h.scenario.robot.dof());
             d["before"] = quality_dict(s.before);
             d["after"] = quality_dict(s.after);
-            d["attempts"] = s.attempts;
-            d["accepted"] = s.accepted;
-            d["motion_checks"] = s.motion_checks;
-            d["queries"] = s.queries;
-            d["rounds"] = s.rounds;
-            d["timed_out"] = s.timed_out;
+            add_refinement_counts(d, s);
             d["out_of_budget"] = s.out_of_budget;
             d["seconds"] = s.seconds;
             return d;
