@@ -21,6 +21,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HgaplanWarnings)
+include(HgaplanInstall)
 
 # All four come from Debian packages (see README); CGAL 5.5 (Debian 12) and 6.0 (Debian 13) are header-only.
 # CGAL's config resets policies with its own cmake_minimum_required and then looks for Boost, so

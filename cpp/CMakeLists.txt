@@ -27,13 +27,7 @@ target_link_libraries(hga_plan PRIVATE hgaplan::core CLI11::CLI11 nlohmann_json:
 set_target_properties(hga_plan PROPERTIES CXX_EXTENSIONS OFF)
 hgaplan_set_warnings(hga_plan)
 
-if(SKBUILD)
-  # Inside the wheel the executable goes to the environment's bin/ (on PATH in a venv).
-  install(TARGETS hga_plan DESTINATION "${SKBUILD_SCRIPTS_DIR}")
-else()
-  include(GNUInstallDirs)
-  install(TARGETS hga_plan DESTINATION "${CMAKE_INSTALL_BINDIR}")
-endif()
+hgaplan_install_program(hga_plan)
 
 if(SKBUILD)
   # The example scenarios ship inside the package: hgaplan.example_path("three_obstacles").
