@@ -118,12 +118,7 @@ py::dict metrics_dict(const PlanMetrics& m) {
 py::dict refinement_dict(const RefinementReport& r) {
     py::dict d;
     d["ran"] = r.ran;
-    d["attempts"] = r.attempts;
-    d["accepted"] = r.accepted;
-    d["motion_checks"] = r.motion_checks;
-    d["queries"] = r.queries;
-    d["rounds"] = r.rounds;
-    d["timed_out"] = r.timed_out;
+    add_refinement_counts(d, r);
     return d;
 }
 
@@ -155,6 +150,14 @@ Plan run(Planner& planner, const Problem& problem, const py::object& progress) {
     PlanControl control = python_control(progress);
     py::gil_scoped_release release;
     return planner.plan(problem, control);
+}
+
+// planner.plan_many with the GIL released (the goals read from Python by goals_of).
+std::vector<Plan> run_many(Planner& planner, const Problem& problem, const std::vector<Planner::Goal>& goals,
+                           const py::object& progress) {
+    PlanControl control = python_control(progress);
+    py::gil_scoped_release release;
+    return planner.plan_many(problem, goals, control);
 }
 
 // The goals of plan_many from Python: rows of (x, y), or dicts {"goal": [x, y],
@@ -322,10 +325,7 @@ serialised; use one per thread to plan in parallel.)pbdoc")
 goal_index (0-based), goal_count, generation, best_distance, best_valid, reached, connected (a direct connection reached the goal), elapsed
 (seconds). Ctrl-C cancels the plan and raises KeyboardInterrupt.)pbdoc")
         .def("plan_many", [](Planner& planner, const ScenarioHandle& h, const py::object& goals, const py::object& progress) {
-                 const std::vector<Planner::Goal> wanted = goals_of(goals);
-                 PlanControl control = python_control(progress);
-                 py::gil_scoped_release release;
-                 return planner.plan_many(h.problem, wanted, control);
+                 return run_many(planner, h.problem, goals_of(goals), progress);
              },
              py::arg("scenario"), py::arg("goals"), py::arg("progress") = py::none(),
              R"pbdoc(Plans the scenario once for each goal (rows of (x, y), or dicts with "goal" and optionally
@@ -335,11 +335,9 @@ raises ScenarioError naming it (goals[3]: ...) before anything is planned.)pbdoc
 
     m.def("_plan_many", [](const ScenarioHandle& h, const py::object& goals, const std::optional<std::string>& options_json,
                            const py::object& progress) {
-              const std::vector<Planner::Goal> wanted = goals_of(goals);
+              const std::vector<Planner::Goal> wanted = goals_of(goals);  // a bad goal raises first
               Planner planner(options_with(h.scenario.options, options_json));
-              PlanControl control = python_control(progress);
-              py::gil_scoped_release release;
-              return planner.plan_many(h.problem, wanted, control);
+              return run_many(planner, h.problem, wanted, progress);
           },
           py::arg("scenario"), py::arg("goals"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
           "Plans the scenario for each goal with its options, overridden by options_json; see hgaplan.plan_many.");
@@ -369,8 +367,7 @@ straight joint-space motions, each certified by check_motion): the trajectory ke
 hga_ompl's paths.)pbdoc");
 
     m.def("_plan", [](const ScenarioHandle& h, const std::optional<std::string>& options_json, const py::object& progress) {
-              const PlannerOptions options = options_with(h.scenario.options, options_json);
-              Planner planner(options);
+              Planner planner(options_with(h.scenario.options, options_json));
               return run(planner, h.problem, progress);
           },
           py::arg("scenario"), py::arg("options_json") = py::none(), py::arg("progress") = py::none(),
