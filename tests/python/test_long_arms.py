@@ -50,3 +50,18 @@ def test_the_classes_and_the_size_limit():
         hgaplan.load_scenario(json.dumps(too_big))
     with pytest.raises(ValueError, match="unknown long-arm kind"):
         long_arm_witness("spiral", 0, 200)
+
+
+def test_a_long_arms_swing_is_one_direct_connection():
+    # posts-1200-0: the witness's two swings are one straight motion too; the direct connection's
+    # budgets grow with the arm, so it finds one, where the chain would need about 4000 IGs.
+    doc = long_posts_scene(0, 1200)
+    s = hgaplan.load_scenario(doc)
+    plan = hgaplan.plan(doc, seed=1, threads=1, time_limit=30)
+    assert plan.success and plan.method == "direct", plan.reason
+    Q = plan.configurations
+    assert len(Q) <= 3
+    # Shapely's check of the configurations (a sampled check of a 1200-link swing would take
+    # minutes), the certified check of the motions with a budget far above the planner's.
+    assert recheck(s, Path(Q[[0, -1]]), resolution=1.0)[0] == 0
+    assert _certified(s, Q)

@@ -28,6 +28,11 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
     }
     if (configs.empty()) m.min_clearance = 0.0;
     MotionScratch scratch;
+    // The re-check's budget a motion is at least what the planner's stages give theirs (the
+    // direct connections' grows with arms beyond 200 links), so that it never refuses, for want
+    // of queries, a motion a stage certified with the same check.
+    MotionCheckOptions certify;
+    certify.max_queries = std::max(certify.max_queries, 20 * k);
     std::size_t unchecked = 0;
     m.link_variation.assign(configs.size() > 1 ? k : 0, 0.0);
     m.joint_variation.assign(configs.size() > 1 ? k : 0, 0.0);
@@ -37,7 +42,7 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
         if (Clock::now() >= deadline) {
             ++unchecked;
             ++m.invalid_motions;
-        } else if (!check_motion(checker, a.data(), b.data(), MotionCheckOptions{}, &scratch).free()) {
+        } else if (!check_motion(checker, a.data(), b.data(), certify, &scratch).free()) {
             ++m.invalid_motions;
         }
         double theta_a = 0.0, theta_b = 0.0;
