@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .._core import ScenarioError, check_motion, parse_scenario
-from ._common import _rect, _smooth_pose, _suite_document, _tip_points
+from ._common import _rect, _smooth_pose, _suite_document, _tip_points, regular_polygon
 
 
 _MOTION_QUERIES = 2_000_000  # enough for a certified motion of 1500 links, which bounds each link's sweep
@@ -57,9 +57,7 @@ def _posts(instance: int, links: int) -> tuple[dict, list[np.ndarray]]:
         for i in range(int(rng.integers(3, 6))):
             r = rng.uniform(0.3, 0.8)
             d, a = rng.uniform(2.5, 7.0), rng.uniform(-math.pi, math.pi)
-            obstacles.append({"name": f"post-{i}",
-                              "vertices": [[d * math.cos(a) + r * math.cos(a + t * math.pi / 2),
-                                            d * math.sin(a) + r * math.sin(a + t * math.pi / 2)] for t in range(4)]})
+            obstacles.append({"name": f"post-{i}", "vertices": regular_polygon(d * math.cos(a), d * math.sin(a), r, 4, a)})
         # A few draws of postures for each set of posts: most draws through posts fail. The three
         # postures differ by a turn of the base and a uniform change of curvature (a bend spread
         # over all joints), so that the motions are simple swings, cheap to certify: a fresh
