@@ -212,8 +212,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // B_ab = sum_{a < i <= b} R(i, b) |dq_i|. With prefix sums A_j = sum_{i <= j} |dq_i| and
     // C_j = sum_{i <= j} cum[i] |dq_i| both are O(1): B_ab = (cum[b+1] + w/2)(A_b - A_a) -
     // (C_b - C_a). The differences cancel, so each bound gets 1e-12 (cum[b+1] + w/2) A_b + C_b)
-    // added: more than the rounding of sums of up to 1000 terms, so the bound is never below
-    // the exact one (a larger bound only shortens steps).
+    // added: more than the rounding of sums of up to 2000 terms (the size limit; n eps is
+    // 4.4e-13), so the bound is never below the exact one (a larger bound only shortens steps).
     s.cum.resize(k + 1);
     s.prefix_a.resize(k + 1);
     s.prefix_c.resize(k + 1);
