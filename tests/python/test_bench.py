@@ -224,13 +224,13 @@ def _hga_ompl():
     return tool
 
 
-@pytest.mark.parametrize("planner", bench.OMPL)
+@pytest.mark.parametrize("planner", bench.OMPL + bench.OPTIMISING_OMPL)
 def test_hga_ompl_plans_the_default_example_and_rechecks(planner, tmp_path):
     import subprocess
 
     out = tmp_path / "r.json"
     # The optimising planners use their whole time limit: a short one keeps the test short.
-    limit = "3" if planner in ("bitstar", "abitstar", "rrtstar") else "20"
+    limit = "3" if planner in bench.OPTIMISING_OMPL else "20"
     proc = subprocess.run([_hga_ompl(), str(hgaplan.example_path()), "--planner", planner, "--time-limit", limit, "--seed",
                            "3", "-o", str(out), "-q"], capture_output=True, text=True, timeout=120)
     doc = json.loads(out.read_text())

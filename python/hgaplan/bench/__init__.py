@@ -29,8 +29,8 @@ from ..experiments import find_tool, trajectory_metrics
 from ..scenes import cluttered_scene, horn_scene, passage_scene
 from .cli import main
 from .general import general_report, write_general_report
-from .jobs import (DEFAULT_SUITES, GENERAL_PLANNERS, LABELS, OMPL, OURS, SUITES, collision_rate, general_jobs,
-                   plan_jobs, run_planner)
+from .jobs import (DEFAULT_SUITES, GENERAL_PLANNERS, LABELS, OMPL, OPTIMISING_OMPL, OURS, SUITES, collision_rate,
+                   general_jobs, plan_jobs, run_planner)
 from .report import summarise, verdicts, write_report
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "GENERAL_PLANNERS",
     "LABELS",
     "OMPL",
+    "OPTIMISING_OMPL",
     "OURS",
     "SUITES",
     "cluttered_scene",

@@ -13,7 +13,11 @@ from ..experiments import median_seconds, run_plan, trajectory_metrics
 from ..scenes import cluttered_scene, collision_scene, general_suite, horn_scene, passage_scene, start_perturbations
 
 OURS = ["hga", "conventional"]
-OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est", "bitstar", "abitstar", "rrtstar"]
+OMPL = ["rrtconnect", "kpiece1", "prm", "stride", "est"]
+#: OMPL's asymptotically optimal planners (hga_ompl minimises the joint-space path length with
+#: them): they use their whole time limit, so they join the general suite's quality comparison
+#: when named (bitstar is a default there), not the planner suites, whose times they would fill.
+OPTIMISING_OMPL = ["bitstar", "abitstar", "rrtstar"]
 LABELS = {
     "hga": "hga",
     "conventional": "conventional GA",

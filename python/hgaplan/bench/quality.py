@@ -10,9 +10,8 @@ import statistics
 from typing import Optional
 
 from ..experiments import fmt
+from .jobs import OPTIMISING_OMPL  # any of them may stand as "the optimising planner"
 
-#: OMPL's asymptotically optimal planners, any of which may stand as "the optimising planner".
-OPTIMISING = ("bitstar", "abitstar", "rrtstar")
 MEASURES = (("total_joint_change", "total joint change (L1, rad)"),
             ("joint_path_length", "joint-space path length (L2, rad)"),
             ("end_effector_path_length", "end-effector path length"))
@@ -67,7 +66,7 @@ def quality_report(runs: list[dict], optima: Optional[dict] = None) -> list[str]
         return []
     classes = list(dict.fromkeys(r["family"] for r in runs))
     labels = [CHAIN] + [lab for lab in dict.fromkeys(r["label"] for r in rows) if lab != CHAIN]
-    optimiser = next((p for p in OPTIMISING if any(r["label"] == p for r in rows)), None)
+    optimiser = next((p for p in OPTIMISING_OMPL if any(r["label"] == p for r in rows)), None)
     peers = [p for p in ("rrtconnect", optimiser) if p and any(r["label"] == p for r in rows)]
     lines: list[str] = []
     for key, title in MEASURES:
