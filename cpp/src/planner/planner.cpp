@@ -17,12 +17,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
-#include <thread>
-#include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace hgaplan {
 
@@ -46,9 +47,9 @@ void add_dropped_work(ChainResult& into, const ChainResult& dropped) {
 DirectOptions direct_options(const PlannerOptions& o, std::size_t links) {
     DirectOptions d;
     d.seed = o.genetic.seed;
-    // A certified motion of a long arm needs more distance queries (a simple swing about 10 a
-    // link): beyond 200 links the budgets grow with the arm (a posts-500 swing needs 5000).
-    d.motion_queries = std::max(d.motion_queries, 20 * links);
+    // A certified motion of a long arm needs more distance queries: beyond 200 links the budgets
+    // grow with the arm (a posts-500 swing needs 5000).
+    d.motion_queries = std::max(d.motion_queries, MotionCheckOptions::min_queries_per_link * links);
     d.max_queries = std::max(d.max_queries, 5 * d.motion_queries);
     return d;
 }

@@ -28,11 +28,9 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
     }
     if (configs.empty()) m.min_clearance = 0.0;
     MotionScratch scratch;
-    // The re-check's budget a motion is at least what the planner's stages give theirs (the
-    // direct connections' grows with arms beyond 200 links), so that it never refuses, for want
-    // of queries, a motion a stage certified with the same check.
+    // At least what the planner's stages give a motion (MotionCheckOptions::min_queries_per_link).
     MotionCheckOptions certify;
-    certify.max_queries = std::max(certify.max_queries, 20 * k);
+    certify.max_queries = std::max(certify.max_queries, MotionCheckOptions::min_queries_per_link * k);
     std::size_t unchecked = 0;
     m.link_variation.assign(configs.size() > 1 ? k : 0, 0.0);
     m.joint_variation.assign(configs.size() > 1 ? k : 0, 0.0);

@@ -50,6 +50,11 @@ struct MotionCheckOptions {
     /// Most distance queries (link clearances and link-pair distances) spent on one motion.
     /// Each query costs about what one collision test costs.
     std::size_t max_queries = 20000;
+    /// Long arms: a certified motion needs more queries (a simple swing about 10 a link), so the
+    /// planner gives its motions at least this many a link, the direct connections' and the
+    /// re-check's alike: the re-check never refuses, for want of queries, a motion a stage
+    /// certified with the same check.
+    static constexpr std::size_t min_queries_per_link = 20;
     /// Most configurations tested before the certificate (fast rejection; see check_motion).
     /// 0 skips them: the certificate alone finds every contact too. Measured on one-IG-step
     /// motions (benchmarks/bench_collision.py), more than 2 no longer pay for themselves.
