@@ -276,6 +276,28 @@ std::vector<double> soa_configurations(std::size_t k, std::size_t count, std::ui
     return q;
 }
 
+// A random line of joint space, q0 within 0.1 of straight and q1 up to spread / sqrt(k) from it,
+// and [lo, hi] bisected (to the last bits) onto its first contact by collides_reference; false,
+// and no bisection, unless q0 is free and q1 collides.
+bool boundary_line(const CollisionChecker& checker, Rng& rng, double spread, std::vector<double>& q0,
+                   std::vector<double>& q1, double& lo, double& hi) {
+    const std::size_t k = q0.size();
+    for (std::size_t i = 0; i < k; ++i) {
+        q0[i] = 0.1 * (2 * rng.uniform() - 1);
+        q1[i] = q0[i] + spread * (2 * rng.uniform() - 1) / std::sqrt(static_cast<double>(k));
+    }
+    if (collides_reference(checker, q0.data()) || !collides_reference(checker, q1.data())) return false;
+    std::vector<double> qt(k);
+    lo = 0.0;
+    hi = 1.0;
+    for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + mid * (q1[i] - q0[i]);
+        (collides_reference(checker, qt.data()) ? hi : lo) = mid;
+    }
+    return true;
+}
+
 }  // namespace
 
 TEST_CASE("the batch check gives collides()'s answers bit for bit (3 to 120 links, segments and bars)") {
@@ -344,17 +366,8 @@ TEST_CASE("the filter decides only what the exact check decides the same way, an
             Rng rng(k + pieces);
             std::vector<double> q0(k), q1(k), qt(k);
             for (int line = 0; line < 150; ++line) {
-                for (std::size_t i = 0; i < k; ++i) {
-                    q0[i] = 0.1 * (2 * rng.uniform() - 1);
-                    q1[i] = q0[i] + 1.5 * (2 * rng.uniform() - 1) / std::sqrt(static_cast<double>(k));
-                }
-                if (collides_reference(checker, q0.data()) || !collides_reference(checker, q1.data())) continue;
-                double lo = 0.0, hi = 1.0;
-                for (int it = 0; it < 60; ++it) {
-                    const double mid = 0.5 * (lo + hi);
-                    for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + mid * (q1[i] - q0[i]);
-                    (collides_reference(checker, qt.data()) ? hi : lo) = mid;
-                }
+                double lo, hi;
+                if (!boundary_line(checker, rng, 1.5, q0, q1, lo, hi)) continue;
                 // On the boundary, then 1e-14 to 1e-8 of the line away from it on either side.
                 for (const double off : {0.0, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-8}) {
                     for (const double t : {lo - off, hi + off}) {
@@ -396,17 +409,8 @@ TEST_CASE("the SoA batch agrees with the scalar checker on contact and near-cont
             std::vector<std::vector<double>> configurations;
             std::vector<double> q0(k), q1(k), qt(k);
             for (int line = 0; line < 300; ++line) {
-                for (std::size_t i = 0; i < k; ++i) {
-                    q0[i] = 0.1 * (2 * rng.uniform() - 1);
-                    q1[i] = q0[i] + 2.0 * (2 * rng.uniform() - 1) / std::sqrt(static_cast<double>(k));
-                }
-                if (collides_reference(checker, q0.data()) || !collides_reference(checker, q1.data())) continue;
-                double lo = 0.0, hi = 1.0;
-                for (int it = 0; it < 60; ++it) {
-                    const double mid = 0.5 * (lo + hi);
-                    for (std::size_t i = 0; i < k; ++i) qt[i] = q0[i] + mid * (q1[i] - q0[i]);
-                    (collides_reference(checker, qt.data()) ? hi : lo) = mid;
-                }
+                double lo, hi;
+                if (!boundary_line(checker, rng, 2.0, q0, q1, lo, hi)) continue;
                 ++boundary;
                 for (const double off : {0.0, 1e-14, 1e-12, 1e-10, 1e-8})
                     for (const double t : {lo - off, hi + off}) {

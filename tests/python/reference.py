@@ -145,6 +145,13 @@ def invalid_rows(ref: Reference, scenario, configs) -> np.ndarray:
     return bad
 
 
+class Path:
+    """A path (rows of joint angles) as a plan-like object for recheck()."""
+
+    def __init__(self, configurations):
+        self.configurations = np.asarray(configurations)
+
+
 def recheck(scenario, plan, resolution=None):
     """(invalid configurations, invalid motions) of a plan, by shapely: every row, and every motion
     sampled so finely that no point of the arm moves more than `resolution` (default 1% of the

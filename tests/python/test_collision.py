@@ -53,6 +53,19 @@ def test_scaled_scenes_give_the_same_answers(name, factor):
         assert big.collides(q) == ref.collides(q)
 
 
+def first_contact(s, a, b):
+    """(t0, t1) along the straight motion from a (free) to b (colliding): free at t0, colliding at t1,
+    t1 - t0 down to the last bits (60 halvings)."""
+    t0, t1 = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (t0 + t1)
+        if s.collides(a + mid * (b - a)):
+            t1 = mid
+        else:
+            t0 = mid
+    return t0, t1
+
+
 def boundary_pairs(s, rng, count, delta):
     """Configurations just before and just after first contact along random joint-space segments."""
     pairs = []
@@ -62,13 +75,7 @@ def boundary_pairs(s, rng, count, delta):
         b = np.clip(s.start + rng.normal(0, 0.8, s.dof), lo, hi)
         if not s.collides(b):
             continue
-        t0, t1 = 0.0, 1.0  # free at t0, colliding at t1
-        for _ in range(60):
-            mid = 0.5 * (t0 + t1)
-            if s.collides(a + mid * (b - a)):
-                t1 = mid
-            else:
-                t0 = mid
+        t0, t1 = first_contact(s, a, b)
         step = delta / np.linalg.norm(b - a)
         pairs.append((a + (t0 - step) * (b - a), a + (t1 + step) * (b - a)))
     return pairs

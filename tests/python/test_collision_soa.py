@@ -6,6 +6,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scenes import random_scene
+from test_collision import first_contact
 
 import hgaplan
 from hgaplan import _core
@@ -29,13 +30,7 @@ def boundary_postures(s, rng, wanted):
         q1 = np.clip(q0 + rng.normal(0, (1.0 + tries % 4) / np.sqrt(k), k), lo, hi)
         if s.collides(q0) or not s.collides(q1):
             continue
-        a, b = 0.0, 1.0
-        for _ in range(60):
-            mid = 0.5 * (a + b)
-            if s.collides(q0 + mid * (q1 - q0)):
-                b = mid
-            else:
-                a = mid
+        a, b = first_contact(s, q0, q1)
         for off in (0.0, 1e-14, 1e-12, 1e-10, 1e-8):
             out += [q0 + (a - off) * (q1 - q0), q0 + (b + off) * (q1 - q0)]
     return np.array(out).reshape(-1, k)

@@ -4,16 +4,11 @@ import json
 
 import numpy as np
 import pytest
+from reference import Path, recheck
 
 import hgaplan
 from hgaplan._core import check_motion
 from hgaplan.scenes import LONG_ARM_CLASSES, long_arm_witness, long_corridor_scene, long_posts_scene
-from test_planner import recheck
-
-
-class Path:
-    def __init__(self, configurations):
-        self.configurations = np.asarray(configurations)
 
 
 def _certified(scenario, path) -> bool:

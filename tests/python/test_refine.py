@@ -9,7 +9,7 @@ import json
 
 import numpy as np
 import pytest
-from reference import forward
+from reference import Path, forward
 from test_planner import recheck
 
 import hgaplan
@@ -18,13 +18,6 @@ from hgaplan.scenes import SUITE_CLASSES
 
 def l1(configs) -> float:
     return float(np.abs(np.diff(np.asarray(configs), axis=0)).sum())
-
-
-class Path:
-    """A path as a plan-like object for recheck()."""
-
-    def __init__(self, configurations):
-        self.configurations = np.asarray(configurations)
 
 
 @pytest.mark.parametrize("name, seed", [("three_obstacles", 1), ("two_obstacles", 1), ("u_obstacle", 3),
