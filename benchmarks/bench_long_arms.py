@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hgaplan.experiments import find_tool
+from hgaplan.experiments import find_tool, quartiles
 from hgaplan.scenes import LONG_ARM_CLASSES
 
 
@@ -64,11 +64,12 @@ def run(hga_plan: str, scene: Path, seed: int, threads: int, limit: float) -> di
             "joint_change": doc["metrics"].get("total_joint_change")}
 
 
-def quartiles(values: list[float]) -> str:
+def seconds_spread(values: list[float]) -> str:
+    """median s [interquartile range] of the successful runs' seconds."""
     if not values:
         return "-"
-    q = np.percentile(values, [25, 50, 75])
-    return f"{q[1]:.3g} s [{q[0]:.3g}-{q[2]:.3g}]"
+    low, mid, high = quartiles(values)
+    return f"{mid:.3g} s [{low:.3g}-{high:.3g}]"
 
 
 def main() -> None:
@@ -101,7 +102,7 @@ def main() -> None:
             r = rows[t]
             ok = [x for x in r if x["success"]]
             methods = {m: sum(x["method"] == m for x in ok) for m in sorted({x["method"] for x in ok})}
-            print(f"  threads {t}: {len(ok)}/{len(r)} planned, {quartiles([x['seconds'] for x in ok])}, slowest "
+            print(f"  threads {t}: {len(ok)}/{len(r)} planned, {seconds_spread([x['seconds'] for x in ok])}, slowest "
                   f"{max((x['seconds'] for x in ok), default=float('nan')):.3g} s; peak memory median "
                   f"{statistics.median(x['peak_mb'] for x in r):.0f} MiB (max {max(x['peak_mb'] for x in r):.0f}); "
                   f"by {methods}; median joint change "

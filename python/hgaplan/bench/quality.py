@@ -9,7 +9,7 @@ from __future__ import annotations
 import statistics
 from typing import Optional
 
-from ..experiments import fmt
+from ..experiments import fmt, quartiles
 from .jobs import OPTIMISING_OMPL  # any of them may stand as "the optimising planner"
 
 MEASURES = (("total_joint_change", "total joint change (L1, rad)"),
@@ -20,11 +20,10 @@ CHAIN = "hga (as planned)"
 
 def _quantiles(values: list[float]) -> str:
     """``median [lower quartile - upper quartile]`` (the spread over instances and seeds)."""
-    v = sorted(values)
-    if len(v) == 1:
-        return fmt(v[0])
-    q = statistics.quantiles(v, n=4, method="inclusive")
-    return f"{fmt(statistics.median(v))} [{fmt(q[0])}-{fmt(q[2])}]"
+    if len(values) == 1:
+        return fmt(values[0])
+    low, mid, high = quartiles(values)
+    return f"{fmt(mid)} [{fmt(low)}-{fmt(high)}]"
 
 
 def _rows(runs: list[dict]) -> list[dict]:

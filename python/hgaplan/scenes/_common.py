@@ -66,6 +66,17 @@ def _suite_document(name, bounds, obstacles, links, start, goal, base=(0.0, 0.0)
     return doc
 
 
+def _random_posts(rng, low: int, high: int) -> list[dict]:
+    """low to high - 1 square posts of circumradius 0.3 to 0.8, 2.5 to 7 from the origin."""
+    posts = []
+    for i in range(int(rng.integers(low, high))):
+        r = rng.uniform(0.3, 0.8)
+        d, a = rng.uniform(2.5, 7.0), rng.uniform(-math.pi, math.pi)
+        square = regular_polygon(d * math.cos(a), d * math.sin(a), r, 4, a)
+        posts.append({"name": f"post-{i}", "vertices": square})
+    return posts
+
+
 def _smooth_pose(rng, k: int, heading: float, bend: float) -> np.ndarray:
     q = rng.normal(0.0, bend / math.sqrt(k), k)
     q[0] = heading

@@ -21,12 +21,13 @@ the general suite's default list: ``bench --suite general --classes posts-200,..
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 
 from .._core import ScenarioError, check_motion, parse_scenario
-from ._common import _rect, _smooth_pose, _suite_document, _tip_points, regular_polygon
+from ._common import _random_posts, _rect, _smooth_pose, _suite_document, _tip_points
 
 
 _MOTION_QUERIES = 2_000_000  # enough for a certified motion of 1500 links, which bounds each link's sweep
@@ -35,8 +36,6 @@ _MOTION_QUERIES = 2_000_000  # enough for a certified motion of 1500 links, whic
 def _free_path(doc: dict, path: list[np.ndarray]) -> bool:
     """Whether every posture of `path` is valid in `doc` and every straight motion between
     neighbours is certified free."""
-    import json
-
     try:
         scenario = parse_scenario(json.dumps(doc))
     except ScenarioError:
@@ -53,11 +52,7 @@ def _posts(instance: int, links: int) -> tuple[dict, list[np.ndarray]]:
     lengths = [reach / links] * links
     bounds = (-12.0, -12.0, 12.0, 12.0)
     while True:
-        obstacles = []
-        for i in range(int(rng.integers(3, 6))):
-            r = rng.uniform(0.3, 0.8)
-            d, a = rng.uniform(2.5, 7.0), rng.uniform(-math.pi, math.pi)
-            obstacles.append({"name": f"post-{i}", "vertices": regular_polygon(d * math.cos(a), d * math.sin(a), r, 4, a)})
+        obstacles = _random_posts(rng, 3, 6)
         # A few draws of postures for each set of posts: most draws through posts fail. The three
         # postures differ by a turn of the base and a uniform change of curvature (a bend spread
         # over all joints), so that the motions are simple swings, cheap to certify: a fresh
@@ -74,9 +69,8 @@ def _posts(instance: int, links: int) -> tuple[dict, list[np.ndarray]]:
             goal_pose = via.copy()
             goal_pose[0] += turn / 2
             goal_pose[1:] += bends[1]
-            start = np.array([math.remainder(q, 2 * math.pi) for q in start])
-            via = np.array([math.remainder(q, 2 * math.pi) for q in via])
-            goal_pose = np.array([math.remainder(q, 2 * math.pi) for q in goal_pose])
+            start, via, goal_pose = (np.array([math.remainder(q, 2 * math.pi) for q in p])
+                                     for p in (start, via, goal_pose))
             goal = _tip_points(lengths, goal_pose)[-1]
             doc = _suite_document(f"posts-{links}-{instance}", bounds, obstacles, lengths, start, goal)
             if _free_path(doc, [start, via, goal_pose]):

@@ -10,7 +10,7 @@ from typing import Optional
 
 import numpy as np
 
-from ._common import _loads, _rect, _rotate, _smooth_pose, _suite_document, _tip_points, regular_polygon
+from ._common import _loads, _random_posts, _rect, _rotate, _smooth_pose, _suite_document, _tip_points, regular_polygon
 from .benchmark import horn_scene, passage_scene
 from .constructed import door_optimum, door_scene
 from .corridors import coiled_start_scene, s_bend_scene, teeth_scene
@@ -130,11 +130,7 @@ def posts_scene(instance: int, links: int = 100) -> dict:
     lengths = [reach / k] * k
     bounds = (-12.0, -12.0, 12.0, 12.0)
     while True:
-        obstacles = []
-        for i in range(int(rng.integers(2, 5))):
-            r = rng.uniform(0.3, 0.8)
-            d, a = rng.uniform(2.5, 7.0), rng.uniform(-math.pi, math.pi)
-            obstacles.append({"name": f"post-{i}", "vertices": regular_polygon(d * math.cos(a), d * math.sin(a), r, 4, a)})
+        obstacles = _random_posts(rng, 2, 5)
         start = _smooth_pose(rng, k, rng.uniform(-math.pi, math.pi), 1.5)
         goal_pose = _smooth_pose(rng, k, rng.uniform(-math.pi, math.pi), 1.5)
         goal = _tip_points(lengths, goal_pose)[-1]
