@@ -440,14 +440,22 @@ void fit_backbone(const Robot& robot, const std::vector<Vec2>& backbone, double*
         double r = 0.0;
         if (dist > 1e-12 && rest > dist * (1.0 + 1e-9)) {
             double lo = 0.5 * longest, hi = 1e6 * rest;
+            // Each bisection stops where its midpoint no longer moves: one end was just set to it,
+            // so every later iteration would set that end to it again. The result is that of the
+            // full 200 iterations, in far fewer (the fits are a sixth of a small arm's plan).
             if (subtended(lo) >= two_pi) {  // the smallest radius whose chords still leave a gap
                 double a = lo, b = hi;
-                for (int it = 0; it < 200; ++it) ((subtended(0.5 * (a + b)) >= two_pi) ? a : b) = 0.5 * (a + b);
+                for (int it = 0; it < 200; ++it) {
+                    const double mid = 0.5 * (a + b);
+                    (subtended(mid) >= two_pi ? a : b) = mid;
+                    if (0.5 * (a + b) == mid) break;
+                }
                 lo = b;
             }
             for (int it = 0; it < 200; ++it) {
                 const double mid = 0.5 * (lo + hi);
                 (2.0 * mid * std::sin(0.5 * subtended(mid)) < dist ? lo : hi) = mid;
+                if (0.5 * (lo + hi) == mid) break;
             }
             r = 0.5 * (lo + hi);
         }
