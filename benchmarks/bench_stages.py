@@ -30,7 +30,12 @@ STAGES = ("direct_seconds", "global_seconds", "local_seconds", "refine_seconds",
 FUNCTIONS = {
     "plan": "hgaplan::Planner::plan(",
     "direct connections": "hgaplan::DirectConnector::connect(",
-    "global stage": "hgaplan::plan_global_stage(",
+    "route walk": "hgaplan::walk_route(",
+    "  route backbones": "hgaplan::route_backbones(",
+    "  walk's fits": "hgaplan::fit_backbone(",
+    "  goal postures": "hgaplan::goal_postures_near(",
+    "global stage: tip's route": "hgaplan::plan_tip_stage(",
+    "global stage: body's guide": "hgaplan::add_body_guide(",
     "  decompositions": "hgaplan::decompose(hgaplan::Workspace const&)",
     "  body route search": "hgaplan::find_body_route(",
     "  backbones (taut paths)": "hgaplan::taut_path(",
@@ -49,7 +54,7 @@ def stages(classes: list[str], instances: int, seeds: list[int], limit: float) -
     print(f"hgaplan {hgaplan.__version__}, {instances} instances x seeds {seeds}, {limit:g} s a plan, one thread; "
           f"load average {os.getloadavg()[0]:.1f}")
     head = f"{'class':<14} {'ok':>6} {'median s':>9} " + " ".join(f"{s.split('_')[0]:>8}" for s in STAGES) + \
-        "   direct/chain+direct/chain"
+        "   direct/walk/chain+direct/chain"
     print(head)
     for cls in classes:
         rows = []
@@ -67,7 +72,8 @@ def stages(classes: list[str], instances: int, seeds: list[int], limit: float) -
         methods = [p.method for p in ok]
         print(f"{cls:<14} {len(ok):>3}/{len(rows):<2} {statistics.median(total):>9.4f} " +
               " ".join(f"{100 * s:>7.1f}%" for s in shares) +
-              f"   {methods.count('direct')}/{methods.count('chain+direct')}/{methods.count('chain')}", flush=True)
+              f"   {methods.count('direct')}/{sum(m.startswith('walk') for m in methods)}/"
+              f"{methods.count('chain+direct')}/{methods.count('chain')}", flush=True)
 
 
 def callgrind(target: str, seed: int) -> None:

@@ -250,7 +250,7 @@ was reached and every configuration and motion is valid on re-check; otherwise r
         .def_readonly("connection_rows", &Plan::connection_rows,
                       "Rows at the end of chain_configurations that a direct connection added (0, 1 or 2).")
         .def_readonly("method", &Plan::method,
-                      "How the path was found: \"direct\", \"chain\" or \"chain+direct\".")
+                      "How the path was found: \"direct\", \"walk\", \"chain\", \"walk+direct\" or \"chain+direct\".")
         .def_property_readonly("refinement", [](const Plan& p) { return refinement_dict(p.refinement); },
                                "What refinement did: ran, attempts, accepted, motion_checks, queries, rounds, "
                                "timed_out.")

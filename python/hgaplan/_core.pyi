@@ -312,7 +312,7 @@ class Plan:
     @property
     def method(self) -> str:
         """
-        How the path was found: "direct", "chain" or "chain+direct".
+        How the path was found: "direct" (from the start), "walk" (the tip's route walked without a GA), "chain" (the GA's chain), and "walk+direct" or "chain+direct" when a direct connection ended them.
         """
     @property
     def metrics(self) -> dict:

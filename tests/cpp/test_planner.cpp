@@ -79,7 +79,10 @@ TEST_CASE("plans succeed and every configuration and motion is valid") {
             const std::size_t c = plan.connection_rows;
             REQUIRE(static_cast<std::size_t>(plan.chain_configurations.rows()) == n + 1 + c);
             REQUIRE(plan.per_goal.size() == n);
-            CHECK(plan.method == (n == 0 ? "direct" : c > 0 ? "chain+direct" : "chain"));
+            // Found by the walk of the tip's route or by the chain, either ended by a direct
+            // connection or not; "direct" alone from the start.
+            const std::string way = plan.method.rfind("walk", 0) == 0 ? "walk" : "chain";
+            CHECK(plan.method == (n == 0 ? std::string("direct") : way + (c > 0 ? "+direct" : "")));
             if (paper_chain) {
                 CHECK(n > 0);
                 CHECK(c == 0);
@@ -171,6 +174,7 @@ TEST_CASE("golden: the configurations' hash is the same for 1, 2 and 4 threads")
         Scenario s = parse_scenario(two_obstacles);
         s.options.genetic.mode = mode;
         s.options.genetic.threads = 1;
+        s.options.walk = false;  // the GA's plans: the walk draws nothing
         const Plan one = Planner(s.options).plan(s);
         REQUIRE(one.success);
         const std::uint64_t expected = configurations_hash(one);

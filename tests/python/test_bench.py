@@ -189,7 +189,7 @@ def test_quality_report_compares_paired_runs_and_the_known_optimum():
     assert table[2] == "| door | 8.5 [8.25-8.75] | 2.5 [2.25-2.75] | 4 | 2.25 [2.12-2.38] | 0.5x (1) | 1.15x (2) |"
     optimum = lines[lines.index(next(x for x in lines if x.startswith("**Against the known optimum**"))) + 4]
     assert optimum == "| door | 4.25 [4.12-4.38] | 1.25 [1.12-1.38] | 2 | 1.12 [1.06-1.19] |"
-    assert "| door | 0.1 s | 0.01 s | 10% | 0 / 0 / 2 |" in lines
+    assert "| door | 0.1 s | 0.01 s | 10% | 0 / 0 / 0 / 2 |" in lines
 
 
 def test_bad_suite_is_an_error(capsys):

@@ -88,6 +88,9 @@ def test_time_limit_from_the_cli(tmp_path):
             "false",
             "--shift-inherited",
             "false",
+            # The walk's fits put the tip on an IG to the last bit: the GA's chain is what is timed.
+            "--walk",
+            "false",
         ],
         capture_output=True,
         text=True,
@@ -192,7 +195,7 @@ def progress(p):
 try:
     # An unreachable tolerance under the paper's random seeding (moved copies could reach it).
     hgaplan.plan(s, progress=progress, goal_tolerance=1e-12, max_generations=10**7, population=400,
-                 threads=int(sys.argv[1]), seed_from_start=False, shift_inherited=False)
+                 threads=int(sys.argv[1]), seed_from_start=False, shift_inherited=False, walk=False)
     print(json.dumps({"interrupted": False}))
 except KeyboardInterrupt:
     print(json.dumps({"interrupted": True, "caught_at": time.time()}), flush=True)

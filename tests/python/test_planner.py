@@ -35,7 +35,9 @@ def test_examples_plan_and_pass_an_independent_recheck(name, seed):
     n = len(plan.intermediate_goals)
     chain = plan.chain_configurations
     assert chain.shape == (n + 1 + plan.connection_rows, s.dof)
-    assert plan.method == ("direct" if n == 0 else "chain+direct" if plan.connection_rows else "chain")
+    # Found by the walk of the tip's route or by the chain, either ended by a direct connection or not.
+    way = "walk" if plan.method.startswith("walk") else "chain"
+    assert plan.method == ("direct" if n == 0 else way + ("+direct" if plan.connection_rows else ""))
     np.testing.assert_array_equal(plan.configurations[0], s.start)
     np.testing.assert_array_equal(chain[0], s.start)
     assert len(plan.per_goal) == n and all(g["reached"] for g in plan.per_goal)
@@ -231,7 +233,7 @@ def test_ctrl_c_stops_a_long_plan_promptly():
     try:
         with pytest.raises(KeyboardInterrupt):
             hgaplan.plan(s, goal_tolerance=1e-12, max_generations=10**7, population=400, seed_from_start=False,
-                         shift_inherited=False)
+                         shift_inherited=False, walk=False)
     finally:
         elapsed = time.perf_counter() - start
         timer.cancel()
@@ -241,7 +243,8 @@ def test_ctrl_c_stops_a_long_plan_promptly():
 
 def test_time_limit_ends_the_plan_with_a_partial_result():
     s = hgaplan.load_scenario(hgaplan.example_path("two_obstacles"))
-    plan = hgaplan.plan(s, time_limit=0.05, goal_tolerance=1e-12, seed_from_start=False, shift_inherited=False)
+    plan = hgaplan.plan(s, time_limit=0.05, goal_tolerance=1e-12, seed_from_start=False, shift_inherited=False,
+                        walk=False)  # the walk's fits would reach even 1e-12: the GA is what is limited
     assert not plan.success
     assert "time limit" in plan.reason
     assert len(plan.configurations) == len(plan.per_goal) + 1

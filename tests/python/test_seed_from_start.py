@@ -58,8 +58,8 @@ def test_shifted_copies_cut_the_generations_per_goal():
     # The 40-IG three-link example: the paper's plain inherited copies sit one IG spacing from
     # the next goal and need about 9 generations per IG (measured); copies moved by damped least
     # squares start on it and need well under one. Without body guidance, whose fitted seeds
-    # start on the IG too.
-    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"), body_guidance=False)
+    # start on the IG too; without the walk, which reaches the IGs without a GA.
+    s = hgaplan.load_scenario(hgaplan.example_path("three_link_40"), body_guidance=False, walk=False)
     def generations(**options):
         plans = [hgaplan.plan(s, seed=seed, **options) for seed in (1, 2, 3)]
         assert all(p.success for p in plans), [p.reason for p in plans]

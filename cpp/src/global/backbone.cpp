@@ -710,6 +710,18 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
 
 }  // namespace
 
+std::vector<std::vector<Vec2>> route_backbones(const GlobalPath& global, const std::vector<Vec2>& joints) {
+    std::vector<std::vector<Vec2>> out;
+    if (!global.found() || joints.empty()) return out;
+    const Decomposition& d = global.decomposition;
+    const std::optional<Channel> body = channel_of_polyline(d, joints);
+    if (!body) return out;
+    const std::vector<Channel> channels = channels_along(d, *body, global.route, global.intermediate_goals);
+    for (std::size_t j = 0; j < channels.size(); ++j)
+        out.push_back(taut_path(d, channels[j], joints.front(), global.intermediate_goals[j], kDefaultRouteMargin));
+    return out;
+}
+
 BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                      const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base,
                      DecompositionCache* cache) {

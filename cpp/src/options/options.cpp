@@ -226,6 +226,12 @@ std::vector<OptionRecord> make_table() {
         "before the global stage and along the chain, try one straight joint-space motion, or two through one "
         "intermediate posture, from the current posture to a posture on the goal; a certified one ends the plan; "
         "false = the paper's chain along the whole route (our extension, see below)"));
+    t.push_back(boolean<Top<&P::walk>>(
+        "walk", S::planner, "hga with direct: walk the tip's route without a GA before the body-guided chain",
+        "hga with `direct`, after the first direct try: walk the end effector's route without a GA, from IG to IG by "
+        "one certified motion to a posture fitted along the route or the nearest valid one on the IG, with a "
+        "direct connection every few IGs; where it gives up, the body-guided chain plans from the start; false = "
+        "the chain at once (our extension, see below)"));
     t.push_back(boolean<Top<&P::refine>>(
         "refine", S::planner, "shorten the planned path (certified shortcuts, tightened corners, a nearer goal posture)",
         "after planning, shorten the path: shortcuts over all joints and over blocks of joints, corners tightened, "

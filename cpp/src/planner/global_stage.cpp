@@ -10,9 +10,6 @@ double resolved_ig_spacing(const PlannerOptions& options, const Robot& robot) {
     return options.global.ig_spacing.value_or(0.5 * robot.mean_link());
 }
 
-namespace {
-
-// The start posture's joint positions, base first.
 std::vector<Vec2> start_joints(const Scenario& scenario) {
     const std::size_t k = scenario.robot.dof();
     std::vector<double> xy(2 * (k + 1));
@@ -21,8 +18,6 @@ std::vector<Vec2> start_joints(const Scenario& scenario) {
     for (std::size_t j = 0; j <= k; ++j) joints.emplace_back(xy[2 * j], xy[2 * j + 1]);
     return joints;
 }
-
-}  // namespace
 
 std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
                                                   const GlobalStage& first, const std::vector<BodyGuide>& tried,
@@ -39,19 +34,28 @@ std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, cons
     return stage;
 }
 
-GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options, DecompositionCache* cache) {
+GlobalStage plan_tip_stage(const Scenario& scenario, const PlannerOptions& options, DecompositionCache* cache) {
     const Robot& robot = scenario.robot;
     const std::size_t k = robot.dof();
-    const double spacing = resolved_ig_spacing(options, robot);
     std::vector<double> xy(2 * (k + 1));
     forward_into(robot, scenario.start.data(), xy.data());
     const Vec2 start_point(xy[2 * k], xy[2 * k + 1]);
     GlobalStage stage;
-    stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route, spacing, cache);
-    if (options.body_guidance && options.genetic.mode == GaMode::hga) {
-        stage.guide = guide_body(stage.path, scenario.workspace, robot, start_joints(scenario), options.global.route, spacing,
-                                 options.base_cut, cache);
-    }
+    stage.path = plan_global_path(scenario.workspace, start_point, scenario.goal, options.global.route,
+                                  resolved_ig_spacing(options, robot), cache);
+    return stage;
+}
+
+void add_body_guide(GlobalStage& stage, const Scenario& scenario, const PlannerOptions& options,
+                    DecompositionCache* cache) {
+    if (!options.body_guidance || options.genetic.mode != GaMode::hga) return;
+    stage.guide = guide_body(stage.path, scenario.workspace, scenario.robot, start_joints(scenario), options.global.route,
+                             resolved_ig_spacing(options, scenario.robot), options.base_cut, cache);
+}
+
+GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options, DecompositionCache* cache) {
+    GlobalStage stage = plan_tip_stage(scenario, options, cache);
+    add_body_guide(stage, scenario, options, cache);
     return stage;
 }
 

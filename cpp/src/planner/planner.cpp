@@ -5,6 +5,7 @@
 #include "hgaplan/collision/checker.hpp"
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/connect/direct.hpp"
+#include "hgaplan/connect/walk.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/planner/chain.hpp"
 #include "hgaplan/planner/global_stage.hpp"
@@ -52,6 +53,16 @@ DirectOptions direct_options(const PlannerOptions& o, std::size_t links) {
     d.motion_queries = std::max(d.motion_queries, MotionCheckOptions::min_queries_per_link * links);
     d.max_queries = std::max(d.max_queries, 5 * d.motion_queries);
     return d;
+}
+
+// The walk's budget: that of a direct connection, each motion as long (a walk's moves are short:
+// most are certified in a few queries).
+WalkOptions walk_options(const PlannerOptions& o, std::size_t links) {
+    const DirectOptions d = direct_options(o, links);
+    WalkOptions w;
+    w.motion_queries = d.motion_queries;
+    w.max_queries = d.max_queries;
+    return w;
 }
 
 Clock::time_point after(Clock::time_point t0, double seconds) {
@@ -157,11 +168,30 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     }
     const Clock::time_point tg = Clock::now();
     DecompositionCache& decompositions = problem.decompositions();
-    const GlobalStage stage = shortcut ? GlobalStage{} : plan_global_stage(scenario, opts, &decompositions);
+    GlobalStage stage = shortcut ? GlobalStage{} : plan_tip_stage(scenario, opts, &decompositions);
+    double global_seconds = seconds_since(tg);
+    // The second cheap try (our extension, PlannerOptions::walk): the tip's route walked without a
+    // GA. Only where it gives up are the body's route and the chain paid for. (Going on with the
+    // chain from where the walk stopped was tried and dropped: from a stuck posture the chain
+    // mostly failed too, after a GA run per IG, and the plan then began again from the start.)
+    Walk walk;
+    double walk_seconds = 0.0;
+    if (!shortcut && opts.direct && opts.walk && opts.genetic.mode == GaMode::hga && stuck.empty() && stage.path.found()) {
+        const Clock::time_point tw = Clock::now();
+        walk = walk_route(checker, scenario.start, stage.path.intermediate_goals,
+                          route_backbones(stage.path, start_joints(scenario)), tolerance, given, &direct,
+                          direct_attempts, walk_options(opts, k), deadline);
+        walk_seconds = seconds_since(tw);
+    }
+    if (!shortcut && !walk.success) {
+        const Clock::time_point tb = Clock::now();
+        add_body_guide(stage, scenario, opts, &decompositions);
+        global_seconds += seconds_since(tb);
+    }
     const GlobalPath& global = stage.path;
     const BodyGuide& guide = stage.guide;
     if (!shortcut) {
-        plan.timings.global_seconds = seconds_since(tg);
+        plan.timings.global_seconds = global_seconds;
         plan.free_links = global.decomposition.free_links;
         plan.route = global.route.points;
         plan.intermediate_goals = global.intermediate_goals;
@@ -172,6 +202,32 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     const Clock::time_point tl = Clock::now();
     if (shortcut) {
         // planned
+    } else if (walk.success) {
+        configs = std::move(walk.path);
+        plan.connection_rows = walk.connection_rows;
+        plan.method = walk.connection_rows > 0 ? "walk+direct" : "walk";
+        std::vector<Vec2> goals;
+        for (std::size_t g : walk.goal_of_row) {
+            goals.push_back(plan.intermediate_goals[g]);
+            GoalStats stats;
+            stats.valid = stats.reached = true;
+            stats.distance = (end_effector(robot, configs[goals.size()].data()) - plan.intermediate_goals[g]).norm();
+            plan.per_goal.push_back(stats);
+            // Progress: each IG the walk reached, as the chain's are told (generation 0: no GA).
+            progress.goal_index = g;
+            progress.generation = 0;
+            progress.reached = progress.best_valid = true;
+            progress.best_distance = stats.distance;
+            report(Progress::Event::goal_finished);
+        }
+        if (walk.connection_rows > 0) {
+            progress.goal_index = progress.goal_count > 0 ? progress.goal_count - 1 : 0;
+            progress.best_distance = (end_effector(robot, configs.back().data()) - scenario.goal).norm();
+            progress.connected = true;
+            report(Progress::Event::goal_finished);
+            progress.connected = false;
+        }
+        plan.intermediate_goals = std::move(goals);
     } else if (!global.found()) {
         status = PlanStatus::no_route;
         reason = "no route: the goal's free region (" + std::to_string(global.goal_region) +
@@ -300,7 +356,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
             plan.intermediate_goals = std::move(goals);
         }
     }
-    plan.timings.local_seconds = seconds_since(tl);
+    plan.timings.local_seconds = walk_seconds + seconds_since(tl);
 
     // Refinement (our extension, PlannerOptions::refine): a shorter path through certified
     // motions, never longer in total joint change, from the same start to the same goal.

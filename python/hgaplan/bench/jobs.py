@@ -197,6 +197,9 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
 #: Planners of the general suite: hga with its defaults against OMPL's best on these scenes, and an
 #: optimising planner (BIT*, for the path quality; it runs to the time limit).
 GENERAL_PLANNERS = ["hga", "rrtconnect", "kpiece1", "prm", "stride", "bitstar"]
+#: hga's variants, for comparison: the tip-only global planner, and the chain right after the first
+#: direct try (no route walk).
+HGA_VARIANTS = {"hga-tip": {"body_guidance": False}, "hga-nowalk": {"walk": False}}
 
 
 def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[str], have_ompl: bool,
@@ -205,8 +208,7 @@ def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[st
     jobs = []
     for cls, instance, scene in general_suite(instances, classes):
         for planner in planners:
-            # "hga-tip": hga without body guidance (the tip-only global planner), for comparison.
-            real, options = ("hga", {"body_guidance": False}) if planner == "hga-tip" else (planner, None)
+            real, options = ("hga", HGA_VARIANTS[planner]) if planner in HGA_VARIANTS else (planner, None)
             if real not in OURS and not have_ompl:
                 continue
             for seed in range(1, seeds + 1):

@@ -109,20 +109,22 @@ def quality_report(runs: list[dict], optima: Optional[dict] = None) -> list[str]
 def refinement_cost(runs: list[dict]) -> list[str]:
     """Per class, of hga's successful runs: the median plan time, the median time of refinement and
     its median share of each plan's time, and how the paths were found (a direct connection from
-    the start, the chain ended by one, the chain alone)."""
+    the start, the walk of the tip's route, the chain ended by a direct connection, the chain
+    alone)."""
     ok = [r for r in runs if r.get("label", r["planner"]) == "hga" and r.get("success") and r.get("timings")]
     if not ok:
         return []
     lines = ["", "**Refinement's cost and how hga found its paths** (successful runs; the share is the median "
                  "over runs of refinement's seconds / the plan's seconds)", "",
-             "| class | plan time | refinement | share | direct / chain+direct / chain |", "| --- | --- | --- | --- | --- |"]
+             "| class | plan time | refinement | share | direct / walk / chain+direct / chain |", "| --- | --- | --- | --- | --- |"]
     for cls in dict.fromkeys(r["family"] for r in ok):
         mine = [r for r in ok if r["family"] == cls]
         total = [r["timings"].get("total_seconds", r["seconds"]) for r in mine]
         refine = [r["timings"].get("refine_seconds", 0.0) for r in mine]
         share = [f / t for f, t in zip(refine, total) if t > 0]
         methods = [r.get("method") or "chain" for r in mine]
-        counts = " / ".join(str(methods.count(m)) for m in ("direct", "chain+direct", "chain"))
+        walks = sum(m.startswith("walk") for m in methods)
+        counts = " / ".join(str(c) for c in (methods.count("direct"), walks, methods.count("chain+direct"), methods.count("chain")))
         lines.append(f"| {cls} | {fmt(statistics.median(total))} s | {fmt(statistics.median(refine))} s | "
                      f"{fmt(100 * statistics.median(share)) if share else '-'}% | {counts} |")
     return lines

@@ -160,6 +160,13 @@ BodyGuide guide_body(GlobalPath& global, const Workspace& workspace, const Robot
                      const std::vector<Vec2>& joints, RouteKind kind, double spacing, bool cut_base = true,
                      class DecompositionCache* cache = nullptr);
 
+/// The backbones of `global`'s own route, without guide_body's searches (no body route, no cut,
+/// no disc): per IG, the taut path from the base to the IG in the class of the start's body
+/// (`joints`, base first) followed by the route so far, crossing links kDefaultRouteMargin from
+/// their ends. Empty when the start's body is not in free space or there is no route. What the
+/// route walk fits its postures to (hgaplan/connect/walk.hpp).
+std::vector<std::vector<Vec2>> route_backbones(const GlobalPath& global, const std::vector<Vec2>& joints);
+
 /// Another body route than those of `tried` (guides from guide_body or from this function; our
 /// extension, PlannerOptions::routes): the same search, with every link their routes crossed
 /// costing half the reach more, so that it leaves their homotopy classes where another class

@@ -62,6 +62,11 @@ struct PlannerOptions {
     /// when one is certified free the plan ends with it. Our extension; false = the paper's
     /// method, the chain of GA answers along the whole route.
     bool direct = true;
+    /// (walk) hga with direct: before the body-guided chain, walk the tip's route without a GA, from
+    /// IG to IG by the nearest valid posture one certified motion reaches, with a direct
+    /// connection every few IGs (see hgaplan/connect/walk.hpp); the chain plans only where the
+    /// walk gives up. Our extension; false = the chain right after the first direct try.
+    bool walk = true;
     /// (refine) After planning, shorten the path (see hgaplan/refine/refine.hpp): shortcuts over
     /// all joints and over blocks of joints, corners tightened, a goal posture nearer the path
     /// when the goal is a point. Every new motion is certified; the L1 joint change never grows.

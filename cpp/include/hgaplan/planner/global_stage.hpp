@@ -30,12 +30,23 @@ struct GlobalStage {
 GlobalStage plan_global_stage(const Scenario& scenario, const PlannerOptions& options,
                               DecompositionCache* cache = nullptr);
 
+/// plan_global_stage in its two steps, so that the planner can try the route walk on the tip's
+/// route before it pays for the body's guidance: the tip's global path alone (guide empty)...
+GlobalStage plan_tip_stage(const Scenario& scenario, const PlannerOptions& options, DecompositionCache* cache = nullptr);
+/// ...then, with body_guidance in hga mode, guide_body on it (which may replace its route and IGs
+/// by the body-aware ones).
+void add_body_guide(GlobalStage& stage, const Scenario& scenario, const PlannerOptions& options,
+                    DecompositionCache* cache = nullptr);
+
 /// A global stage on another body route than those of `tried` (see alternative_body_guide; our
 /// extension, PlannerOptions::routes), on `first`'s decomposition; std::nullopt when there is
 /// none (also without body guidance).
 std::optional<GlobalStage> plan_alternative_stage(const Scenario& scenario, const PlannerOptions& options,
                                                   const GlobalStage& first, const std::vector<BodyGuide>& tried,
                                                   DecompositionCache* cache = nullptr);
+
+/// The start posture's joint positions, base first.
+std::vector<Vec2> start_joints(const Scenario& scenario);
 
 /// The IG spacing a plan of `robot` with `options` uses: options.global.ig_spacing, or half the
 /// mean link length.

@@ -129,7 +129,8 @@ struct Plan {
     /// Rows at the end of chain_configurations that a direct connection added (0, 1 or 2).
     std::size_t connection_rows = 0;
     /// How the path was found: "direct" (a direct connection from the start), "chain" (the GA's
-    /// chain along the IGs), or "chain+direct" (the chain, ended by a direct connection).
+    /// chain along the IGs), "walk" (the tip's route walked without a GA, hgaplan/connect/walk.hpp),
+    /// or "chain+direct" / "walk+direct" (ended by a direct connection).
     std::string method = "chain";
     /// What refinement did.
     RefinementReport refinement;
