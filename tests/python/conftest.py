@@ -13,10 +13,32 @@ import os
 import pytest
 from hypothesis import settings
 
+import hgaplan
+
 settings.register_profile("default", derandomize=True, database=None, max_examples=50)
 settings.register_profile("explore", derandomize=False, max_examples=200)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
+
+# The example scene and its two plans that the plotting, viewer and timing tests draw on.
+@pytest.fixture(scope="module")
+def scene():
+    return hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
+
+
+@pytest.fixture(scope="module")
+def plan(scene):
+    p = hgaplan.plan(scene, seed=1, threads=1)
+    assert p.success
+    return p
+
+
+@pytest.fixture(scope="module")
+def failed(scene):
+    # A failed plan: conventional with a tiny budget stops at an IG it does not reach.
+    p = hgaplan.plan(scene, mode="conventional", max_generations=5, backtracks=0, seed=1, threads=1)
+    assert not p.success
+    return p
 
 
 def scaled_examples(count: int) -> int:

@@ -8,21 +8,8 @@ import sys
 
 import pytest
 
-import hgaplan
 from hgaplan import plotting
 from hgaplan._extras import MissingExtra
-
-
-@pytest.fixture(scope="module")
-def scene():
-    return hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
-
-
-@pytest.fixture(scope="module")
-def failed(scene):
-    p = hgaplan.plan(scene, mode="conventional", max_generations=5, backtracks=0, seed=1, threads=1)
-    assert not p.success and len(p.reason) > 40
-    return p
 
 
 def test_without_matplotlib_plotting_says_which_extra_to_install(scene, failed, monkeypatch, tmp_path):
@@ -50,7 +37,8 @@ def test_the_demo_command_without_matplotlib_names_the_extra(tmp_path):
     assert "pip install 'hgaplan[plot]'" in r.stderr
 
 
-def test_a_failed_plans_title_is_wrapped_within_the_figure(scene, failed):
+def test_a_failed_plans_title_is_wrapped_within_the_figure(scene, failed):  # conftest's failed plan
+    assert len(failed.reason) > 40  # a title long enough to need wrapping
     pytest.importorskip("matplotlib")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 

@@ -35,18 +35,6 @@ EPS = np.finfo(float).eps
 
 
 @pytest.fixture(scope="module")
-def scene():
-    return hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
-
-
-@pytest.fixture(scope="module")
-def plan(scene):
-    p = hgaplan.plan(scene, seed=1, threads=1)
-    assert p.success
-    return p
-
-
-@pytest.fixture(scope="module")
 def timed(plan, scene):
     return plan.timed(scene, max_velocity=V, max_acceleration=A)
 

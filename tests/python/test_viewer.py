@@ -21,17 +21,8 @@ from hgaplan import plotting, viewer
 
 
 @pytest.fixture(scope="module")
-def scene():
-    return hgaplan.load_scenario(hgaplan.example_path("three_obstacles"))
-
-
-@pytest.fixture(scope="module")
-def plans(scene):
-    ok = hgaplan.plan(scene, seed=1, threads=1)
-    # A failed plan: conventional with a tiny budget stops at an IG it does not reach.
-    failed = hgaplan.plan(scene, mode="conventional", max_generations=5, backtracks=0, seed=1, threads=1)
-    assert ok.success and not failed.success
-    return ok, failed
+def plans(plan, failed):  # conftest's: a success and a failure on three_obstacles
+    return plan, failed
 
 
 def test_page_is_one_self_contained_file(scene, plans, tmp_path):
