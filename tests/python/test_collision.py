@@ -193,6 +193,21 @@ def sampled_hit(ref, s, q0, q1, samples, chunk=200) -> bool:
     return any(sampled_hits(ref, s, q0, q1, 0, t[i : i + chunk]).any() for i in range(0, samples, chunk))
 
 
+def check_both_against_samples(ref, s, q0, q1, samples, counts, **other):
+    """One motion of a soundness test: check_motion by default and with the `other` options, and
+    neither may free a motion that shapely sees collide at one of `samples` configurations.
+    Counts the motion and whether it hit; returns both answers and the hit."""
+    counts["motions"] += 1
+    new = _core.check_motion(s, q0, q1)
+    alt = _core.check_motion(s, q0, q1, **other)
+    hit = sampled_hit(ref, s, q0, q1, samples)
+    counts["sampled"] += hit
+    if hit:
+        assert new["status"] != "free", (q0.tolist(), q1.tolist())
+        assert alt["status"] != "free"
+    return new, alt, hit
+
+
 MOTION_SCENES = {
     "three-obstacles": example(),
     "twenty-links-thirty-obstacles": random_scene(5, 20, 30),
@@ -218,16 +233,9 @@ def test_motion_certificate_agrees_with_fine_sampled_shapely(name):
         q1 = np.clip(q0 + rng.normal(0, rng.choice([0.2, 1.0, 3.0]) / np.sqrt(k), k), lo, hi)
         if s.collides(q0) or s.collides(q1):
             continue
-        counts["motions"] += 1
-        new = _core.check_motion(s, q0, q1)
-        old = _core.check_motion(s, q0, q1, reference=True)
-        hit = sampled_hit(ref, s, q0, q1, 1500)
-        counts["sampled"] += hit
+        new, old, hit = check_both_against_samples(ref, s, q0, q1, 1500, counts, reference=True)
         counts["new_free"] += new["status"] == "free"
         counts["old_free"] += old["status"] == "free"
-        if hit:
-            assert new["status"] != "free", (q0.tolist(), q1.tolist())
-            assert old["status"] != "free"
         if new["status"] == "free" and old["status"] != "free":
             counts["sharper"] += 1
             assert not hit
@@ -317,18 +325,11 @@ def test_directional_step_on_grazing_motions_agrees_with_shapely(name):
         q1 = np.clip(q0 + rng.uniform(-0.1, 0.1) * (qb - qa) + rng.normal(0, spread, k), lo, hi)
         if s.collides(q0) or s.collides(q1):
             continue
-        counts["motions"] += 1
-        new = _core.check_motion(s, q0, q1)
-        plain = _core.check_motion(s, q0, q1, directional=False)
-        hit = sampled_hit(ref, s, q0, q1, 2000)
-        counts["sampled"] += hit
+        new, plain, _ = check_both_against_samples(ref, s, q0, q1, 2000, counts, directional=False)
         counts["free"] += new["status"] == "free"
         counts["plain_free"] += plain["status"] == "free"
         counts["queries"] += new["queries"]
         counts["plain_queries"] += plain["queries"]
-        if hit:
-            assert new["status"] != "free", (q0.tolist(), q1.tolist())
-            assert plain["status"] != "free"
         if new["status"] == "free" and plain["status"] != "free":
             counts["freed"] += 1
     print(name, counts)
@@ -351,67 +352,40 @@ def test_configuration_answers_do_not_depend_on_the_thread_count():
 # Motions the planner checked on narrow_passage (seed 1, single pass) that the old certificate gave
 # up on within the GA's budget of 300 queries and the new one certifies: the sharper certificate's
 # extra answers. On that plan 578 motions were so, none the other way (free new, contact old).
+# Two start postures, each the start of several motions; the planner checked the last motion twice.
+_GRAZING_STARTS = (
+    [
+        -0.590116051753466, 0.1575640782765045, 0.42313105364112574, 0.5734413276630905,
+        0.5832848239994978, 0.4510954540747484
+    ],
+    [
+        -0.24943665858679376, 0.5923330232713515, 0.7639814739244053, 0.8748036210021177,
+        0.8777326636182665, 0.2332498170709476
+    ],
+)
+_GRAZING_TWICE = [
+    -0.2669681032739355, 0.6063635799747962, 0.8619734914746373, 0.8983013660839778,
+    0.8373547546447413, -0.2699604315974833
+]
 GRAZING_NARROW_PASSAGE = [
-    (
-        [
-            -0.590116051753466, 0.1575640782765045, 0.42313105364112574, 0.5734413276630905,
-            0.5832848239994978, 0.4510954540747484
-        ],
-        [
-            1.0994872837005825, 2.2549049191861825, -2.3864581066969714, -1.177810734629482,
-            -1.4155899330327848, 0.45349403088458295
-        ],
-    ),
-    (
-        [
-            -0.590116051753466, 0.1575640782765045, 0.42313105364112574, 0.5734413276630905,
-            0.5832848239994978, 0.4510954540747484
-        ],
-        [
-            0.5891516441068032, -1.2057959788361556, 1.8626265903798278, 0.3961892234797717,
-            2.4652668565611005, -0.7193209126765856
-        ],
-    ),
-    (
-        [
-            -0.24943665858679376, 0.5923330232713515, 0.7639814739244053, 0.8748036210021177,
-            0.8777326636182665, 0.2332498170709476
-        ],
-        [
-            -0.2669681032739355, 0.6063635799747962, 0.7827560815082175, 0.8928104341509573,
-            0.9042151782899608, -0.12054537617297223
-        ],
-    ),
-    (
-        [
-            -0.24943665858679376, 0.5923330232713515, 0.7639814739244053, 0.8748036210021177,
-            0.8777326636182665, 0.2332498170709476
-        ],
-        [
-            -0.2669681032739355, 0.6063635799747962, 0.7854725684882844, 0.8928104341509573,
-            0.9036473271179903, -0.13016986849366807
-        ],
-    ),
-    (
-        [
-            -0.24943665858679376, 0.5923330232713515, 0.7639814739244053, 0.8748036210021177,
-            0.8777326636182665, 0.2332498170709476
-        ],
-        [
-            -0.2669681032739355, 0.6063635799747962, 0.8619734914746373, 0.8983013660839778,
-            0.8373547546447413, -0.2699604315974833
-        ],
-    ),
-    (
-        [
-            -0.24943665858679376, 0.5923330232713515, 0.7639814739244053, 0.8748036210021177,
-            0.8777326636182665, 0.2332498170709476
-        ],
-        [
-            -0.2669681032739355, 0.6063635799747962, 0.8619734914746373, 0.8983013660839778,
-            0.8373547546447413, -0.2699604315974833
-        ],
-    ),
+    (_GRAZING_STARTS[0], [
+        1.0994872837005825, 2.2549049191861825, -2.3864581066969714, -1.177810734629482,
+        -1.4155899330327848, 0.45349403088458295
+    ]),
+    (_GRAZING_STARTS[0], [
+        0.5891516441068032, -1.2057959788361556, 1.8626265903798278, 0.3961892234797717,
+        2.4652668565611005, -0.7193209126765856
+    ]),
+    (_GRAZING_STARTS[1], [
+        -0.2669681032739355, 0.6063635799747962, 0.7827560815082175, 0.8928104341509573,
+        0.9042151782899608, -0.12054537617297223
+    ]),
+    (_GRAZING_STARTS[1], [
+        -0.2669681032739355, 0.6063635799747962, 0.7854725684882844, 0.8928104341509573,
+        0.9036473271179903, -0.13016986849366807
+    ]),
+    (_GRAZING_STARTS[1], _GRAZING_TWICE),
+    (_GRAZING_STARTS[1], _GRAZING_TWICE),
 ]
 
 
