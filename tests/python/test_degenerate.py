@@ -30,6 +30,11 @@ def rect(x0, y0, x1, y1):
     return [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
 
 
+def squares(*corners):
+    """Unit squares, each by its lower-left corner."""
+    return [rect(x, y, x + 1, y + 1) for x, y in corners]
+
+
 def scene(
     obstacles, *, base=(5.0, 3.0), links=(1.0, 1.0, 0.9), start=None, goal=(5.0, 5.5), bounds=BOUNDS, **robot
 ):
@@ -49,16 +54,8 @@ VALID = {
     "touching-walls": scene(
         [rect(0, 0, 2, 2), rect(8, 4, 10, 6), rect(3, 5, 4, 6), [[10, 0], [10, 2], [8, 0]]], goal=(7.0, 5.0)
     ),
-    "touching-each-other": scene(
-        [
-            rect(1, 1, 2, 2),
-            rect(2, 1, 3, 2),
-            rect(3, 2, 4, 3),  # edge, then vertex only
-            rect(7, 1, 8, 2),
-            rect(7.5, 2, 8.5, 3),
-        ],  # part of an edge
-        goal=(7.0, 4.0),
-    ),
+    # Squares meeting along an edge, then at a vertex only; then along part of an edge.
+    "touching-each-other": scene(squares((1, 1), (2, 1), (3, 2), (7, 1), (7.5, 2)), goal=(7.0, 4.0)),
     "overlapping-and-nested": scene(
         [
             rect(1, 1, 3, 3),
@@ -84,17 +81,7 @@ VALID = {
         ],  # a non-convex dart, clockwise
         goal=(6.5, 5.3),
     ),
-    "lined-up-vertices": scene(
-        [
-            rect(1, 1, 2, 2),
-            rect(3, 1, 4, 2),
-            rect(6, 1, 7, 2),
-            rect(8, 1, 9, 2),
-            rect(1, 4, 2, 5),
-            rect(8, 4, 9, 5),
-        ],
-        goal=(2.5, 3.0),
-    ),
+    "lined-up-vertices": scene(squares((1, 1), (3, 1), (6, 1), (8, 1), (1, 4), (8, 4)), goal=(2.5, 3.0)),
     "wall-to-wall-obstacle": scene([rect(0, 4.5, 3.5, 5), rect(6.5, 4.5, 10, 5)], goal=(5.0, 5.8)),  # a slot
     "thin-sliver": scene([[[1, 1], [4, 1], [4, 1.001]], rect(6, 1, 9, 1.0001)], goal=(3.0, 1.5)),
     "reach-equals-goal-distance": scene(
