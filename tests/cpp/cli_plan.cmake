@@ -16,6 +16,12 @@ file(WRITE "${HGAPLAN_PLAN_WALLED}" [=[{"name": "walled-off", "workspace": {"bou
 ]=])
 set(HGAPLAN_PLAN_OUT "${CMAKE_CURRENT_BINARY_DIR}/plan_result")
 set(HGAPLAN_RUN "${CMAKE_CURRENT_LIST_DIR}/run_and_expect.cmake")
+# Bad input: cli_plan_NAME runs hga_plan with ARGS (run_and_expect's a|b|c) and expects exit 2
+# and a one-line error matching STDERR.
+function(cli_plan_refused name args stderr)
+  add_test(NAME cli_plan_${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=${args}"
+                                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=${stderr}" -P ${HGAPLAN_RUN})
+endfunction()
 
 add_test(NAME cli_plan_success
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan>
@@ -48,24 +54,14 @@ set_tests_properties(cli_plan_failure_result_written PROPERTIES DEPENDS cli_plan
 add_test(NAME cli_plan_time_limit_exit_1
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|--time-limit|1e-7"
                  -DEXPECT_CODE=1 "-DEXPECT_STDOUT=\"reason\": \"time limit" "-DEXPECT_STDERR=plan: FAILED: time limit" -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_bad_option_value
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--population|1"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=--population: planner.population" -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_bad_mode
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--mode|fast"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=--mode" -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_not_a_number
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--seed|abc"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=--seed: expects a number" -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_unknown_flag
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--frobnicate"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=unknown option '--frobnicate'" -P ${HGAPLAN_RUN})
+cli_plan_refused(bad_option_value "plan|${HGAPLAN_PLAN_OK}|--population|1" "--population: planner.population")
+cli_plan_refused(bad_mode "plan|${HGAPLAN_PLAN_OK}|--mode|fast" "--mode")
+cli_plan_refused(not_a_number "plan|${HGAPLAN_PLAN_OK}|--seed|abc" "--seed: expects a number")
+cli_plan_refused(unknown_flag "plan|${HGAPLAN_PLAN_OK}|--frobnicate" "unknown option '--frobnicate'")
 add_test(NAME cli_plan_missing_file
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|/nonexistent/x.json"
                  -DEXPECT_CODE=2 -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_no_scenario
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=needs a SCENARIO.json" -P ${HGAPLAN_RUN})
+cli_plan_refused(no_scenario "plan" "needs a SCENARIO.json")
 add_test(NAME cli_plan_help COMMAND hga_plan plan --help)
 set_tests_properties(cli_plan_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hga_plan plan SCENARIO.json.*exit codes")
 add_test(NAME cli_plan_version COMMAND hga_plan plan --version)
@@ -76,6 +72,5 @@ add_test(NAME cli_plan_paper_seeding_flags
                  "-DARGS=plan|${HGAPLAN_PLAN_OK}|-q|-o|-|--backtracks|0|--seed-from-start|false|--shift-inherited=false"
                  -DEXPECT_CODE=0
                  "-DEXPECT_STDOUT=\"backtracks\": 0.*\"seed_from_start\": false.*\"shift_inherited\": false" -P ${HGAPLAN_RUN})
-add_test(NAME cli_plan_boolean_flag_needs_true_or_false
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hga_plan> "-DARGS=plan|${HGAPLAN_PLAN_OK}|--shift-inherited|1"
-                 -DEXPECT_CODE=2 "-DEXPECT_STDERR=--shift-inherited: expects true or false, got '1'" -P ${HGAPLAN_RUN})
+cli_plan_refused(boolean_flag_needs_true_or_false "plan|${HGAPLAN_PLAN_OK}|--shift-inherited|1"
+                 "--shift-inherited: expects true or false, got '1'")
