@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 namespace hgaplan {
 
@@ -47,6 +48,19 @@ void list_pairs(const Robot& robot, MotionScratch& s) {
             s.pair_a[p] = static_cast<int>(a);
             s.pair_b[p] = static_cast<int>(b);
         }
+    }
+}
+
+// The cosine and sine of each link's absolute angle at q (the running sum of the joints), as
+// forward_into sums them: a prepared start and a check without one must agree to the bit.
+void link_directions(const double* q, std::size_t k, std::vector<double>& c, std::vector<double>& s) {
+    c.resize(k);
+    s.resize(k);
+    double heading = 0.0;
+    for (std::size_t l = 0; l < k; ++l) {
+        heading += q[l];
+        c[l] = std::cos(heading);
+        s[l] = std::sin(heading);
     }
 }
 
@@ -147,14 +161,7 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     std::vector<double>& xy = start.xy;
     xy.resize(2 * (k + 1));
     forward_into(robot, q0, xy.data());
-    start.heading_cos.resize(k);
-    start.heading_sin.resize(k);
-    double heading = 0.0;
-    for (std::size_t l = 0; l < k; ++l) {
-        heading += q0[l];
-        start.heading_cos[l] = std::cos(heading);
-        start.heading_sin[l] = std::sin(heading);
-    }
+    link_directions(q0, k, start.heading_cos, start.heading_sin);
     start.distance.resize(k + s.pair_a.size());
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     start.planes.resize(k);
@@ -360,16 +367,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     }
     const bool start_directions = start && start->q.size() == k && start->heading_cos.size() == k &&
                                   start->heading_sin.size() == k && std::equal(q0, q0 + k, start->q.begin());
-    if (!start_directions) {
-        s.heading_cos.resize(k);
-        s.heading_sin.resize(k);
-        double heading = 0.0;
-        for (std::size_t l = 0; l < k; ++l) {
-            heading += q0[l];
-            s.heading_cos[l] = std::cos(heading);
-            s.heading_sin[l] = std::sin(heading);
-        }
-    }
+    if (!start_directions) link_directions(q0, k, s.heading_cos, s.heading_sin);
     fk.robot = &robot;
     fk.c0 = start_directions ? start->heading_cos.data() : s.heading_cos.data();
     fk.s0 = start_directions ? start->heading_sin.data() : s.heading_sin.data();
