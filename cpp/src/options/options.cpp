@@ -15,21 +15,24 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// Accessors: a field of PlannerOptions, or of one of its stage structs.
+// Accessors: a field of PlannerOptions, or of one of its stage structs, and so the option's
+// stage (the struct whose validate() checks it).
 template <auto Field>
 struct Top {
+    static constexpr OptionStage stage = OptionStage::planner;
     static auto& ref(PlannerOptions& o) { return o.*Field; }
     static const auto& get(const PlannerOptions& o) { return o.*Field; }
 };
-template <auto Stage, auto Field>
+template <OptionStage S, auto Stage, auto Field>
 struct Nested {
+    static constexpr OptionStage stage = S;
     static auto& ref(PlannerOptions& o) { return (o.*Stage).*Field; }
     static const auto& get(const PlannerOptions& o) { return (o.*Stage).*Field; }
 };
 template <auto Field>
-using Genetic = Nested<&PlannerOptions::genetic, Field>;
+using Genetic = Nested<OptionStage::genetic, &PlannerOptions::genetic, Field>;
 template <auto Field>
-using Global = Nested<&PlannerOptions::global, Field>;
+using Global = Nested<OptionStage::global, &PlannerOptions::global, Field>;
 
 OptionRecord base(const char* name, OptionType type, OptionStage stage, const char* summary, const char* description) {
     OptionRecord r{};
@@ -42,8 +45,8 @@ OptionRecord base(const char* name, OptionType type, OptionStage stage, const ch
 }
 
 template <class A>
-OptionRecord boolean(const char* name, OptionStage stage, const char* summary, const char* description) {
-    OptionRecord r = base(name, OptionType::boolean, stage, summary, description);
+OptionRecord boolean(const char* name, const char* summary, const char* description) {
+    OptionRecord r = base(name, OptionType::boolean, A::stage, summary, description);
     r.metavar = "true|false";
     r.get = [](const PlannerOptions& o) -> OptionValue { return A::get(o); };
     r.set = [](PlannerOptions& o, const OptionValue& v) { A::ref(o) = std::get<bool>(v); };
@@ -51,9 +54,9 @@ OptionRecord boolean(const char* name, OptionStage stage, const char* summary, c
 }
 
 template <class A>
-OptionRecord whole(const char* name, OptionStage stage, std::uint64_t lower, std::uint64_t upper, const char* summary,
+OptionRecord whole(const char* name, std::uint64_t lower, std::uint64_t upper, const char* summary,
                    const char* description, const char* range_note = nullptr) {
-    OptionRecord r = base(name, OptionType::whole, stage, summary, description);
+    OptionRecord r = base(name, OptionType::whole, A::stage, summary, description);
     r.metavar = "N";
     r.whole_lower = lower;
     r.whole_upper = upper;
@@ -67,9 +70,9 @@ OptionRecord whole(const char* name, OptionStage stage, std::uint64_t lower, std
 }
 
 template <class A>
-OptionRecord real(const char* name, OptionStage stage, double lower, bool lower_open, double upper, const char* summary,
+OptionRecord real(const char* name, double lower, bool lower_open, double upper, const char* summary,
                   const char* description) {
-    OptionRecord r = base(name, OptionType::real, stage, summary, description);
+    OptionRecord r = base(name, OptionType::real, A::stage, summary, description);
     r.metavar = "X";
     r.lower = lower;
     r.lower_open = lower_open;
@@ -81,9 +84,9 @@ OptionRecord real(const char* name, OptionStage stage, double lower, bool lower_
 
 /// An optional real: unset is std::monostate.
 template <class A>
-OptionRecord optional_real(const char* name, OptionStage stage, double lower, bool lower_open, const char* unset_meaning,
+OptionRecord optional_real(const char* name, double lower, bool lower_open, const char* unset_meaning,
                            const char* metavar, const char* summary, const char* description) {
-    OptionRecord r = base(name, OptionType::real, stage, summary, description);
+    OptionRecord r = base(name, OptionType::real, A::stage, summary, description);
     r.metavar = metavar;
     r.lower = lower;
     r.lower_open = lower_open;
@@ -104,9 +107,9 @@ OptionRecord optional_real(const char* name, OptionStage stage, double lower, bo
 
 /// An enum E with values 0 .. count-1 named by to_string(E).
 template <class A, class E>
-OptionRecord choice(const char* name, OptionStage stage, int count, const char* summary, const char* description,
+OptionRecord choice(const char* name, int count, const char* summary, const char* description,
                     std::vector<std::pair<std::string, std::string>> aliases = {}) {
-    OptionRecord r = base(name, OptionType::choice, stage, summary, description);
+    OptionRecord r = base(name, OptionType::choice, A::stage, summary, description);
     for (int i = 0; i < count; ++i) r.choices.emplace_back(to_string(static_cast<E>(i)));
     for (const std::string& c : r.choices) r.metavar += (r.metavar.empty() ? "" : "|") + c;
     r.aliases = std::move(aliases);
@@ -125,121 +128,118 @@ OptionRecord choice(const char* name, OptionStage stage, int count, const char* 
 }
 
 std::vector<OptionRecord> make_table() {
-    using S = OptionStage;
     using P = PlannerOptions;
     using G = GeneticOptions;
-    std::vector<OptionRecord> t;
-    t.push_back(choice<Genetic<&G::mode>, GaMode>(
-        "mode", S::genetic, 2, "seed each IG from the previous one (hga) or randomly (conventional)",
-        "`\"hga\"`: IG_i's population seeded from IG_{i-1}'s last generation; `\"conventional\"`: random for every IG"));
-    t.push_back(whole<Genetic<&G::population>>("population", S::genetic, 2, 100000, "individuals per generation",
-                                               "individuals per generation"));
-    t.push_back(whole<Genetic<&G::max_generations>>("max_generations", S::genetic, 1, 100000000,
-                                                    "generations allowed per IG",
-                                                    "generations per IG before it is given up"));
-    t.push_back(real<Genetic<&G::inherit_fraction>>(
-        "inherit_fraction", S::genetic, 0.0, false, 1.0, "share of the previous IG's population that seeds the next (hga)",
-        "share of IG_{i-1}'s last generation (best first) seeding IG_i (the paper's 10%)"));
-    t.push_back(real<Genetic<&G::mutation_rate_base>>(
-        "mutation_rate_base", S::genetic, 0.0, false, 1.0, "mutation probability of the base joint",
-        "mutation probability of the base gene; the probability is linear from base to tip"));
-    t.push_back(real<Genetic<&G::mutation_rate_tip>>(
-        "mutation_rate_tip", S::genetic, 0.0, false, 1.0, "mutation probability of the distal joint",
-        "mutation probability of the distal gene; the probability is linear from base to tip"));
-    t.push_back(real<Genetic<&G::mutation_step>>("mutation_step", S::genetic, 0.0, true, inf,
-                                                 "standard deviation of a mutation, radians",
-                                                 "standard deviation of a mutation's angle change, radians"));
-    t.push_back(real<Genetic<&G::crossover_rate>>(
-        "crossover_rate", S::genetic, 0.0, false, 1.0, "probability that a pair of parents exchanges genes",
-        "probability that a pair of parents exchanges same-position genes"));
-    t.push_back(real<Genetic<&G::punishment>>("punishment", S::genetic, 1.0, false, inf,
-                                              "V_max, the fitness factor of an invalid chromosome",
-                                              "the paper's V_max, the fitness factor of an invalid chromosome"));
-    t.push_back(optional_real<Genetic<&G::goal_tolerance>>(
-        "goal_tolerance", S::genetic, 0.0, true, "2% of the shortest link", "X", "distance at which an IG counts as reached",
-        "end-effector distance at which an IG counts as reached"));
-    t.push_back(whole<Genetic<&G::seed>>("seed", S::genetic, 0, std::numeric_limits<std::uint64_t>::max(), "master seed",
-                                         "master seed; results are bit-identical for any thread count"));
-    t.push_back(whole<Genetic<&G::threads>>("threads", S::genetic, 0, 1024,
-                                            "worker threads, 0 = all cores (results do not depend on it)",
-                                            "fitness-evaluation threads, 0 = all cores", "0 = all cores"));
-    t.push_back(real<Genetic<&G::smoothness_weight>>(
-        "smoothness_weight", S::genetic, 0.0, false, inf, "weight of the joint change added to the fitness (0 = the paper's)",
-        "adds weight x joint change from the previous configuration to F (our extension)"));
-    t.push_back(boolean<Genetic<&G::seed_from_start>>(
-        "seed_from_start", S::genetic, "hga: seed IG 1 from the start configuration (needed for 25+ links)",
-        "hga: IG_1's population starts from the start configuration and perturbed copies of it (`inherit_fraction` of "
-        "it); false = the paper's random IG_1. Long arms (25+ links) need it: their random chains are almost never "
-        "valid (our extension)"));
-    t.push_back(boolean<Genetic<&G::shift_inherited>>(
-        "shift_inherited", S::genetic, "hga: add inherited chromosomes moved toward the new IG (Jacobian)",
-        "hga: the population also holds copies of the seeded chromosomes moved onto the new IG by "
-        "damped-least-squares steps of the arm's Jacobian; false = the paper's plain copies (our extension)"));
-    t.push_back(boolean<Top<&P::body_guidance>>(
-        "body_guidance", S::planner, "hga: plan for the whole arm (a body-aware route, backbone guidance)",
-        "hga: plan for the whole arm, not only its tip: a route the body can follow within its reach, each IG's "
-        "backbone as a fitness term and fitted seeds, and an IG no posture can reach fails at once; false = the "
-        "paper's tip-only global planner (our extension, see below)"));
-    t.push_back(boolean<Top<&P::base_cut>>(
-        "base_cut", S::planner, "hga: body routes keep off the base joint's cut where they can",
-        "hga with body_guidance: the route and the body's backbones keep off a slit from the base along the "
-        "direction the first link can never point in (the middle of the directions outside its limits), where "
-        "such a route exists: a tip swept round the base past that direction leaves the arm wound round the base; "
-        "false = routes that ignore the base joint's range (our extension, see below)"));
-    t.push_back(real<Genetic<&G::approach_rate>>(
-        "approach_rate", S::genetic, 0.0, false, 1.0, "probability that an offspring is moved toward the IG (Jacobian)",
-        "probability that an offspring is moved onto the IG by the same steps after mutation, both modes; 0 = the "
-        "paper's operators (our extension)"));
-    t.push_back(whole<Top<&P::backtracks>>(
-        "backtracks", S::planner, 0, 100000, "re-solves of a previous IG allowed when an IG is not reached (0 = none)",
-        "budget per plan of backtracking steps: an IG not reached sends the planner back to solve the previous IG "
-        "again from a fresh population; 0 = the paper's single pass (our extension)"));
-    t.push_back(whole<Top<&P::goal_postures>>(
-        "goal_postures", S::planner, 0, 1000, "hga: goal postures to plan back from when the chain fails (0 = none)",
-        "hga: when the chain from the start fails, search up to this many valid postures on the goal and plan "
-        "chains back from them until one certified motion joins them to it; 0 = the paper's single chain (our "
-        "extension, see below)"));
-    t.push_back(whole<Top<&P::routes>>(
-        "routes", S::planner, 1, 16, "hga: body routes of other classes to try when the chain fails (1 = one route)",
-        "hga with body_guidance: when the chain from the start fails, plan it again on body routes of other "
-        "homotopy classes, up to this many routes in all, before the goal postures; 1 = the one route (our "
-        "extension, see below)"));
-    t.push_back(choice<Genetic<&G::collision_check>, CollisionCheck>(
-        "collision_check", S::genetic, 2, "check the motion to each configuration too, or the configuration alone",
-        "`\"motion\"`: the configuration and the certified straight motion to it; `\"configuration\"`: the paper's "
-        "check"));
-    t.push_back(whole<Genetic<&G::stall_window>>(
-        "stall_window", S::genetic, 0, 100000000, "give an IG up when it stalls over this many generations (0 = never)",
-        "generations (at least 5 per link) over which a stalled IG is given up before `max_generations`: its "
-        "nearest valid chromosome, more than three tolerances off, came less than 2% nearer, or none was valid for "
-        "two windows; 0 = the paper's fixed budget (our extension)"));
-    t.push_back(optional_real<Global<&GlobalOptions::ig_spacing>>(
-        "ig_spacing", S::global, 0.0, true, "half the mean link length", "X", "spacing of the IGs along the route",
-        "spacing of the IGs along the route"));
-    t.push_back(choice<Global<&GlobalOptions::route>, RouteKind>(
-        "route", S::global, 2, "cross each free link at its midpoint, or where the route is shortest",
-        "`\"midpoint\"` (the paper) or `\"optimised\"` (shortest crossings of the same free links; also "
-        "`\"optimized\"`)",
-        {{"optimized", "optimised"}}));
-    t.push_back(boolean<Top<&P::direct>>(
-        "direct", S::planner, "try one or two straight joint motions to a goal posture first (and along the chain)",
-        "before the global stage and along the chain, try one straight joint-space motion, or two through one "
-        "intermediate posture, from the current posture to a posture on the goal; a certified one ends the plan; "
-        "false = the paper's chain along the whole route (our extension, see below)"));
-    t.push_back(boolean<Top<&P::refine>>(
-        "refine", S::planner, "shorten the planned path (certified shortcuts, tightened corners, a nearer goal posture)",
-        "after planning, shorten the path: shortcuts over all joints and over blocks of joints, corners tightened, "
-        "and for a point goal a goal posture nearer the path; every new motion certified, the total joint change "
-        "never larger; false = the path as planned (our extension, see below)"));
-    t.push_back(real<Top<&P::refine_time>>(
-        "refine_time", S::planner, 0.0, true, inf, "seconds the refinement may take at most",
-        "seconds the refinement may take at most; it mostly ends sooner, by its deterministic work budget, and "
-        "`time_limit` bounds it too"));
-    t.push_back(optional_real<Top<&P::time_limit>>(
-        "time_limit", S::planner, 0.0, true, "none", "SECONDS",
-        "stop the plan (as a failure, partial result kept) after this long",
-        "seconds for a whole plan; then a \"time limit\" failure with the partial result"));
-    return t;
+    return {
+        choice<Genetic<&G::mode>, GaMode>("mode", 2,
+                                          "seed each IG from the previous one (hga) or randomly (conventional)",
+                                          "`\"hga\"`: IG_i's population seeded from IG_{i-1}'s last generation; "
+                                          "`\"conventional\"`: random for every IG"),
+        whole<Genetic<&G::population>>("population", 2, 100000, "individuals per generation",
+                                       "individuals per generation"),
+        whole<Genetic<&G::max_generations>>("max_generations", 1, 100000000, "generations allowed per IG",
+                                            "generations per IG before it is given up"),
+        real<Genetic<&G::inherit_fraction>>(
+            "inherit_fraction", 0.0, false, 1.0, "share of the previous IG's population that seeds the next (hga)",
+            "share of IG_{i-1}'s last generation (best first) seeding IG_i (the paper's 10%)"),
+        real<Genetic<&G::mutation_rate_base>>(
+            "mutation_rate_base", 0.0, false, 1.0, "mutation probability of the base joint",
+            "mutation probability of the base gene; the probability is linear from base to tip"),
+        real<Genetic<&G::mutation_rate_tip>>(
+            "mutation_rate_tip", 0.0, false, 1.0, "mutation probability of the distal joint",
+            "mutation probability of the distal gene; the probability is linear from base to tip"),
+        real<Genetic<&G::mutation_step>>("mutation_step", 0.0, true, inf, "standard deviation of a mutation, radians",
+                                         "standard deviation of a mutation's angle change, radians"),
+        real<Genetic<&G::crossover_rate>>("crossover_rate", 0.0, false, 1.0,
+                                          "probability that a pair of parents exchanges genes",
+                                          "probability that a pair of parents exchanges same-position genes"),
+        real<Genetic<&G::punishment>>("punishment", 1.0, false, inf,
+                                      "V_max, the fitness factor of an invalid chromosome",
+                                      "the paper's V_max, the fitness factor of an invalid chromosome"),
+        optional_real<Genetic<&G::goal_tolerance>>("goal_tolerance", 0.0, true, "2% of the shortest link", "X",
+                                                   "distance at which an IG counts as reached",
+                                                   "end-effector distance at which an IG counts as reached"),
+        whole<Genetic<&G::seed>>("seed", 0, std::numeric_limits<std::uint64_t>::max(), "master seed",
+                                 "master seed; results are bit-identical for any thread count"),
+        whole<Genetic<&G::threads>>("threads", 0, 1024, "worker threads, 0 = all cores (results do not depend on it)",
+                                    "fitness-evaluation threads, 0 = all cores", "0 = all cores"),
+        real<Genetic<&G::smoothness_weight>>(
+            "smoothness_weight", 0.0, false, inf, "weight of the joint change added to the fitness (0 = the paper's)",
+            "adds weight x joint change from the previous configuration to F (our extension)"),
+        boolean<Genetic<&G::seed_from_start>>(
+            "seed_from_start", "hga: seed IG 1 from the start configuration (needed for 25+ links)",
+            "hga: IG_1's population starts from the start configuration and perturbed copies of it "
+            "(`inherit_fraction` of it); false = the paper's random IG_1. Long arms (25+ links) need it: their random "
+            "chains are almost never valid (our extension)"),
+        boolean<Genetic<&G::shift_inherited>>(
+            "shift_inherited", "hga: add inherited chromosomes moved toward the new IG (Jacobian)",
+            "hga: the population also holds copies of the seeded chromosomes moved onto the new IG by "
+            "damped-least-squares steps of the arm's Jacobian; false = the paper's plain copies (our extension)"),
+        boolean<Top<&P::body_guidance>>(
+            "body_guidance", "hga: plan for the whole arm (a body-aware route, backbone guidance)",
+            "hga: plan for the whole arm, not only its tip: a route the body can follow within its reach, each IG's "
+            "backbone as a fitness term and fitted seeds, and an IG no posture can reach fails at once; false = the "
+            "paper's tip-only global planner (our extension, see below)"),
+        boolean<Top<&P::base_cut>>(
+            "base_cut", "hga: body routes keep off the base joint's cut where they can",
+            "hga with body_guidance: the route and the body's backbones keep off a slit from the base along the "
+            "direction the first link can never point in (the middle of the directions outside its limits), where "
+            "such a route exists: a tip swept round the base past that direction leaves the arm wound round the base; "
+            "false = routes that ignore the base joint's range (our extension, see below)"),
+        real<Genetic<&G::approach_rate>>(
+            "approach_rate", 0.0, false, 1.0, "probability that an offspring is moved toward the IG (Jacobian)",
+            "probability that an offspring is moved onto the IG by the same steps after mutation, both modes; 0 = the "
+            "paper's operators (our extension)"),
+        whole<Top<&P::backtracks>>(
+            "backtracks", 0, 100000, "re-solves of a previous IG allowed when an IG is not reached (0 = none)",
+            "budget per plan of backtracking steps: an IG not reached sends the planner back to solve the previous IG "
+            "again from a fresh population; 0 = the paper's single pass (our extension)"),
+        whole<Top<&P::goal_postures>>(
+            "goal_postures", 0, 1000, "hga: goal postures to plan back from when the chain fails (0 = none)",
+            "hga: when the chain from the start fails, search up to this many valid postures on the goal and plan "
+            "chains back from them until one certified motion joins them to it; 0 = the paper's single chain (our "
+            "extension, see below)"),
+        whole<Top<&P::routes>>(
+            "routes", 1, 16, "hga: body routes of other classes to try when the chain fails (1 = one route)",
+            "hga with body_guidance: when the chain from the start fails, plan it again on body routes of other "
+            "homotopy classes, up to this many routes in all, before the goal postures; 1 = the one route (our "
+            "extension, see below)"),
+        choice<Genetic<&G::collision_check>, CollisionCheck>(
+            "collision_check", 2, "check the motion to each configuration too, or the configuration alone",
+            "`\"motion\"`: the configuration and the certified straight motion to it; `\"configuration\"`: the paper's "
+            "check"),
+        whole<Genetic<&G::stall_window>>(
+            "stall_window", 0, 100000000, "give an IG up when it stalls over this many generations (0 = never)",
+            "generations (at least 5 per link) over which a stalled IG is given up before `max_generations`: its "
+            "nearest valid chromosome, more than three tolerances off, came less than 2% nearer, or none was valid for "
+            "two windows; 0 = the paper's fixed budget (our extension)"),
+        optional_real<Global<&GlobalOptions::ig_spacing>>("ig_spacing", 0.0, true, "half the mean link length", "X",
+                                                          "spacing of the IGs along the route",
+                                                          "spacing of the IGs along the route"),
+        choice<Global<&GlobalOptions::route>, RouteKind>(
+            "route", 2, "cross each free link at its midpoint, or where the route is shortest",
+            "`\"midpoint\"` (the paper) or `\"optimised\"` (shortest crossings of the same free links; also "
+            "`\"optimized\"`)",
+            {{"optimized", "optimised"}}),
+        boolean<Top<&P::direct>>(
+            "direct", "try one or two straight joint motions to a goal posture first (and along the chain)",
+            "before the global stage and along the chain, try one straight joint-space motion, or two through one "
+            "intermediate posture, from the current posture to a posture on the goal; a certified one ends the plan; "
+            "false = the paper's chain along the whole route (our extension, see below)"),
+        boolean<Top<&P::refine>>(
+            "refine", "shorten the planned path (certified shortcuts, tightened corners, a nearer goal posture)",
+            "after planning, shorten the path: shortcuts over all joints and over blocks of joints, corners tightened, "
+            "and for a point goal a goal posture nearer the path; every new motion certified, the total joint change "
+            "never larger; false = the path as planned (our extension, see below)"),
+        real<Top<&P::refine_time>>(
+            "refine_time", 0.0, true, inf, "seconds the refinement may take at most",
+            "seconds the refinement may take at most; it mostly ends sooner, by its deterministic work budget, and "
+            "`time_limit` bounds it too"),
+        optional_real<Top<&P::time_limit>>(
+            "time_limit", 0.0, true, "none", "SECONDS",
+            "stop the plan (as a failure, partial result kept) after this long",
+            "seconds for a whole plan; then a \"time limit\" failure with the partial result"),
+    };
 }
 
 std::string show(double v) {
