@@ -43,45 +43,35 @@ const char* event_name(Progress::Event e) {
 }
 
 py::dict progress_dict(const Progress& p) {
+    using P = Progress;
     py::dict d;
     d["event"] = event_name(p.event);
-    d["goal_index"] = p.goal_index;
-    d["goal_count"] = p.goal_count;
-    d["generation"] = p.generation;
-    d["best_distance"] = p.best_distance;
-    d["best_valid"] = p.best_valid;
-    d["reached"] = p.reached;
-    d["connected"] = p.connected;
-    d["elapsed"] = p.elapsed;
+    put_fields(d, p, field("goal_index", &P::goal_index), field("goal_count", &P::goal_count),
+               field("generation", &P::generation), field("best_distance", &P::best_distance),
+               field("best_valid", &P::best_valid), field("reached", &P::reached), field("connected", &P::connected),
+               field("elapsed", &P::elapsed));
     return d;
 }
 
 py::dict goal_dict(const GoalStats& g) {
+    using G = GoalStats;
     py::dict d;
-    d["generations"] = g.generations;
-    d["evaluations"] = g.evaluations;
-    d["best_fitness"] = g.best_fitness;
-    d["reached"] = g.reached;
-    d["distance"] = g.distance;
-    d["valid"] = g.valid;
-    d["seconds"] = g.seconds;
+    put_fields(d, g, field("generations", &G::generations), field("evaluations", &G::evaluations),
+               field("best_fitness", &G::best_fitness), field("reached", &G::reached), field("distance", &G::distance),
+               field("valid", &G::valid), field("seconds", &G::seconds));
     return d;
-}
-
-Eigen::VectorXd vector(const std::vector<double>& v) {
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
 }  // namespace
 
 py::dict quality_dict(const PathQuality& q) {
+    using Q = PathQuality;
     py::dict d;
-    d["total_joint_change"] = q.total_joint_change;
-    d["joint_path_length"] = q.joint_path_length;
-    d["end_effector_path_length"] = q.end_effector_path_length;
-    d["max_joint_change"] = q.max_joint_change;
-    d["average_variation"] = q.average_variation;
-    d["waypoints"] = q.waypoints;
+    put_fields(d, q, field("total_joint_change", &Q::total_joint_change),
+               field("joint_path_length", &Q::joint_path_length),
+               field("end_effector_path_length", &Q::end_effector_path_length),
+               field("max_joint_change", &Q::max_joint_change), field("average_variation", &Q::average_variation),
+               field("waypoints", &Q::waypoints));
     return d;
 }
 
@@ -89,29 +79,25 @@ namespace {
 
 // The trajectory's part of the metrics (what measure_trajectory fills).
 py::dict trajectory_dict(const PlanMetrics& m) {
+    using M = PlanMetrics;
     py::dict d;
-    d["link_variation"] = vector(m.link_variation);
-    d["average_variation"] = m.average_variation;
-    d["joint_variation"] = vector(m.joint_variation);
-    d["total_joint_change"] = m.total_joint_change;
-    d["joint_path_length"] = m.joint_path_length;
-    d["max_joint_change"] = m.max_joint_change;
-    d["end_effector_path_length"] = m.end_effector_path_length;
-    d["min_clearance"] = m.min_clearance;
-    d["invalid_configurations"] = m.invalid_configurations;
-    d["invalid_motions"] = m.invalid_motions;
+    put_fields(d, m, field("link_variation", &M::link_variation), field("average_variation", &M::average_variation),
+               field("joint_variation", &M::joint_variation), field("total_joint_change", &M::total_joint_change),
+               field("joint_path_length", &M::joint_path_length), field("max_joint_change", &M::max_joint_change),
+               field("end_effector_path_length", &M::end_effector_path_length),
+               field("min_clearance", &M::min_clearance), field("invalid_configurations", &M::invalid_configurations),
+               field("invalid_motions", &M::invalid_motions));
     return d;
 }
 
 // The same keys as the "metrics" object of the JSON document.
 py::dict metrics_dict(const PlanMetrics& m) {
+    using M = PlanMetrics;
     py::dict d = trajectory_dict(m);
-    d["goals_reached"] = m.goals_reached;
-    d["total_generations"] = m.total_generations;
-    d["total_evaluations"] = m.total_evaluations;
-    d["backtracks"] = m.backtracks;
-    d["evaluations_per_second"] = m.evaluations_per_second;
-    d["before_refinement"] = quality_dict(m.before_refinement);
+    put_fields(d, m, field("goals_reached", &M::goals_reached), field("total_generations", &M::total_generations),
+               field("total_evaluations", &M::total_evaluations), field("backtracks", &M::backtracks),
+               field("evaluations_per_second", &M::evaluations_per_second),
+               field("before_refinement", &M::before_refinement));
     return d;
 }
 
@@ -123,13 +109,11 @@ py::dict refinement_dict(const RefinementReport& r) {
 }
 
 py::dict timings_dict(const PlanTimings& t) {
+    using T = PlanTimings;
     py::dict d;
-    d["direct_seconds"] = t.direct_seconds;
-    d["global_seconds"] = t.global_seconds;
-    d["local_seconds"] = t.local_seconds;
-    d["refine_seconds"] = t.refine_seconds;
-    d["verify_seconds"] = t.verify_seconds;
-    d["total_seconds"] = t.total_seconds;
+    put_fields(d, t, field("direct_seconds", &T::direct_seconds), field("global_seconds", &T::global_seconds),
+               field("local_seconds", &T::local_seconds), field("refine_seconds", &T::refine_seconds),
+               field("verify_seconds", &T::verify_seconds), field("total_seconds", &T::total_seconds));
     return d;
 }
 
