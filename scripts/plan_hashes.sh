@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Prints a hash of the configurations of each plan of a fixed set: every example and a few suite
-# scenes, with fixed seeds, through hga_plan (the CLI) and through the Python module (the
-# bindings), and plan_many's plans. A refactoring that keeps behaviour keeps every line: run it
-# before and after and diff the outputs.
+# Prints a hash of each plan of a fixed set, with fixed seeds: every example and two suite scenes
+# through hga_plan (the CLI) and through the Python module (the bindings), plan_many's plans, and
+# every example and the first instances of eight suite classes at threads 1 and 2 (the plan's
+# configurations and its chain). A refactoring that keeps behaviour keeps every line: run it
+# before and after and diff the outputs. A plan stopped by its time limit depends on the
+# machine's speed: it is marked "timed out", its hash not comparable.
 #   bash scripts/plan_hashes.sh [PYTHON]   (default: the repository's .venv/bin/python)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import hgaplan
+from hgaplan.scenes import SUITE_CLASSES
 from hgaplan.scenes.benchmark import cluttered_scene
 from hgaplan.scenes.suite import clutter_scene
 
@@ -24,9 +27,12 @@ for name, doc in (("clutter-0-6", clutter_scene(0, 6)), ("cluttered-8-1", clutte
     scenes[name].write_text(json.dumps(doc))
 
 
-def digest(rows) -> str:
-    a = np.ascontiguousarray(np.asarray(rows, dtype=np.float64))
-    return hashlib.sha256(a.tobytes() + str(a.shape).encode()).hexdigest()[:16]
+def digest(*arrays) -> str:
+    h = hashlib.sha256()
+    for rows in arrays:
+        a = np.ascontiguousarray(np.asarray(rows, dtype=np.float64))
+        h.update(a.tobytes() + str(a.shape).encode())
+    return h.hexdigest()[:16]
 
 
 for name, path in scenes.items():
@@ -43,4 +49,16 @@ s = hgaplan.load_scenario(scenes["three_obstacles"])
 goals = [s.goal, s.goal + np.array([0.3, -0.2]), s.goal + np.array([-0.4, 0.1])]
 for i, p in enumerate(hgaplan.plan_many(s, goals, seed=1)):
     print(f"many   three_obstacles goal {i}: {p.status} {digest(p.configurations)}")
+
+# The thread count must not change a plan: each example and suite instance at 1 and 2 threads.
+suite = [(name, hgaplan.load_scenario(hgaplan.example_path(name))) for name in hgaplan.examples()]
+for c in ("clutter-6", "clutter-16", "wall-contact", "s-bend", "teeth-comb", "posts-100", "gap", "door"):
+    suite += [(f"{c}:{i}", hgaplan.load_scenario(SUITE_CLASSES[c](i))) for i in range(2)]
+for name, s in suite:
+    for seed in (1, 2):
+        for threads in (1, 2):
+            p = hgaplan.plan(s, seed=seed, threads=threads, time_limit=60.0)
+            note = " timed out" if p.status == hgaplan.PlanStatus.time_limit else ""
+            print(f"suite  {name:24} seed {seed} threads {threads}: {p.status} "
+                  f"{digest(p.configurations, p.chain_configurations)}{note}", flush=True)
 PY
