@@ -16,6 +16,66 @@ using Clock = std::chrono::steady_clock;
 // Streams of the intermediate postures, apart from the GA's and the refiner's.
 constexpr std::uint64_t direct_stream = 0x646972656374ULL;  // "direct"
 
+// Arms of more links than this get the modal goal postures and the base-first intermediates
+// (issue 22); the small arms' candidates are left as they were.
+constexpr std::size_t modal_min_links = 17;
+constexpr double two_pi = 6.283185307179586;
+
+// Goal postures of the swing kind (issue 22): q changed by a turn of the base joint a and one
+// bend c added to every other joint, (a, c) solved by Gauss-Newton steps so that the end effector
+// is on the goal. Two unknowns for two coordinates: from each start guess (the base aimed at the
+// goal, with bends of -2 to 2 rad over the arm) the steps find one of the few postures of the
+// family on the goal. A long arm's body follows such a change smoothly (every link turns a
+// little), and the certified check's bound on the links' sweep stays small: where the two-joint
+// postures and the projections swing many links through a post, these often pass.
+std::vector<std::vector<double>> modal_postures(const Robot& robot, const std::vector<double>& q, const Vec2& goal,
+                                                double tolerance) {
+    const std::size_t k = robot.dof();
+    std::vector<std::vector<double>> out;
+    if (k < 2) return out;
+    std::vector<double> xy(2 * (k + 1)), g(k);
+    forward_into(robot, q.data(), xy.data());
+    const Vec2 base = robot.base;
+    const Vec2 tip0(xy[2 * k], xy[2 * k + 1]);
+    const double aim = std::remainder(std::atan2(goal.y() - base.y(), goal.x() - base.x()) -
+                                          std::atan2(tip0.y() - base.y(), tip0.x() - base.x()),
+                                      two_pi);
+    const double others = static_cast<double>(k - 1);
+    for (double bend : {0.0, -1.0, 1.0, -2.0, 2.0}) {
+        double a = aim, c = bend / others;
+        bool reached = false;
+        for (int it = 0; it < 40; ++it) {
+            g[0] = q[0] + a;
+            for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c;
+            forward_into(robot, g.data(), xy.data());
+            const Vec2 tip(xy[2 * k], xy[2 * k + 1]);
+            const Vec2 e = goal - tip;
+            if (e.norm() <= 0.1 * tolerance) {
+                reached = true;
+                break;
+            }
+            // d tip / d a = perp(tip - p0); d tip / d c = sum over joints 1.. of perp(tip - pj).
+            Vec2 ja(-(tip.y() - xy[1]), tip.x() - xy[0]), jc(0.0, 0.0);
+            for (std::size_t j = 1; j < k; ++j) jc += Vec2(-(tip.y() - xy[2 * j + 1]), tip.x() - xy[2 * j]);
+            const double det = ja.x() * jc.y() - ja.y() * jc.x();
+            if (!(std::fabs(det) > 1e-12)) break;
+            double da = (e.x() * jc.y() - e.y() * jc.x()) / det;
+            double dc = (ja.x() * e.y() - ja.y() * e.x()) / det;
+            // Steps of at most 0.5 rad of the base and 0.5 rad of bend over the arm.
+            const double scale = std::max({1.0, std::fabs(da) / 0.5, std::fabs(dc) * others / 0.5});
+            a += da / scale;
+            c += dc / scale;
+        }
+        if (!reached || std::fabs(c) * others > 4.0) continue;
+        a = std::remainder(a, two_pi);
+        g[0] = q[0] + a;
+        for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c;
+        if (!robot.within_limits(g.data())) continue;
+        out.push_back(g);
+    }
+    return out;
+}
+
 }  // namespace
 
 MotionTester::MotionTester(const CollisionChecker& checker, std::size_t max_queries, std::size_t motion_queries,
@@ -51,6 +111,9 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     // collides. (The l1 projection's steps are two-joint steps too, at O(k^2) a step: measured on
     // clutter at 25 links, they cost more than the closed form and found nothing it did not.)
     std::vector<std::vector<double>> candidates = two_joint_postures(robot, q, goal, 4 * most);
+    // A long arm's swing postures first (the nearest of them), then the rest by distance.
+    const std::vector<std::vector<double>> modal =
+        k >= modal_min_links ? modal_postures(robot, q, goal, tolerance) : std::vector<std::vector<double>>{};
     std::vector<std::size_t> firsts{0};
     for (std::size_t f : {k / 4, k / 2, (3 * k) / 4})
         if (f > firsts.back() && f + 1 < k) firsts.push_back(f);
@@ -63,6 +126,8 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
         project_to_target(robot, g.data(), goal, po, xy.data());
         candidates.push_back(std::move(g));
     }
+    const std::size_t first_other = modal.size();
+    candidates.insert(candidates.begin(), modal.begin(), modal.end());
     std::vector<std::pair<double, std::size_t>> order;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
         if (!((end_effector(robot, candidates[c].data()) - goal).norm() <= 0.5 * tolerance)) continue;
@@ -70,6 +135,7 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     }
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<std::vector<double>> out;
+    bool swing = false;  // a swing posture is among out
     for (const auto& [distance, c] : order) {
         if (out.size() >= most) break;
         const std::vector<double>& g = candidates[c];
@@ -77,6 +143,15 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
         for (const auto& other : out) seen = seen || joint_distance_l1(other.data(), g.data(), k) <= 1e-9 * (1.0 + distance);
         if (seen || checker.collides(g.data())) continue;
         out.push_back(g);
+        swing = swing || c < first_other;
+    }
+    // The nearest valid swing posture is always tried (last, in place of the farthest other).
+    for (const auto& [distance, c] : order) {
+        if (swing || most == 0 || c >= first_other) continue;
+        if (checker.collides(candidates[c].data())) continue;
+        if (out.size() >= most) out.pop_back();
+        out.push_back(candidates[c]);
+        swing = true;
     }
     return out;
 }
@@ -109,7 +184,8 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
     // random postures about the middle of the straight motion.
     Rng rng(derive_seed(options_.seed, direct_stream, attempt));
     std::vector<std::size_t> splits;
-    for (std::size_t b : {k / 2, k / 4, (3 * k) / 4})
+    // A long arm also aims its base first, or last (the swing's turn apart from its bend).
+    for (std::size_t b : {k / 2, k / 4, (3 * k) / 4, k >= modal_min_links ? std::size_t{1} : std::size_t{0}})
         if (b > 0 && b < k && std::find(splits.begin(), splits.end(), b) == splits.end()) splits.push_back(b);
     std::vector<double> m(k);
     for (std::size_t g = 0; g < goals.size() && g < options_.two_piece_goals && !tester.spent(); ++g) {
