@@ -21,19 +21,26 @@ constexpr std::uint64_t direct_stream = 0x646972656374ULL;  // "direct"
 constexpr std::size_t modal_min_links = 17;
 constexpr double two_pi = 6.283185307179586;
 
-// Goal postures of the swing kind (issue 22): q changed by a turn of the base joint a and one
-// bend c added to every other joint, (a, c) solved by Gauss-Newton steps so that the end effector
-// is on the goal. Two unknowns for two coordinates: from each start guess (the base aimed at the
-// goal, with bends of -2 to 2 rad over the arm) the steps find one of the few postures of the
-// family on the goal. A long arm's body follows such a change smoothly (every link turns a
-// little), and the certified check's bound on the links' sweep stays small: where the two-joint
-// postures and the projections swing many links through a post, these often pass.
-std::vector<std::vector<double>> modal_postures(const Robot& robot, const std::vector<double>& q, const Vec2& goal,
-                                                double tolerance) {
+// Goal postures of the swing kind (issue 22): q changed by a turn a of the base joint and one
+// change c of the shape of the others, (a, c) solved by Gauss-Newton steps so that the end
+// effector is on the goal. Two shapes: one bend added to every joint beyond the base (c rad
+// each), and the joints' own angles scaled by 1 + c (an arm's bends straightened or deepened
+// together: a crumpled arm stretching along a corridor). Two unknowns for two coordinates: from
+// each start guess (the base aimed at the goal, the shape changed by several amounts) the steps
+// find one of the few postures of the family on the goal. A long arm's body follows such a change
+// smoothly, every link turning a little, where a two-joint posture or a projection swings many
+// links at once through a post or a wall.
+struct ModalPosture {
+    std::vector<double> q;
+    int family;  // 0: the bend, 1: the scale
+};
+
+std::vector<ModalPosture> modal_postures(const Robot& robot, const std::vector<double>& q, const Vec2& goal,
+                                         double tolerance) {
     const std::size_t k = robot.dof();
-    std::vector<std::vector<double>> out;
+    std::vector<ModalPosture> out;
     if (k < 2) return out;
-    std::vector<double> xy(2 * (k + 1)), g(k);
+    std::vector<double> xy(2 * (k + 1)), g(k), shape(k, 0.0);
     forward_into(robot, q.data(), xy.data());
     const Vec2 base = robot.base;
     const Vec2 tip0(xy[2 * k], xy[2 * k + 1]);
@@ -41,12 +48,27 @@ std::vector<std::vector<double>> modal_postures(const Robot& robot, const std::v
                                           std::atan2(tip0.y() - base.y(), tip0.x() - base.x()),
                                       two_pi);
     const double others = static_cast<double>(k - 1);
-    for (double bend : {0.0, -1.0, 1.0, -2.0, 2.0}) {
-        double a = aim, c = bend / others;
+    double bent = 0.0;  // the sum of |q| beyond the base: how much there is to scale
+    for (std::size_t i = 1; i < k; ++i) bent += std::fabs(q[i]);
+    struct Start {
+        bool scale;
+        double c;
+    };
+    std::vector<Start> starts;
+    for (double bend : {0.0, -1.0, 1.0, -2.0, 2.0}) starts.push_back({false, bend / others});
+    if (bent > 0.5)
+        for (double f : {-0.5, 0.5, -0.9}) starts.push_back({true, f});
+    for (const Start& start : starts) {
+        for (std::size_t i = 1; i < k; ++i) shape[i] = start.scale ? q[i] : 1.0;
+        // Each family's change of shape is bounded: a bend of at most 4 rad over the arm, a scale
+        // that keeps the bends' signs (c > -1) and at most doubles them.
+        const double c_lo = start.scale ? -1.0 : -4.0 / others, c_hi = start.scale ? 1.0 : 4.0 / others;
+        const double c_step = start.scale ? 0.25 : 0.5 / others;
+        double a = aim, c = start.c;
         bool reached = false;
         for (int it = 0; it < 40; ++it) {
             g[0] = q[0] + a;
-            for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c;
+            for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c * shape[i];
             forward_into(robot, g.data(), xy.data());
             const Vec2 tip(xy[2 * k], xy[2 * k + 1]);
             const Vec2 e = goal - tip;
@@ -54,24 +76,25 @@ std::vector<std::vector<double>> modal_postures(const Robot& robot, const std::v
                 reached = true;
                 break;
             }
-            // d tip / d a = perp(tip - p0); d tip / d c = sum over joints 1.. of perp(tip - pj).
+            // d tip / d a = perp(tip - p0); d tip / d c = the sum over joints 1.. of shape_j perp(tip - pj).
             Vec2 ja(-(tip.y() - xy[1]), tip.x() - xy[0]), jc(0.0, 0.0);
-            for (std::size_t j = 1; j < k; ++j) jc += Vec2(-(tip.y() - xy[2 * j + 1]), tip.x() - xy[2 * j]);
+            for (std::size_t j = 1; j < k; ++j)
+                jc += shape[j] * Vec2(-(tip.y() - xy[2 * j + 1]), tip.x() - xy[2 * j]);
             const double det = ja.x() * jc.y() - ja.y() * jc.x();
             if (!(std::fabs(det) > 1e-12)) break;
-            double da = (e.x() * jc.y() - e.y() * jc.x()) / det;
-            double dc = (ja.x() * e.y() - ja.y() * e.x()) / det;
-            // Steps of at most 0.5 rad of the base and 0.5 rad of bend over the arm.
-            const double scale = std::max({1.0, std::fabs(da) / 0.5, std::fabs(dc) * others / 0.5});
+            const double da = (e.x() * jc.y() - e.y() * jc.x()) / det;
+            const double dc = (ja.x() * e.y() - ja.y() * e.x()) / det;
+            // Steps of at most 0.5 rad of the base and c_step of the shape.
+            const double scale = std::max({1.0, std::fabs(da) / 0.5, std::fabs(dc) / c_step});
             a += da / scale;
             c += dc / scale;
         }
-        if (!reached || std::fabs(c) * others > 4.0) continue;
+        if (!reached || !(c > c_lo && c < c_hi)) continue;
         a = std::remainder(a, two_pi);
         g[0] = q[0] + a;
-        for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c;
+        for (std::size_t i = 1; i < k; ++i) g[i] = q[i] + c * shape[i];
         if (!robot.within_limits(g.data())) continue;
-        out.push_back(g);
+        out.push_back({g, start.scale ? 1 : 0});
     }
     return out;
 }
@@ -100,6 +123,39 @@ bool MotionTester::free(const double* a, const double* b) {
     return r.free();
 }
 
+bool MotionTester::free_in_pieces(const std::vector<double>& a, const std::vector<double>& b, std::size_t levels,
+                                  std::vector<std::vector<double>>& between) {
+    MotionCheckOptions o;
+    o.max_queries = motion_queries_;
+    o.max_probes = 16;
+    if (spent()) return false;
+    const MotionResult r = check_motion(checker_, a.data(), b.data(), o, &scratch_);
+    ++checks_;
+    queries_ += std::max<std::size_t>(r.queries, 1);
+    if (r.free()) return true;
+    if (r.status != MotionStatus::budget || levels == 0) return false;
+    // Given up for want of queries (no contact found): four quarters, each certified on its own
+    // (each within the one motion's budget, which the re-check gives every motion).
+    const std::size_t k = a.size();
+    std::vector<std::vector<double>> cuts(3, std::vector<double>(k));
+    for (std::size_t c = 0; c < 3; ++c) {
+        const double t = 0.25 * static_cast<double>(c + 1);
+        for (std::size_t i = 0; i < k; ++i) cuts[c][i] = a[i] + t * (b[i] - a[i]);
+        if (checker_.collides(cuts[c].data())) return false;
+    }
+    const std::size_t mark = between.size();
+    for (std::size_t c = 0; c < 4; ++c) {
+        const std::vector<double>& from = c == 0 ? a : cuts[c - 1];
+        const std::vector<double>& to = c == 3 ? b : cuts[c];
+        if (!free_in_pieces(from, to, levels - 1, between)) {
+            between.resize(mark);
+            return false;
+        }
+        if (c < 3) between.push_back(cuts[c]);
+    }
+    return true;
+}
+
 std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& checker, const std::vector<double>& q,
                                                     const Vec2& goal, double tolerance, std::size_t most) {
     const Robot& robot = checker.robot();
@@ -111,9 +167,8 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     // collides. (The l1 projection's steps are two-joint steps too, at O(k^2) a step: measured on
     // clutter at 25 links, they cost more than the closed form and found nothing it did not.)
     std::vector<std::vector<double>> candidates = two_joint_postures(robot, q, goal, 4 * most);
-    // A long arm's swing postures first (the nearest of them), then the rest by distance.
-    const std::vector<std::vector<double>> modal =
-        k >= modal_min_links ? modal_postures(robot, q, goal, tolerance) : std::vector<std::vector<double>>{};
+    const std::vector<ModalPosture> modal =
+        k >= modal_min_links ? modal_postures(robot, q, goal, tolerance) : std::vector<ModalPosture>{};
     std::vector<std::size_t> firsts{0};
     for (std::size_t f : {k / 4, k / 2, (3 * k) / 4})
         if (f > firsts.back() && f + 1 < k) firsts.push_back(f);
@@ -127,7 +182,9 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
         candidates.push_back(std::move(g));
     }
     const std::size_t first_other = modal.size();
-    candidates.insert(candidates.begin(), modal.begin(), modal.end());
+    std::vector<std::vector<double>> modal_q;
+    for (const ModalPosture& m : modal) modal_q.push_back(m.q);
+    candidates.insert(candidates.begin(), modal_q.begin(), modal_q.end());
     std::vector<std::pair<double, std::size_t>> order;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
         if (!((end_effector(robot, candidates[c].data()) - goal).norm() <= 0.5 * tolerance)) continue;
@@ -135,7 +192,8 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     }
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<std::vector<double>> out;
-    bool swing = false;  // a swing posture is among out
+    std::vector<int> family;  // of out's postures: a swing family, or -1
+    auto family_of = [&](std::size_t c) { return c < first_other ? modal[c].family : -1; };
     for (const auto& [distance, c] : order) {
         if (out.size() >= most) break;
         const std::vector<double>& g = candidates[c];
@@ -143,15 +201,25 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
         for (const auto& other : out) seen = seen || joint_distance_l1(other.data(), g.data(), k) <= 1e-9 * (1.0 + distance);
         if (seen || checker.collides(g.data())) continue;
         out.push_back(g);
-        swing = swing || c < first_other;
+        family.push_back(family_of(c));
     }
-    // The nearest valid swing posture is always tried (last, in place of the farthest other).
-    for (const auto& [distance, c] : order) {
-        if (swing || most == 0 || c >= first_other) continue;
-        if (checker.collides(candidates[c].data())) continue;
-        if (out.size() >= most) out.pop_back();
-        out.push_back(candidates[c]);
-        swing = true;
+    // The nearest valid posture of each swing family is always tried, in place of the farthest
+    // of the others (a long arm's two-joint postures and projections are many and near in L1).
+    for (int f : {0, 1}) {
+        if (most == 0 || std::find(family.begin(), family.end(), f) != family.end()) continue;
+        for (const auto& [distance, c] : order) {
+            if (family_of(c) != f || checker.collides(candidates[c].data())) continue;
+            if (out.size() >= most) {
+                std::size_t r = out.size();
+                while (r-- > 0 && family[r] >= 0) {}
+                if (r >= out.size()) break;  // all are swings already
+                out.erase(out.begin() + static_cast<std::ptrdiff_t>(r));
+                family.erase(family.begin() + static_cast<std::ptrdiff_t>(r));
+            }
+            out.push_back(candidates[c]);
+            family.push_back(f);
+            break;
+        }
     }
     return out;
 }
@@ -166,7 +234,11 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
                                              Clock::time_point deadline) {
     const Robot& robot = checker_.robot();
     const std::size_t k = robot.dof();
-    MotionTester tester(checker_, options_.max_queries, options_.motion_queries, deadline);
+    // A long arm's straight motions may be certified in pieces (4, then 16: its check's bound on
+    // the links' sweep grows with the motion's length), from a budget eight times as large.
+    const bool long_arm = k >= modal_min_links && options_.piece_levels > 0;
+    const std::size_t budget = long_arm && options_.max_queries > 0 ? 8 * options_.max_queries : options_.max_queries;
+    MotionTester tester(checker_, budget, options_.motion_queries, deadline);
     auto done = [&](std::optional<Path> path) {
         checks_ += tester.checks();
         queries_ += tester.queries();
@@ -176,8 +248,19 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
         goal_configuration ? std::vector<std::vector<double>>{*goal_configuration}
                            : goal_postures_near(checker_, q, goal, tolerance,
                                                 std::max(options_.straight_goals, options_.two_piece_goals));
-    for (std::size_t g = 0; g < goals.size() && g < options_.straight_goals && !tester.spent(); ++g)
-        if (tester.free(q, goals[g])) return done(Path{q, goals[g]});
+    for (std::size_t g = 0; g < goals.size() && g < options_.straight_goals && !tester.spent(); ++g) {
+        if (!long_arm) {
+            if (tester.free(q, goals[g])) return done(Path{q, goals[g]});
+            continue;
+        }
+        std::vector<std::vector<double>> between;
+        if (tester.free_in_pieces(q, goals[g], options_.piece_levels, between)) {
+            Path path{q};
+            for (std::vector<double>& m : between) path.push_back(std::move(m));
+            path.push_back(goals[g]);
+            return done(std::move(path));
+        }
+    }
 
     // Two pieces through one intermediate posture: first the joints of one side to their goal
     // angles, then the others (an arm folds its tip, then swings, or swings, then unfolds), then

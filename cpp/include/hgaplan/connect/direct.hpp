@@ -35,6 +35,12 @@ public:
     /// Whether the straight motion from a to b is certified free (both ends included).
     bool free(const double* a, const double* b);
     bool free(const std::vector<double>& a, const std::vector<double>& b) { return free(a.data(), b.data()); }
+    /// Whether the straight motion from a to b is certified free, whole or, where the check runs
+    /// out of queries (no contact found), as four equal pieces each certified the same way, down
+    /// `levels` times (4^levels pieces at most). `between` gets the inner ends of the pieces, in
+    /// order (nothing when the motion is certified whole, or not at all).
+    bool free_in_pieces(const std::vector<double>& a, const std::vector<double>& b, std::size_t levels,
+                        std::vector<std::vector<double>>& between);
     /// The budget or the deadline is reached (out_of_budget / timed_out say which).
     bool spent();
 
@@ -56,7 +62,10 @@ private:
 /// Valid postures with the end effector within `tolerance` of `goal`, near q: those that turn only
 /// two joints of q (two_joint_postures), and q projected onto the goal by least-squares steps
 /// (project_to_target), with all joints moving and with only tip-side blocks (from joint k/4, k/2,
-/// 3k/4); sorted by L1 distance from q, duplicates left out. At most `most` (the nearest).
+/// 3k/4); sorted by L1 distance from q, duplicates left out. At most `most` (the nearest). Arms
+/// of 17+ links also get swing postures (issue 22): q with its base turned and its other joints
+/// all bent by one angle, or their angles all scaled by one factor, solved for the goal; the
+/// nearest valid one of each kind is always among those returned.
 std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& checker, const std::vector<double>& q,
                                                     const Vec2& goal, double tolerance, std::size_t most = 16);
 
@@ -72,9 +81,14 @@ struct DirectOptions {
     std::size_t two_piece_goals = 2;
     /// Intermediate postures tried per goal posture (block-wise ones first, then random ones).
     std::size_t intermediates = 8;
+    /// Arms of 17+ links (issue 22): a straight motion to a goal posture that the check gives up
+    /// on for want of queries is certified in 4, then 16, then 64 pieces (3 levels; 0 = whole motions only),
+    /// and a call's budget is eight times max_queries.
+    std::size_t piece_levels = 3;
 };
 
-/// What connect() found: the path [q, g] or [q, m, g], with g on the goal.
+/// What connect() found: the path [q, g] or [q, m, g], with g on the goal (a long arm's straight
+/// motion may come in up to 64 pieces along the line, see DirectOptions::piece_levels).
 struct Connection {
     Path path;
     std::size_t checks = 0, queries = 0;
