@@ -257,3 +257,69 @@ TEST_CASE("plan_many shares the decompositions and gives the plans separate call
     CHECK_THROWS_WITH_AS(planner.plan_many(problem, {{Vec2(100.0, 0.0), std::nullopt}}), doctest::Contains("goals[0]: goal"),
                          ScenarioError);
 }
+
+TEST_CASE("a long arm's goal postures include its swing: the base turned and every other joint bent alike") {
+    // 40 unit links along +x; the goal is the tip of the start with its base turned by 0.5 and
+    // each other joint bent by 0.01 rad (issue 22: the witness's kind of motion).
+    const std::size_t k = 40;
+    Scenario s = arm(k);
+    std::vector<double> swing(k, 0.01);
+    swing[0] = 0.5;
+    s.goal = end_effector(s.robot, swing.data());
+    const CollisionChecker checker(s.workspace, s.robot);
+    const double tolerance = 0.02;
+    const std::vector<std::vector<double>> goals = goal_postures_near(checker, s.start, s.goal, tolerance, 4);
+    REQUIRE(goals.size() <= 4);
+    bool found = false;
+    for (const std::vector<double>& g : goals) {
+        CHECK((end_effector(s.robot, g.data()) - s.goal).norm() <= 0.5 * tolerance);
+        bool alike = std::fabs(g[1]) > 1e-6;
+        for (std::size_t i = 2; i < k; ++i) alike = alike && std::fabs(g[i] - g[1]) <= 1e-12;
+        found = found || alike;
+    }
+    CHECK(found);
+    // The connection is one certified straight motion to a posture on the goal.
+    DirectConnector direct(checker, DirectOptions{});
+    const std::optional<Path> path = direct.connect(s.start, s.goal, tolerance, nullptr);
+    REQUIRE(path);
+    CHECK((end_effector(s.robot, path->back().data()) - s.goal).norm() <= tolerance);
+    CHECK(certified(checker, *path));
+}
+
+TEST_CASE("a straight motion the check gives up on for want of queries is certified in pieces") {
+    const std::size_t k = 40;
+    const Scenario s = arm(k);
+    const CollisionChecker checker(s.workspace, s.robot);
+    std::vector<double> to(k, 0.05);
+    to[0] = 1.0;
+    bool found = false;
+    for (std::size_t budget = 10; budget <= 20480 && !found; budget *= 2) {
+        MotionCheckOptions o;
+        o.max_queries = budget;
+        o.max_probes = 16;
+        if (check_motion(checker, s.start.data(), to.data(), o).status != MotionStatus::budget) continue;
+        MotionTester tester(checker, 0, budget);
+        std::vector<std::vector<double>> between;
+        if (!tester.free_in_pieces(s.start, to, 3, between)) {
+            CHECK(between.empty());
+            continue;
+        }
+        found = true;
+        // 4, 16 or up to 64 pieces along the line, each certified within the one budget.
+        REQUIRE(!between.empty());
+        CHECK(between.size() < 64);
+        Path path{s.start};
+        path.insert(path.end(), between.begin(), between.end());
+        path.push_back(to);
+        for (std::size_t r = 1; r < path.size(); ++r) {
+            CHECK(check_motion(checker, path[r - 1].data(), path[r].data(), o).free());
+            // On the line from the start to `to`, in order.
+            double t = 0.0;
+            for (std::size_t i = 0; i < k; ++i) t = std::max(t, (path[r][i] - s.start[i]) / (to[i] - s.start[i]));
+            double before = 0.0;
+            for (std::size_t i = 0; i < k; ++i) before = std::max(before, (path[r - 1][i] - s.start[i]) / (to[i] - s.start[i]));
+            CHECK(t > before);
+        }
+    }
+    CHECK(found);
+}

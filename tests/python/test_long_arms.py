@@ -60,3 +60,25 @@ def test_a_long_arms_swing_is_one_direct_connection():
     # minutes), the certified check of the motions with a budget far above the planner's.
     assert recheck(s, Path(Q[[0, -1]]), resolution=1.0)[0] == 0
     assert _certified(s, Q)
+
+
+def test_a_crumpled_arm_straightens_along_its_corridor_in_certified_pieces():
+    # corridor-200-7: the chain stalled by IG 8 (its first answers pressed the body onto a wall);
+    # the goal posture with the wave's angles scaled down (the straightening swing) is one
+    # straight motion, which the check certifies in pieces where the whole motion needs 30 times
+    # the one motion's budget. The same plan for 1 and 2 threads, every piece certified.
+    doc = long_corridor_scene(7, 200)
+    s = hgaplan.load_scenario(doc)
+    plans = [hgaplan.plan(doc, seed=1, time_limit=10, threads=t) for t in (1, 2)]
+    plan = plans[0]
+    assert plan.success and plan.method == "direct", plan.reason
+    np.testing.assert_array_equal(plans[0].configurations, plans[1].configurations)
+    Q = plan.configurations
+    assert 3 <= len(Q) <= 65
+    # The pieces lie on one line in joint space, in order.
+    d = Q[-1] - Q[0]
+    t = (Q - Q[0]) @ d / (d @ d)
+    np.testing.assert_allclose(Q, Q[0] + np.outer(t, d), atol=1e-9)
+    assert np.all(np.diff(t) > 0)
+    assert all(check_motion(s, a, b, max_queries=20 * 200)["status"] == "free" for a, b in zip(Q[:-1], Q[1:]))
+    assert recheck(s, Path(Q), resolution=1.0)[0] == 0
