@@ -126,6 +126,10 @@ def test_time_limit_bounds_the_recheck_too(tmp_path):
                 str(tmp_path / "p.json"),
                 "--max-generations",
                 "20",
+                # The chain's failure is the case: a direct connection (a swing of the base and
+                # one bend of the others, issue 22) plans this scene at once.
+                "--direct",
+                "false",
                 "--time-limit",
                 str(limit),
             ],
