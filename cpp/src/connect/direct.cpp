@@ -288,6 +288,9 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
                     m[i] = std::clamp(q[i] + u * (target[i] - q[i]) + sigma * rng.normal(), robot.limits[i].lo,
                                       robot.limits[i].hi);
             }
+            // A block-wise posture equal to q or to the target (the moved joints all on one side
+            // of the split, as a two-joint posture's often are) is the straight motion again.
+            if (m == q || m == target) continue;
             if (checker_.collides(m.data())) continue;
             if (tester.free(q, m) && tester.free(m, target)) return done(Path{q, m, target});
         }
