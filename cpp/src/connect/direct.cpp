@@ -235,9 +235,10 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
     const Robot& robot = checker_.robot();
     const std::size_t k = robot.dof();
     // A long arm's straight motions may be certified in pieces (4, then 16: its check's bound on
-    // the links' sweep grows with the motion's length), from a budget eight times as large.
+    // the links' sweep grows with the motion's length), from a larger budget (piece_queries more).
     const bool long_arm = k >= modal_min_links && options_.piece_levels > 0;
-    const std::size_t budget = long_arm && options_.max_queries > 0 ? 8 * options_.max_queries : options_.max_queries;
+    const std::size_t budget =
+        long_arm && options_.max_queries > 0 ? options_.max_queries + options_.piece_queries : options_.max_queries;
     MotionTester tester(checker_, budget, options_.motion_queries, deadline);
     auto done = [&](std::optional<Path> path) {
         checks_ += tester.checks();

@@ -82,9 +82,13 @@ struct DirectOptions {
     /// Intermediate postures tried per goal posture (block-wise ones first, then random ones).
     std::size_t intermediates = 8;
     /// Arms of 17+ links (issue 22): a straight motion to a goal posture that the check gives up
-    /// on for want of queries is certified in 4, then 16, then 64 pieces (3 levels; 0 = whole motions only),
-    /// and a call's budget is eight times max_queries.
+    /// on for want of queries is certified in 4, then 16, then 64 pieces (3 levels; 0 = whole
+    /// motions only), and a call may spend piece_queries more than max_queries. The extra is one
+    /// number for every arm (what a 200-link corridor's straightening needs, 8 times its call's
+    /// budget): a query's cost grows with the arm, and a failed call of a 1500-link arm at 8 times
+    /// its budget would take seconds.
     std::size_t piece_levels = 3;
+    std::size_t piece_queries = 140000;
 };
 
 /// What connect() found: the path [q, g] or [q, m, g], with g on the goal (a long arm's straight
