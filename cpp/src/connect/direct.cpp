@@ -234,7 +234,7 @@ std::optional<Path> DirectConnector::connect(const std::vector<double>& q, const
                                              Clock::time_point deadline) {
     const Robot& robot = checker_.robot();
     const std::size_t k = robot.dof();
-    // A long arm's straight motions may be certified in pieces (4, then 16: its check's bound on
+    // A long arm's straight motions may be certified in pieces (4, 16, then 64: its check's bound on
     // the links' sweep grows with the motion's length), from a larger budget (piece_queries more).
     const bool long_arm = k >= modal_min_links && options_.piece_levels > 0;
     const std::size_t budget =
