@@ -87,10 +87,12 @@ TEST_CASE("the walk stops at an IG no posture reaches, and says which") {
 }
 
 TEST_CASE("in the planner the walk ends the plan where it succeeds, and the chain plans where it is off") {
+    CHECK_FALSE(PlannerOptions{}.walk);  // off by default
     const Scenario s = example("three_obstacles");
     PlannerOptions o;
     o.genetic.seed = 1;
     o.refine = false;
+    o.walk = true;
     const Plan walked = Planner(o).plan(s);
     REQUIRE_MESSAGE(walked.success, walked.reason);
     // The first direct try does not end this plan; the walk does, without a GA.

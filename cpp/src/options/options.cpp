@@ -227,11 +227,12 @@ std::vector<OptionRecord> make_table() {
             "intermediate posture, from the current posture to a posture on the goal; a certified one ends the plan; "
             "false = the paper's chain along the whole route (our extension, see below)"),
         boolean<Top<&P::walk>>(
-            "walk", "hga with direct: walk the tip's route without a GA before the body-guided chain",
+            "walk", "hga with direct: walk the tip's route without a GA before the body-guided chain (faster, longer paths)",
             "hga with `direct`, after the first direct try: walk the end effector's route without a GA, from IG to IG "
             "by one certified motion to a posture fitted along the route or the nearest valid one on the IG, with a "
-            "direct connection every few IGs; where it gives up, the body-guided chain plans from the start; false = "
-            "the chain at once (our extension, see below)"),
+            "direct connection every few IGs; where it gives up, the body-guided chain plans from the start. Faster in "
+            "gaps and light clutter, but longer refined paths on clutter, so off by default (our extension, see "
+            "below)"),
         boolean<Top<&P::refine>>(
             "refine", "shorten the planned path (certified shortcuts, tightened corners, a nearer goal posture)",
             "after planning, shorten the path: shortcuts over all joints and over blocks of joints, corners tightened, "

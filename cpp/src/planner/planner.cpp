@@ -65,6 +65,29 @@ WalkOptions walk_options(const PlannerOptions& o, std::size_t links) {
     return w;
 }
 
+// Whether every row lies on the segment from the first to the last, in order (a straight motion
+// certified in pieces): each row's offset from the first is t times the whole, t rising.
+bool straight_in_pieces(const Path& path) {
+    const std::size_t k = path.front().size();
+    double whole = 0.0;
+    for (std::size_t i = 0; i < k; ++i) whole += (path.back()[i] - path.front()[i]) * (path.back()[i] - path.front()[i]);
+    if (!(whole > 0.0)) return false;
+    double last_t = 0.0;
+    for (const std::vector<double>& q : path) {
+        double along = 0.0;
+        for (std::size_t i = 0; i < k; ++i) along += (q[i] - path.front()[i]) * (path.back()[i] - path.front()[i]);
+        const double t = along / whole;
+        double off = 0.0;
+        for (std::size_t i = 0; i < k; ++i) {
+            const double e = q[i] - path.front()[i] - t * (path.back()[i] - path.front()[i]);
+            off += e * e;
+        }
+        if (t < last_t || off > 1e-18 * whole) return false;
+        last_t = t;
+    }
+    return true;
+}
+
 Clock::time_point after(Clock::time_point t0, double seconds) {
     if (!std::isfinite(seconds)) return Clock::time_point::max();
     return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -362,8 +385,10 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
     // motions, never longer in total joint change, from the same start to the same goal.
     const Path chain_path = configs;
     // A single straight motion is refined no further: to goal_configuration it is the shortest
-    // path; to a point goal it leads to the nearest valid goal posture the connection found.
-    if (opts.refine && status == PlanStatus::success && configs.size() >= 3) {
+    // path; to a point goal it leads to the nearest valid goal posture the connection found. So is
+    // one certified in collinear pieces (a long arm's direct connection): refinement spent 39 of a
+    // corridor-200 plan's 62 ms on such rows without shortening them.
+    if (opts.refine && status == PlanStatus::success && configs.size() >= 3 && !straight_in_pieces(configs)) {
         const double left = time_limit - seconds_since(t0);
         if (left > 0.0) {
             const Clock::time_point tr = Clock::now();

@@ -31,7 +31,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("--instances", type=int, default=10, help="instances per class of the general suite")
     parser.add_argument("--classes", default=None, help="comma-separated classes of the general suite (default: all)")
     parser.add_argument("--planners", default=",".join(GENERAL_PLANNERS), help="planners of the general suite "
-                        "(hga-tip: hga without body guidance; hga-nowalk: without the route walk)")
+                        "(hga-tip: hga without body guidance; hga-walk: with the route walk)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per planner on the example scenes")
     parser.add_argument("--scaling-seeds", type=int, default=None, help="seeds per planner on the scaling and horn scenes")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per run (every planner)")

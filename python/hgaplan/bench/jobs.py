@@ -197,9 +197,8 @@ def plan_jobs(settings: dict, suites: Sequence[str], have_ompl: bool, bin_dir: O
 #: Planners of the general suite: hga with its defaults against OMPL's best on these scenes, and an
 #: optimising planner (BIT*, for the path quality; it runs to the time limit).
 GENERAL_PLANNERS = ["hga", "rrtconnect", "kpiece1", "prm", "stride", "bitstar"]
-#: hga's variants, for comparison: the tip-only global planner, and the chain right after the first
-#: direct try (no route walk).
-HGA_VARIANTS = {"hga-tip": {"body_guidance": False}, "hga-nowalk": {"walk": False}}
+#: hga's variants, for comparison: the tip-only global planner, and the route walk before the chain.
+HGA_VARIANTS = {"hga-tip": {"body_guidance": False}, "hga-walk": {"walk": True}}
 
 
 def general_jobs(instances: int, seeds: int, limit: float, planners: Sequence[str], have_ompl: bool,

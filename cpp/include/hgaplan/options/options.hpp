@@ -63,10 +63,11 @@ struct PlannerOptions {
     /// method, the chain of GA answers along the whole route.
     bool direct = true;
     /// (walk) hga with direct: before the body-guided chain, walk the tip's route without a GA, from
-    /// IG to IG by the nearest valid posture one certified motion reaches, with a direct
-    /// connection every few IGs (see hgaplan/connect/walk.hpp); the chain plans only where the
-    /// walk gives up. Our extension; false = the chain right after the first direct try.
-    bool walk = true;
+    /// IG to IG by a posture fitted along the route (or the nearest valid one) that one certified
+    /// motion reaches, with a direct connection every few IGs (see hgaplan/connect/walk.hpp); the
+    /// chain plans only where the walk gives up. Our extension, off by default: it is faster in
+    /// gaps and light clutter but its refined paths are longer than the chain's on clutter.
+    bool walk = false;
     /// (refine) After planning, shorten the path (see hgaplan/refine/refine.hpp): shortcuts over
     /// all joints and over blocks of joints, corners tightened, a goal posture nearer the path
     /// when the goal is a point. Every new motion is certified; the L1 joint change never grows.
