@@ -59,6 +59,10 @@ launcher_args() {
     return 0
 }
 export CCACHE_DIR="${CCACHE_DIR:-$ROOT/build/ccache}"
+# The C++ tests use a precompiled header (tests/cpp/CMakeLists.txt): ccache caches such compiles
+# only with these sloppinesses (else a rerun recompiles every test). include_file_mtime/ctime:
+# a fresh clone's headers are younger than ccache's safety margin.
+export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}"
 
 # apt-get, waiting for a lock that someone else's apt or unattended-upgrades holds: dpkg's lock
 # by apt's own timeout, the package lists' lock (apt-get update) by retrying.
@@ -110,21 +114,53 @@ build_package() {
         --config-settings=cmake.build-type=Release "${extra[@]}" "$ROOT"
 }
 
-sanitizer_tests() {
-    # What ctest runs, again with AddressSanitizer + UndefinedBehaviorSanitizer (cmake option
-    # HGAPLAN_SANITIZE): the core, hga_plan and the C++ tests; not the Python module nor hga_ompl,
-    # which ctest does not run. At -O1 (with line tables for the reports' stack traces), which
-    # compiles the CGAL-heavy core in much less time than -O2. Any report aborts its test with
-    # exit code 86, distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
-    if [ "${HGAPLAN_SKIP_SANITIZE:-0}" = 1 ]; then
-        log "sanitizer build skipped (HGAPLAN_SKIP_SANITIZE=1)"
-        return
-    fi
-    log "sanitizer build and ctest (build tree: $SANITIZE_DIR)"
+# The sanitizer build: what ctest runs, again with AddressSanitizer + UndefinedBehaviorSanitizer
+# (cmake option HGAPLAN_SANITIZE): the core, hga_plan and the C++ tests; not the Python module nor
+# hga_ompl, which ctest does not run. At -O1 (with line tables for the reports' stack traces), which
+# compiles the CGAL-heavy core in much less time than -O2. Any report aborts its test with exit
+# code 86, distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
+# It needs only the Debian packages, so the test command starts it in the background (niced, its
+# output in build/sanitize.log) as soon as they are installed: it then uses the cores that pip's
+# downloads, the tail of the release build and ctest leave idle, and the sanitizer-build phase is
+# only the part of it not done by then.
+SANITIZE_PID=""
+SANITIZE_LOG="$ROOT/build/sanitize.log"
+sanitizer_build() {
     cmake -S "$ROOT" -B "$SANITIZE_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHGAPLAN_SANITIZE=ON \
         -DHGAPLAN_BUILD_PYTHON=OFF -DHGAPLAN_BUILD_OMPL=OFF -DHGAPLAN_BUILD_TESTS=ON $(launcher_args) >/dev/null
     cmake --build "$SANITIZE_DIR" -j2
+}
+start_sanitizer_build() {
+    [ "${HGAPLAN_SKIP_SANITIZE:-0}" = 1 ] && return
+    log "sanitizer build started in the background (build tree: $SANITIZE_DIR, output: $SANITIZE_LOG)"
+    mkdir -p "$(dirname "$SANITIZE_LOG")"
+    # In its own process group (job control on for this one command), so that it can be stopped
+    # as a whole.
+    set -m
+    nice -n 10 bash "$ROOT/scripts/dev.sh" sanitizer-build >"$SANITIZE_LOG" 2>&1 </dev/null &
+    SANITIZE_PID=$!
+    set +m
+}
+# On exit (a failed phase) a sanitizer build still running is stopped: its process group only.
+stop_sanitizer_build() {
+    [ -z "$SANITIZE_PID" ] || kill -- "-$SANITIZE_PID" 2>/dev/null || true
+}
+sanitizer_tests() {
+    if [ "${HGAPLAN_SKIP_SANITIZE:-0}" = 1 ]; then
+        log "sanitizer build skipped (HGAPLAN_SKIP_SANITIZE=1)"
+        return
+    fi
+    log "waiting for the sanitizer build"
+    local status=0
+    wait "$SANITIZE_PID" || status=$?
+    SANITIZE_PID=""
+    if [ "$status" -ne 0 ]; then
+        tail -n 60 "$SANITIZE_LOG" >&2
+        log "sanitizer build failed (exit $status; its output: $SANITIZE_LOG)"
+        return "$status"
+    fi
+    tail -n 1 "$SANITIZE_LOG" >&2
     phase "sanitizer-ctest"
     ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=86:detect_stack_use_after_return=1:check_initialization_order=1:strict_string_checks=1 \
     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86 \
@@ -146,9 +182,10 @@ case "$MODE" in
         "$VENV/bin/python" -m hgaplan demo --out "$ROOT/out" "$@"
         ;;
     test)
-        trap print_phases EXIT
+        trap 'stop_sanitizer_build; print_phases' EXIT
         phase install
         install_system_packages
+        start_sanitizer_build
         setup_python
         phase build
         build_package
@@ -163,6 +200,10 @@ case "$MODE" in
         # Over the cores (at most 2: the machines CI runs on have 2). HGAPLAN_PYTEST_WORKERS=1
         # runs in one process.
         PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest -n "${HGAPLAN_PYTEST_WORKERS:-$(workers)}" "$@"
+        ;;
+    sanitizer-build)
+        # The test command's background step (see start_sanitizer_build), not meant to be run alone.
+        sanitizer_build
         ;;
     *)
         echo "usage: bash scripts/dev.sh demo|test [extra arguments]" >&2
