@@ -11,6 +11,7 @@ endif()
 option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${HGAPLAN_PYTHON_DEFAULT})
 option(HGAPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HGAPLAN_WERROR "Treat compiler warnings as errors" OFF)
+option(HGAPLAN_UNITY_BUILD "Compile the executable's and the Python module's sources in batches (faster builds)" ON)
 option(HGAPLAN_BUILD_OMPL "Build hga_ompl, the benchmarks' OMPL peer, when OMPL is found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -22,6 +23,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HgaplanWarnings)
 include(HgaplanInstall)
+include(HgaplanUnity)
 
 # All four come from Debian packages (see README); CGAL 5.5 (Debian 12) and 6.0 (Debian 13) are header-only.
 # CGAL's config resets policies with its own cmake_minimum_required and then looks for Boost, so

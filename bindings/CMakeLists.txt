@@ -8,4 +8,10 @@ target_link_libraries(_core PRIVATE hgaplan::core pybind11::headers)
 target_compile_definitions(_core PRIVATE HGAPLAN_VERSION="${PROJECT_VERSION}")
 set_target_properties(_core PROPERTIES CXX_EXTENSIONS OFF CXX_VISIBILITY_PRESET hidden)
 hgaplan_set_warnings(_core)
+# Every binding source parses pybind11 and its Eigen caster and instantiates much the same pybind11
+# templates: a unity build compiles those once per batch. Two batches of similar cost, one for each
+# core of a 2-core machine.
+hgaplan_unity_groups(_core
+  bindings_a global.cpp scenario.cpp refine.cpp
+  bindings_b planner.cpp collision.cpp module.cpp)
 install(TARGETS _core DESTINATION hgaplan)

@@ -25,6 +25,12 @@ add_executable(hga_plan ${HGAPLAN_APP_SOURCES})
 # CLI11 and nlohmann_json are PRIVATE: only the executable's argument parsing and output use them.
 target_link_libraries(hga_plan PRIVATE hgaplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(hga_plan PROPERTIES CXX_EXTENSIONS OFF)
+# Its sources all parse CLI11 and most nlohmann_json, header-only libraries whose inline functions
+# every translation unit compiles again: a unity build compiles them once per batch. Two batches,
+# so that both cores of a 2-core machine have one.
+hgaplan_unity_groups(hga_plan
+  app_a app/cmd_plan.cpp app/cmd_options.cpp app/hga_plan.cpp
+  app_b app/flags.cpp app/cmd_decompose.cpp app/cmd_check.cpp)
 hgaplan_set_warnings(hga_plan)
 
 hgaplan_install_program(hga_plan)
