@@ -12,6 +12,7 @@ option(HGAPLAN_BUILD_PYTHON "Build the pybind11 module hgaplan._core" ${HGAPLAN_
 option(HGAPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HGAPLAN_WERROR "Treat compiler warnings as errors" OFF)
 option(HGAPLAN_UNITY_BUILD "Compile the executable's and the Python module's sources in batches (faster builds)" ON)
+option(HGAPLAN_TEST_PCH "One precompiled header for the C++ tests (faster builds)" ON)
 option(HGAPLAN_BUILD_OMPL "Build hga_ompl, the benchmarks' OMPL peer, when OMPL is found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -3,14 +3,41 @@ add_library(hgaplan_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(hgaplan_doctest_main PUBLIC doctest::doctest)
 target_compile_features(hgaplan_doctest_main PUBLIC cxx_std_17)
 
+# hgaplan_test_settings(<target>): what every test's sources are compiled with.
+function(hgaplan_test_settings target)
+  target_link_libraries(${target} PRIVATE hgaplan::core doctest::doctest)
+  target_compile_definitions(${target} PRIVATE HGAPLAN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                                               HGAPLAN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  # Without -fPIE, which CMake would pass to the executables but not to the precompiled header's
+  # object library (-fPIC there), making the header unusable: the compiler's default (PIE on Debian).
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE OFF)
+  hgaplan_set_warnings(${target})
+endfunction()
+
+# One precompiled header for every test executable: doctest, Eigen's core and the standard headers
+# most tests include, parsed once instead of once per test. It is compiled by an object library of
+# one empty source with the tests' own settings (REUSE_FROM needs identical flags), which depends on
+# nothing being linked: the tests' compiles can then run beside the core's (a test executable as
+# its owner would make every other test wait for that executable's link, i.e. the whole core).
+# System headers only, so a change to the project's headers does not rebuild it. ccache caches
+# such compiles only with CCACHE_SLOPPINESS=pch_defines,time_macros (scripts/dev.sh sets it).
+# HGAPLAN_TEST_PCH=OFF turns it off.
+if(HGAPLAN_TEST_PCH)
+  file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp"
+       CONTENT "// The owner of the C++ tests' precompiled header (tests/cpp/CMakeLists.txt).\n")
+  add_library(hgaplan_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp")
+  hgaplan_test_settings(hgaplan_test_pch)
+  target_precompile_headers(hgaplan_test_pch PRIVATE <doctest/doctest.h> <Eigen/Core> <algorithm> <cmath>
+                            <cstdint> <cstring> <random> <set> <string> <vector>)
+endif()
+
 # hgaplan_add_test(<name> <source>): the project's one way to register a C++ test.
 function(hgaplan_add_test name source)
   add_executable(${name} ${source} $<TARGET_OBJECTS:hgaplan_doctest_main>)
-  target_link_libraries(${name} PRIVATE hgaplan::core doctest::doctest)
-  target_compile_definitions(${name} PRIVATE HGAPLAN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-                                             HGAPLAN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  set_target_properties(${name} PROPERTIES CXX_EXTENSIONS OFF)
-  hgaplan_set_warnings(${name})
+  hgaplan_test_settings(${name})
+  if(HGAPLAN_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM hgaplan_test_pch)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
