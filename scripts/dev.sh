@@ -109,7 +109,11 @@ build_package() {
     log "building and installing hgaplan (build tree: $BUILD_DIR)"
     local extra=()
     command -v ccache >/dev/null 2>&1 && extra+=(--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps \
+    # With the sanitizer build running beside it, one compile job per core (ninja's default is the
+    # cores + 2), so that the two builds together do not crowd the machine's memory.
+    local jobs=()
+    [ -z "$SANITIZE_PID" ] || jobs=(env "CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc 2>/dev/null || echo 2)}")
+    "${jobs[@]}" "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps \
         --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.HGAPLAN_BUILD_TESTS=ON \
         --config-settings=cmake.build-type=Release "${extra[@]}" "$ROOT"
 }
@@ -119,10 +123,11 @@ build_package() {
 # hga_ompl, which ctest does not run. At -O1 (with line tables for the reports' stack traces), which
 # compiles the CGAL-heavy core in much less time than -O2. Any report aborts its test with exit
 # code 86, distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
-# It needs only the Debian packages, so the test command starts it in the background (niced, its
-# output in build/sanitize.log) as soon as they are installed: it then uses the cores that pip's
-# downloads, the tail of the release build and ctest leave idle, and the sanitizer-build phase is
-# only the part of it not done by then.
+# It needs only the Debian packages, so the test command starts it in the background (its output in
+# build/sanitize.log) as soon as they are installed: it then uses the cores that pip's downloads,
+# the tail of the release build and ctest leave idle, and the sanitizer-build phase is only the part
+# of it not done by then. Not niced: on a quiet machine that would change only which build goes
+# first (everything after ctest waits for both), on a shared one it would hand our cores to others.
 SANITIZE_PID=""
 SANITIZE_LOG="$ROOT/build/sanitize.log"
 sanitizer_build() {
@@ -138,7 +143,7 @@ start_sanitizer_build() {
     # In its own process group (job control on for this one command), so that it can be stopped
     # as a whole.
     set -m
-    nice -n 10 bash "$ROOT/scripts/dev.sh" sanitizer-build >"$SANITIZE_LOG" 2>&1 </dev/null &
+    bash "$ROOT/scripts/dev.sh" sanitizer-build >"$SANITIZE_LOG" 2>&1 </dev/null &
     SANITIZE_PID=$!
     set +m
 }
