@@ -12,12 +12,15 @@
 #include "hgaplan/refine/refine.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include "certified_path.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <string>
 
 using namespace hgaplan;
+using hgaplan::testing::certified;
 
 namespace {
 
@@ -39,15 +42,6 @@ Scenario arm(std::size_t k, const std::string& obstacles = "[]", const std::stri
     return parse_scenario(R"({"name": "arm", "workspace": {"bounds": [)" + std::to_string(-b) + ", " + std::to_string(-b) +
                           ", " + std::to_string(b) + ", " + std::to_string(b) + R"(]}, "obstacles": )" + obstacles +
                           R"(, "robot": {"links": )" + links + R"(}, "start": )" + start + R"(, "goal": )" + g + "}");
-}
-
-bool certified(const CollisionChecker& checker, const Path& path) {
-    MotionScratch scratch;
-    for (std::size_t r = 0; r < path.size(); ++r)
-        if (checker.collides(path[r].data())) return false;
-    for (std::size_t r = 1; r < path.size(); ++r)
-        if (!check_motion(checker, path[r - 1].data(), path[r].data(), MotionCheckOptions{}, &scratch).free()) return false;
-    return true;
 }
 
 // The planner's chain on an example, without the extensions that already shorten it.

@@ -10,11 +10,14 @@
 #include "hgaplan/planner/planner.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
+#include "certified_path.hpp"
+
 #include <doctest/doctest.h>
 
 #include <string>
 
 using namespace hgaplan;
+using hgaplan::testing::certified;
 
 namespace {
 
@@ -26,15 +29,6 @@ Scenario square_scene(const std::string& square = R"({"vertices": [[3.5, 1.0], [
     return parse_scenario(R"({"name": "walk", "workspace": {"bounds": [-7, -7, 7, 7]},
         "obstacles": [)" + square + R"(], "robot": {"links": [1, 1, 1, 1, 1, 1]},
         "start": [0, 0, 0, 0, 0, 0], "goal": [0.5, 5.0]})");
-}
-
-bool certified(const CollisionChecker& checker, const Path& path) {
-    MotionScratch scratch;
-    for (std::size_t r = 0; r < path.size(); ++r)
-        if (checker.collides(path[r].data())) return false;
-    for (std::size_t r = 1; r < path.size(); ++r)
-        if (!check_motion(checker, path[r - 1].data(), path[r].data(), MotionCheckOptions{}, &scratch).free()) return false;
-    return true;
 }
 
 }  // namespace
