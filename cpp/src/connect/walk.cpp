@@ -35,6 +35,7 @@ Walk walk_route(const CollisionChecker& checker, const std::vector<double>& star
         if (!path) return false;
         walk.path.insert(walk.path.end(), path->begin() + 1, path->end());
         walk.connection_rows = path->size() - 1;
+        walk.goals_reached = goals.size();
         return true;
     };
     const std::size_t n = goals.size();
@@ -69,30 +70,16 @@ Walk walk_route(const CollisionChecker& checker, const std::vector<double>& star
     for (std::size_t i = 0; i < walked; ++i) {
         if (tester.spent()) return finish(false, "out of budget at IG " + std::to_string(i + 1));
         std::optional<std::vector<double>> next = step(walk.path.back(), i);
-        const bool moved = next.has_value();
-        if (moved) walk.path.push_back(std::move(*next));
-        if (!moved) {
-            // Stuck: near the goal a direct connection often still joins it (two pieces round
-            // what blocks the next IG).
-            if (connected()) {
-                walk.goals_reached = n;
-                return finish(true, {});
-            }
-            return finish(false, "no free motion onto IG " + std::to_string(i + 1));
-        }
+        // Stuck: near the goal a direct connection often still joins it (two pieces round what
+        // blocks the next IG).
+        if (!next) return connected() ? finish(true, {}) : finish(false, "no free motion onto IG " + std::to_string(i + 1));
+        walk.path.push_back(std::move(*next));
         walk.goal_of_row.push_back(i);
         walk.goals_reached = i + 1;
         if (i + 1 == n) return finish(true, {});
-        if (options.connect_every > 0 && (i + 1) % options.connect_every == 0 && connected()) {
-            walk.goals_reached = n;
-            return finish(true, {});
-        }
+        if (options.connect_every > 0 && (i + 1) % options.connect_every == 0 && connected()) return finish(true, {});
     }
-    if (connected()) {
-        walk.goals_reached = n;
-        return finish(true, {});
-    }
-    return finish(false, "no direct connection to goal_configuration");
+    return connected() ? finish(true, {}) : finish(false, "no direct connection to goal_configuration");
 }
 
 }  // namespace hgaplan

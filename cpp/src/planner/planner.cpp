@@ -69,17 +69,21 @@ WalkOptions walk_options(const PlannerOptions& o, std::size_t links) {
 // certified in pieces): each row's offset from the first is t times the whole, t rising.
 bool straight_in_pieces(const Path& path) {
     const std::size_t k = path.front().size();
+    std::vector<double> d(k);
     double whole = 0.0;
-    for (std::size_t i = 0; i < k; ++i) whole += (path.back()[i] - path.front()[i]) * (path.back()[i] - path.front()[i]);
+    for (std::size_t i = 0; i < k; ++i) {
+        d[i] = path.back()[i] - path.front()[i];
+        whole += d[i] * d[i];
+    }
     if (!(whole > 0.0)) return false;
     double last_t = 0.0;
     for (const std::vector<double>& q : path) {
         double along = 0.0;
-        for (std::size_t i = 0; i < k; ++i) along += (q[i] - path.front()[i]) * (path.back()[i] - path.front()[i]);
+        for (std::size_t i = 0; i < k; ++i) along += (q[i] - path.front()[i]) * d[i];
         const double t = along / whole;
         double off = 0.0;
         for (std::size_t i = 0; i < k; ++i) {
-            const double e = q[i] - path.front()[i] - t * (path.back()[i] - path.front()[i]);
+            const double e = q[i] - path.front()[i] - t * d[i];
             off += e * e;
         }
         if (t < last_t || off > 1e-18 * whole) return false;
@@ -180,6 +184,17 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         progress.elapsed = seconds_since(t0);
         control.progress(progress);
     };
+    // Progress: the goal (the last IG) is reached by a direct connection ending in `last`, from
+    // the chain or from the walk.
+    auto report_connection = [&](const std::vector<double>& last) {
+        progress.goal_index = progress.goal_count > 0 ? progress.goal_count - 1 : 0;
+        progress.reached = progress.best_valid = true;
+        progress.best_distance = (end_effector(robot, last.data()) - scenario.goal).norm();
+        progress.generation = 0;
+        progress.connected = true;
+        report(Progress::Event::goal_finished);
+        progress.connected = false;
+    };
 
     std::string reason;
     PlanStatus status = PlanStatus::success;
@@ -243,13 +258,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
             progress.best_distance = stats.distance;
             report(Progress::Event::goal_finished);
         }
-        if (walk.connection_rows > 0) {
-            progress.goal_index = progress.goal_count > 0 ? progress.goal_count - 1 : 0;
-            progress.best_distance = (end_effector(robot, configs.back().data()) - scenario.goal).norm();
-            progress.connected = true;
-            report(Progress::Event::goal_finished);
-            progress.connected = false;
-        }
+        if (walk.connection_rows > 0) report_connection(configs.back());
         plan.intermediate_goals = std::move(goals);
     } else if (!global.found()) {
         status = PlanStatus::no_route;
@@ -282,17 +291,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         if (opts.direct && stuck.empty()) {
             hooks.finish = [&](const std::vector<double>& from, std::size_t) {
                 std::optional<Path> path = direct.connect(from, scenario.goal, tolerance, given, direct_attempts++, deadline);
-                if (path) {
-                    // Progress: the goal (the last IG) is reached, by the connection.
-                    progress.goal_index = progress.goal_count > 0 ? progress.goal_count - 1 : 0;
-                    progress.reached = true;
-                    progress.best_distance = (end_effector(robot, path->back().data()) - scenario.goal).norm();
-                    progress.best_valid = true;
-                    progress.generation = 0;
-                    progress.connected = true;
-                    report(Progress::Event::goal_finished);
-                    progress.connected = false;
-                }
+                if (path) report_connection(path->back());
                 return path;
             };
         }
