@@ -44,8 +44,8 @@ Walk walk_route(const CollisionChecker& checker, const std::vector<double>& star
     // Onto IG i from q: the postures fitted along its backbone (both bends of the slack, the
     // nearer in L1 first), then, only when no fit is reached, the nearest valid postures on it
     // (goal_postures_near). The fits first: the nearest postures alone let the body knot where the
-    // tip turns, until no motion leaves it (measured on clutter-6, gap and clutter-16: the walk
-    // then planned 3, 2 and 3 instances of 10; with the fits first, 3, 8 and 7).
+    // tip turns, until no motion leaves it (in a scratch build of that order the walk planned far
+    // fewer runs of the gap class).
     auto step = [&](const std::vector<double>& q, std::size_t i) -> std::optional<std::vector<double>> {
         if (i < backbones.size() && backbones[i].size() >= 2) {
             std::vector<std::vector<double>> fits;
