@@ -259,10 +259,18 @@ def test_in_chromium_a_timed_plan_is_shown_at_its_time_with_a_velocity_plot(scen
 @needs_chromium
 def test_in_chromium_a_timed_plan_plays_in_real_time(scene, timed, tmp_path):
     page = plotting.save_plan_html(scene, timed, tmp_path / "play.html")
-    dom = _dom_state(tmp_path, page, "#time=0&play=1", "--virtual-time-budget=1500")
-    state = _state(dom, 0)
+    # Headless chromium makes animation frames on the wall clock, while the virtual budget can
+    # pass sooner: on a loaded machine a page can be dumped before its second frame. Playing
+    # starts at once (the state says so); the frames' timing is checked on the first try that got
+    # frames, with longer budgets, all within the trajectory's 7.6 s.
+    for budget in (1500, 3000, 6000):
+        state = _state(_dom_state(tmp_path, page, "#time=0&play=1", f"--virtual-time-budget={budget}"), 0)
+        assert state["playing"] is True and state["time"] < timed.duration
+        if state.get("played_for", 0) > 0:
+            break
+    else:
+        pytest.fail("three page loads drew no animation frame after play began")
     # Played for a while on the page's clock, one second of the trajectory per second of it.
-    assert state["playing"] is True and state["played_for"] > 0
     assert abs(state["time"] - state["played_from"] - state["played_for"]) < 1e-9
     expected = np.array([np.interp(state["time"], timed.times, timed.positions[:, j]) for j in range(6)])
     np.testing.assert_allclose(state["configuration"], expected, rtol=0, atol=1e-12)

@@ -371,6 +371,7 @@ function makePanel(panel, index) {
     if (end <= 0) return;
     if (t >= end) setFrame(0);
     playing = true; last = null; began = null; play.textContent = "pause";
+    draw();  // the state says "playing" at once, before the first animation frame comes
     requestAnimationFrame(step);
   }
   function stop() { playing = false; play.textContent = "play"; }
