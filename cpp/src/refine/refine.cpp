@@ -58,13 +58,44 @@ PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
 
 bool PathRefiner::spent() {
     if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
-    const bool spent = tester_->spent();
+    bool spent = tester_->spent();
     stats_.out_of_budget = tester_->out_of_budget();
     stats_.timed_out = tester_->timed_out();
+    // The tester counts its certificates' queries; the samples that rejected motions before
+    // them count against the same budget.
+    if (!spent && *options_.max_queries > 0 && tester_->queries() + sample_queries_ >= *options_.max_queries) {
+        stats_.out_of_budget = true;
+        spent = true;
+    }
     return spent;
 }
 
-bool PathRefiner::motion_free(const std::vector<double>& a, const std::vector<double>& b) {
+bool PathRefiner::rejected_by_samples(const std::vector<double>& a, const std::vector<double>& b) {
+    // How far the tip can move (each joint's change times the length beyond it), in shortest
+    // links: a motion that sweeps less is left to the certificate's own samples.
+    const Robot& robot = checker_.robot();
+    const std::size_t k = robot.dof();
+    double beyond = 0.0, sweep = 0.0;
+    for (std::size_t i = k; i-- > 0;) {
+        beyond += robot.links[i];
+        sweep += std::abs(b[i] - a[i]) * beyond;
+    }
+    const double links = sweep / robot.shortest_link();
+    const std::size_t samples = links < 1.0 ? 0 : links < 4.0 ? 3 : 7;
+    sample_.resize(k);
+    for (std::size_t n = 1; n <= samples; ++n) {
+        // The van der Corput sequence: 1/2, 1/4, 3/4, 1/8, 3/8, 5/8, 7/8.
+        double t = 0.0, f = 0.5;
+        for (std::size_t m = n; m; m >>= 1, f *= 0.5)
+            if (m & 1) t += f;
+        for (std::size_t i = 0; i < k; ++i) sample_[i] = a[i] + t * (b[i] - a[i]);
+        ++sample_queries_;
+        if (checker_.collides(sample_.data())) return true;
+    }
+    return false;
+}
+
+bool PathRefiner::motion_free(const std::vector<double>& a, const std::vector<double>& b, bool sampled) {
     if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
     // Rows that did not change from one round to the next are offered the same motions again
     // (the farthest span that failed, the goal postures that collided): each is checked once.
@@ -72,11 +103,27 @@ bool PathRefiner::motion_free(const std::vector<double>& a, const std::vector<do
     key.insert(key.end(), b.begin(), b.end());
     const auto known = checked_.find(key);
     if (known != checked_.end()) return known->second;
-    const bool free = tester_->free(a, b);
+    const bool free = (sampled || !rejected_by_samples(a, b)) && tester_->free(a, b);
     checked_.emplace(std::move(key), free);
     stats_.motion_checks = tester_->checks();
-    stats_.queries = tester_->queries();
+    stats_.queries = tester_->queries() + sample_queries_;
     return free;
+}
+
+bool PathRefiner::window_free(const Path& window) {
+    // The cheap tests first, over the whole window: its new inner rows, then samples along each
+    // motion. Any of them that fails rejects the window, so the certificates come last, when the
+    // window is likely free (checked motion by motion, a collision in the last motion would
+    // follow certificates of all the others).
+    for (std::size_t m = 1; m + 1 < window.size(); ++m) {
+        ++sample_queries_;
+        if (checker_.collides(window[m].data())) return false;
+    }
+    for (std::size_t m = 1; m < window.size(); ++m)
+        if (rejected_by_samples(window[m - 1], window[m])) return false;
+    for (std::size_t m = 1; m < window.size(); ++m)
+        if (spent() || !motion_free(window[m - 1], window[m], true)) return false;
+    return true;
 }
 
 std::string PathRefiner::validate_path(const Path& path) const {
@@ -115,25 +162,44 @@ std::string PathRefiner::validate_path(const Path& path) const {
 bool PathRefiner::reduce_vertices(Path& path) {
     if (path.size() < 3) return false;
     bool changed = false;
-    // A dense path (the chain has a row per IG) first loses every row whose neighbours one short
-    // motion joins, sweep after sweep: short motions near certified ones are cheap to check and
-    // mostly free, where the far spans below would be long and mostly collide.
-    while (path.size() > 16 && !spent()) {
+    // A dense path (the chain has a row per IG) first loses the rows that short motions skip:
+    // from each kept row, spans of 2, 4, 8, ... rows while they are free, then bisection between
+    // the longest free span and the shortest one that was not (a gallop). A run of m rows that
+    // can go costs O(log m) checks, where dropping one row at a time cost m checks of growing
+    // length; short motions near certified ones are cheap to check and mostly free, where the
+    // far spans below would be long and mostly collide.
+    if (path.size() > 16) {
+        const std::size_t n = path.size() - 1;
         Path out{path[0]};
-        for (std::size_t r = 1; r < path.size(); ++r) {
-            if (r + 1 < path.size() && !spent()) {
+        std::size_t i = 0;
+        while (i < n && !spent()) {
+            std::size_t good = i + 1, bad = n + 1;
+            for (std::size_t span = 2; good < n && !spent(); span *= 2) {
+                const std::size_t j = std::min(i + span, n);
                 ++stats_.attempts;
-                if (motion_free(out.back(), path[r + 1])) {
+                if (!motion_free(path[i], path[j])) {
+                    bad = j;
+                    break;
+                }
+                ++stats_.accepted;
+                good = j;
+            }
+            while (bad <= n && bad - good > 1 && !spent()) {
+                const std::size_t mid = good + (bad - good) / 2;
+                ++stats_.attempts;
+                if (motion_free(path[i], path[mid])) {
                     ++stats_.accepted;
-                    continue;  // row r dropped
+                    good = mid;
+                } else {
+                    bad = mid;
                 }
             }
-            out.push_back(path[r]);
+            changed = changed || good > i + 1;
+            out.push_back(path[good]);
+            i = good;
         }
-        const bool dropped = out.size() < path.size();
+        for (std::size_t r = i + 1; r <= n; ++r) out.push_back(path[r]);  // the budget ended it
         path = std::move(out);
-        changed = changed || dropped;
-        if (!dropped) break;
     }
     // Then the farthest later row one motion reaches from each kept row, tried far first with
     // halving spans: a greedy string-pulling in joint space. Dropping rows never lengthens the
@@ -179,7 +245,7 @@ bool PathRefiner::tighten_corners(Path& path) {
                 joint_distance_l1(a.data(), moved.data(), k) + joint_distance_l1(moved.data(), c.data(), k);
             if (!(before - after > min_gain * scale)) break;
             ++stats_.attempts;
-            if (motion_free(a, moved) && motion_free(moved, c)) {
+            if (window_free({a, moved, c})) {
                 q = moved;
                 ++stats_.accepted;
                 changed = true;
@@ -248,9 +314,7 @@ bool PathRefiner::partial_shortcuts(Path& path, std::size_t attempts) {
             after += joint_distance_l1(window[m - 1].data(), window[m].data(), k);
         if (!(total - after > min_gain * std::max(total_joint_change(path), 1e-300))) continue;
         ++stats_.attempts;
-        bool free = true;
-        for (std::size_t m = 1; m < window.size() && free; ++m) free = motion_free(window[m - 1], window[m]);
-        if (!free) continue;
+        if (!window_free(window)) continue;
         for (std::size_t m = 1; m + 1 < window.size(); ++m) path[i + m] = window[m];
         ++stats_.accepted;
         changed = true;
@@ -347,6 +411,7 @@ RefineResult PathRefiner::refine(const Path& input) {
     stats_ = RefineStats{};
     near_goal_.clear();
     checked_.clear();
+    sample_queries_ = 0;
     tester_.emplace(checker_, *options_.max_queries, options_.motion_queries,
                     std::isfinite(options_.time_limit)
                         ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_limit))

@@ -126,7 +126,14 @@ public:
 
 private:
     // The certified check of one candidate motion, and the budget (counted in stats_).
-    bool motion_free(const std::vector<double>& a, const std::vector<double>& b);
+    // `sampled`: rejected_by_samples has passed it already.
+    bool motion_free(const std::vector<double>& a, const std::vector<double>& b, bool sampled = false);
+    // Whether every motion of a window of rows is certified free (its first row valid): its inner
+    // rows and samples along its motions tested first.
+    bool window_free(const Path& window);
+    // Fast rejection before the certificate: a few configurations along a long motion tested
+    // alone (true: one collides, so the motion does; each counts as a query).
+    bool rejected_by_samples(const std::vector<double>& a, const std::vector<double>& b);
     bool spent();
 
     const CollisionChecker& checker_;
@@ -135,7 +142,8 @@ private:
     Rng rng_;
     // Made anew by refine() with its deadline; the operations called alone use one without.
     std::optional<MotionTester> tester_;
-    std::vector<double> xy_;
+    std::vector<double> xy_, sample_;
+    std::size_t sample_queries_ = 0;
     // better_goal's goal postures near each row it looked at, by the row's angles: most rows
     // stay as they are from one round to the next, and the projections cost more than the checks.
     std::map<std::vector<double>, std::vector<std::vector<double>>> near_goal_;
