@@ -161,49 +161,13 @@ std::string PathRefiner::validate_path(const Path& path) const {
 
 bool PathRefiner::reduce_vertices(Path& path) {
     if (path.size() < 3) return false;
-    bool changed = false;
-    // A dense path (the chain has a row per IG) first loses the rows that short motions skip:
-    // from each kept row, spans of 2, 4, 8, ... rows while they are free, then bisection between
-    // the longest free span and the shortest one that was not (a gallop). A run of m rows that
-    // can go costs O(log m) checks, where dropping one row at a time cost m checks of growing
-    // length; short motions near certified ones are cheap to check and mostly free, where the
-    // far spans below would be long and mostly collide.
-    if (path.size() > 16) {
-        const std::size_t n = path.size() - 1;
-        Path out{path[0]};
-        std::size_t i = 0;
-        while (i < n && !spent()) {
-            std::size_t good = i + 1, bad = n + 1;
-            for (std::size_t span = 2; good < n && !spent(); span *= 2) {
-                const std::size_t j = std::min(i + span, n);
-                ++stats_.attempts;
-                if (!motion_free(path[i], path[j])) {
-                    bad = j;
-                    break;
-                }
-                ++stats_.accepted;
-                good = j;
-            }
-            while (bad <= n && bad - good > 1 && !spent()) {
-                const std::size_t mid = good + (bad - good) / 2;
-                ++stats_.attempts;
-                if (motion_free(path[i], path[mid])) {
-                    ++stats_.accepted;
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-            changed = changed || good > i + 1;
-            out.push_back(path[good]);
-            i = good;
-        }
-        for (std::size_t r = i + 1; r <= n; ++r) out.push_back(path[r]);  // the budget ended it
-        path = std::move(out);
-    }
-    // Then the farthest later row one motion reaches from each kept row, tried far first with
-    // halving spans: a greedy string-pulling in joint space. Dropping rows never lengthens the
-    // path (the straight motion is the shortest in L1 between its ends).
+    // The farthest later row one motion reaches from each kept row, tried far first with halving
+    // spans: a greedy string-pulling in joint space. Dropping rows never lengthens the path (the
+    // straight motion is the shortest in L1 between its ends). Far spans mostly collide, and
+    // motion_free's samples reject most of them for a few configuration tests: on the chain's
+    // dense paths this costs less, and leaves shorter paths after the rounds, than first dropping
+    // the rows that short motions skip (sweeps of one row at a time, or a gallop of doubling
+    // spans, both measured with benchmarks/bench_refine_budget.py).
     const std::size_t n = path.size() - 1;
     Path out{path[0]};
     bool pulled = false;
@@ -222,7 +186,7 @@ bool PathRefiner::reduce_vertices(Path& path) {
         i = next;
     }
     if (pulled) path = std::move(out);
-    return changed || pulled;
+    return pulled;
 }
 
 bool PathRefiner::tighten_corners(Path& path) {
@@ -322,7 +286,7 @@ bool PathRefiner::partial_shortcuts(Path& path, std::size_t attempts) {
     return changed;
 }
 
-bool PathRefiner::better_goal(Path& path) {
+bool PathRefiner::better_goal(Path& path, bool project) {
     if (!options_.goal || path.size() < 2) return false;
     const Robot& robot = checker_.robot();
     const std::size_t k = robot.dof();
@@ -354,11 +318,18 @@ bool PathRefiner::better_goal(Path& path) {
         const double d = (end_effector(robot, path[r].data()) - *options_.goal).norm();
         if (!(length - (prefix[r] + d / robot.reach()) > min_gain * length)) continue;
         auto cached = near_goal_.find(path[r]);
-        if (cached == near_goal_.end())
+        if (cached == near_goal_.end() && !project) {
+            // A row the earlier rounds moved: the goal postures found so far, not new projections.
+            for (const std::vector<double>& g : goal_pool_) consider(r, g);
+            continue;
+        }
+        if (cached == near_goal_.end()) {
             cached = near_goal_
                          .emplace(path[r], goal_postures_near(checker_, path[r], *options_.goal,
                                                               options_.goal_tolerance, 8))
                          .first;
+            goal_pool_.insert(goal_pool_.end(), cached->second.begin(), cached->second.end());
+        }
         for (const std::vector<double>& g : cached->second) consider(r, g);
     }
     ProjectionOptions po;
@@ -410,6 +381,7 @@ RefineResult PathRefiner::refine(const Path& input) {
     const Clock::time_point t0 = Clock::now();
     stats_ = RefineStats{};
     near_goal_.clear();
+    goal_pool_.clear();
     checked_.clear();
     sample_queries_ = 0;
     tester_.emplace(checker_, *options_.max_queries, options_.motion_queries,
@@ -435,7 +407,7 @@ RefineResult PathRefiner::refine(const Path& input) {
                 8, static_cast<std::size_t>(options_.shortcuts_per_waypoint * static_cast<double>(path.size())));
             changed = partial_shortcuts(path, attempts) || changed;
             changed = reduce_vertices(path) || changed;
-            changed = better_goal(path) || changed;
+            changed = better_goal(path, false) || changed;
             // Rounds that shorten the path by less than 1% are not worth their checks (after the
             // first three, which do most of the work).
             if (changed && round >= 2 && total_joint_change(path) > (1.0 - min_round_gain) * start_length) break;

@@ -119,7 +119,10 @@ public:
     bool reduce_vertices(Path& path);
     bool tighten_corners(Path& path);
     bool partial_shortcuts(Path& path, std::size_t attempts);
-    bool better_goal(Path& path);
+    /// `project` false: rows not seen before are offered the goal postures found so far instead
+    /// of projections of their own (the rounds: each moves most rows a little, and a projection
+    /// costs more than the checks).
+    bool better_goal(Path& path, bool project = true);
     bool subdivide(Path& path);
 
     const RefineStats& stats() const { return stats_; }
@@ -147,6 +150,8 @@ private:
     // better_goal's goal postures near each row it looked at, by the row's angles: most rows
     // stay as they are from one round to the next, and the projections cost more than the checks.
     std::map<std::vector<double>, std::vector<std::vector<double>>> near_goal_;
+    // Every goal posture those projections found, in the order found.
+    std::vector<std::vector<double>> goal_pool_;
     // Motions checked so far (both ends' angles, a then b) and whether they were free.
     std::map<std::vector<double>, bool> checked_;
 };
