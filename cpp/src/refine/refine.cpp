@@ -18,9 +18,6 @@ using Clock = std::chrono::steady_clock;
 // the rounding of the sums decides, and a refinement could trade equal lengths forever.
 constexpr double min_gain = 1e-9;
 
-// A round that shortens the path by less than this share ends the refinement.
-constexpr double min_round_gain = 0.01;
-
 // The stream of the refiner, apart from every stream of the GA (which derive from the master
 // seed with small first positions).
 constexpr std::uint64_t refine_stream = 0x726566696e65ULL;  // "refine"
@@ -408,9 +405,9 @@ RefineResult PathRefiner::refine(const Path& input) {
             changed = partial_shortcuts(path, attempts) || changed;
             changed = reduce_vertices(path) || changed;
             changed = better_goal(path, false) || changed;
-            // Rounds that shorten the path by less than 1% are not worth their checks (after the
-            // first three, which do most of the work).
-            if (changed && round >= 2 && total_joint_change(path) > (1.0 - min_round_gain) * start_length) break;
+            // Rounds that shorten the path by less than round_gain are not worth their checks
+            // (after the first three, which do most of the work).
+            if (changed && round >= 2 && total_joint_change(path) > (1.0 - options_.round_gain) * start_length) break;
             if (changed) {
                 subdivided = false;
                 continue;

@@ -61,10 +61,15 @@ struct RefineOptions {
     std::size_t queries_cap = 150000;
     /// Most queries one candidate motion may spend; a motion that needs more counts as not free.
     std::size_t motion_queries = 4000;
-    /// Rounds of all operations at most; a round that changes nothing ends the refinement.
+    /// Rounds of all operations at most; a round that changes nothing ends the refinement, and
+    /// so does one (after the third) that shortens the path by less than round_gain of its L1.
+    /// The values are measured (benchmarks/bench_refine_budget.py: against 1% and 2 shortcuts a
+    /// configuration, total joint change geomean 0.93x to 0.96x on clutter at 6 to 16 links, the
+    /// gaps and the horn, for 1.2x to 1.5x the queries).
     std::size_t max_rounds = 12;
+    double round_gain = 0.002;
     /// Partial shortcuts tried per round, per configuration of the path (at least 8 a round).
-    double shortcuts_per_waypoint = 2.0;
+    double shortcuts_per_waypoint = 4.0;
     /// A point goal (no goal_configuration): the last configuration may be replaced by another
     /// posture with the end effector within goal_tolerance of it. Unset: the last configuration
     /// stays exactly as it is.
