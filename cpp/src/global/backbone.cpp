@@ -69,8 +69,9 @@ bool extend_channel(const Decomposition& d, const std::vector<std::vector<int>>&
         for (auto it = links.rbegin(); it != links.rend(); ++it) c.cross(d, *it);
     };
     bool ok = true;
-    std::function<void(const Vec2&, int, const Vec2&, int, int)> walk = [&](const Vec2& a, int ra, const Vec2& b, int rb,
-                                                                             int depth) {
+    // Recursive through a plain function pointer's worth of state (a std::function of this
+    // lambda allocated on every call, and the body route's search calls this thousands of times).
+    auto walk = [&](auto&& self, const Vec2& a, int ra, const Vec2& b, int rb, int depth) -> void {
         if (!ok || ra == rb) return;
         for (int l : region_links[ra]) {
             const RegionEdge& e = d.edges[l];
@@ -91,12 +92,12 @@ bool extend_channel(const Decomposition& d, const std::vector<std::vector<int>>&
             ok = false;
             return;
         }
-        walk(a, ra, m, rm, depth + 1);
-        walk(m, rm, b, rb, depth + 1);
+        self(self, a, ra, m, rm, depth + 1);
+        self(self, m, rm, b, rb, depth + 1);
     };
     const int rq = d.locate(q);
     if (rq < 0) return false;
-    walk(p, c.region(), q, rq, 0);
+    walk(walk, p, c.region(), q, rq, 0);
     if (ok && c.region() != rq) bridge(rq);
     return ok;
 }
@@ -134,6 +135,31 @@ std::vector<Vec2> taut_path(const Decomposition& d, const Channel& channel, cons
     path.push_back(to);
     return path;
 }
+
+namespace detail {
+
+double taut_length(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to, double margin,
+                   FunnelScratch& scratch) {
+    std::vector<std::pair<Vec2, Vec2>>& portals = scratch.portals;
+    portals.clear();
+    int region = channel.first_region;
+    for (std::size_t i = 0; i < channel.links.size(); ++i) {
+        portals.push_back(portal(d, channel.links[i], region, margin));
+        region = channel.regions[i];
+    }
+    optimal_crossings(from, to, portals, scratch);
+    // path_length of from, the crossings, to: the same sums in the same order.
+    double s = 0.0;
+    Vec2 last = from;
+    for (const Vec2& p : scratch.crossings) {
+        s += (p - last).norm();
+        last = p;
+    }
+    s += (to - last).norm();
+    return s;
+}
+
+}  // namespace detail
 
 std::vector<Channel> channels_along(const Decomposition& d, const Channel& body, const Route& route,
                                     const std::vector<Vec2>& goals) {
@@ -200,7 +226,8 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
     using Item = std::pair<double, long long>;  // cost, state (>= 0) or -(state + 1) for "at the goal"
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
     queue.push({0.0, 0});
-    auto need = [&](const Channel& c, const Vec2& p) { return path_length(taut_path(body_d, c, base, p, 0.0)); };
+    detail::FunnelScratch scratch;  // thousands of taut paths below: one set of buffers
+    auto need = [&](const Channel& c, const Vec2& p) { return detail::taut_length(body_d, c, base, p, 0.0, scratch); };
     // A body nearly taut has no posture to spare: the tip's path costs up to five times more
     // where its backbone needs over 80% of the reach, and a goal reached taut costs the reach.
     auto tightness = [&](double n) { return std::max(0.0, n / reach - 0.8) / 0.2; };
@@ -240,6 +267,7 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
                 queue.push({here.cost + (goal - here.at).norm() * (1.0 + 4.0 * t) + reach * t, -static_cast<long long>(u) - 1});
             }
         }
+        Channel next, candidate;
         for (int l : route_links[here.region]) {
             if (l == here.link) continue;  // straight back over the link just crossed
             const RegionEdge& e = route_d.edges[l];
@@ -248,17 +276,16 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
             // needs the least reach for (a long link's midpoint can be out of reach where its end
             // is not; and slack for the body is what the local planner needs most: measured, it
             // planned more of the scene suite than the point keeping the tip's path shortest).
-            Channel next;
             Vec2 m = Vec2::Zero();
             double least = std::numeric_limits<double>::infinity();
             for (double t : {0.5, 0.3, 0.7, 0.1, 0.9}) {
                 const Vec2 p = route_d.free_links[l].a + t * (route_d.free_links[l].b - route_d.free_links[l].a);
-                Channel c = here.channel;
-                if (!extend_channel(body_d, body_links, c, here.at, p)) continue;
-                const double n = need(c, p);
+                candidate = here.channel;  // copy-assigned: reuses the buffers
+                if (!extend_channel(body_d, body_links, candidate, here.at, p)) continue;
+                const double n = need(candidate, p);
                 if (n < least) {
                     least = n;
-                    next = std::move(c);
+                    std::swap(next, candidate);
                     m = p;
                 }
             }

@@ -93,16 +93,25 @@ namespace detail {
 /// algorithm gives the taut path; coordinate descent on the crossing parameters (a convex problem:
 /// each step is an exact one-dimensional minimisation) then polishes it to convergence.
 std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const std::vector<std::pair<Vec2, Vec2>>& portals) {
+    FunnelScratch scratch;
+    optimal_crossings(start, goal, portals, scratch);
+    return std::move(scratch.crossings);
+}
+
+void optimal_crossings(const Vec2& start, const Vec2& goal, const std::vector<std::pair<Vec2, Vec2>>& portals,
+                       FunnelScratch& scratch) {
     const int k = static_cast<int>(portals.size());
-    std::vector<std::pair<Vec2, Vec2>> gates;
-    gates.reserve(k + 2);
+    std::vector<std::pair<Vec2, Vec2>>& gates = scratch.gates;
+    gates.clear();
     gates.push_back({start, start});
     gates.insert(gates.end(), portals.begin(), portals.end());
     gates.push_back({goal, goal});
     const int n = k + 2;
 
     // Funnel: corners of the taut path with the index of the gate each one belongs to.
-    std::vector<std::pair<Vec2, int>> corners{{start, 0}};
+    std::vector<std::pair<Vec2, int>>& corners = scratch.corners;
+    corners.clear();
+    corners.push_back({start, 0});
     Vec2 apex = start, left = start, right = start;
     int apex_i = 0, left_i = 0, right_i = 0;
     int guard = 0;
@@ -139,7 +148,8 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
     if (corners.back().first != goal || corners.back().second != n - 1) corners.push_back({goal, n - 1});
 
     // Crossing parameters t in [0, 1] from left to right along each portal.
-    std::vector<double> t(k, 0.5);
+    std::vector<double>& t = scratch.t;
+    t.assign(static_cast<std::size_t>(k), 0.5);
     std::size_t j = 0;
     for (int i = 1; i <= k; ++i) {
         while (j + 1 < corners.size() && corners[j + 1].second < i) ++j;
@@ -208,10 +218,9 @@ std::vector<Vec2> optimal_crossings(const Vec2& start, const Vec2& goal, const s
         if (!(now < last - 1e-15 * std::max(last, 1e-300) * n)) break;
         last = now;
     }
-    std::vector<Vec2> out;
-    out.reserve(k);
+    std::vector<Vec2>& out = scratch.crossings;
+    out.clear();
     for (int i = 1; i <= k; ++i) out.push_back(point(i));
-    return out;
 }
 
 std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, double margin) {
