@@ -2,6 +2,7 @@
 // cancellation, progress; the JSON document.
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/errors.hpp"
+#include "hgaplan/genetic/random.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/planner/planner.hpp"
 #include "hgaplan/scenario/scenario.hpp"
@@ -343,6 +344,79 @@ TEST_CASE("a start at zero clearance fails at once, naming the contact") {
     // The paper's configuration check does not stop there.
     s.options.genetic.collision_check = CollisionCheck::configuration;
     CHECK(hgaplan::plan(s).reason.find("zero clearance") == std::string::npos);
+}
+
+namespace hgaplan {
+// planner.cpp's diagnosis of a start no certified motion can leave (not in a public header).
+std::string stuck_start(const CollisionChecker& checker, const std::vector<double>& start);
+}  // namespace hgaplan
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// stuck_start as it was before its pairs' broadphase (issue 22): every constraint of the motion
+// start measured, the first within the tolerance named.
+std::string stuck_start_reference(const CollisionChecker& checker, const std::vector<double>& start) {
+    const std::size_t k = checker.robot().dof();
+    const MotionStart ms = prepare_motion_start(checker, start.data());
+    const double tol = checker.tolerance();
+    std::vector<double> xy(2 * (k + 1));
+    forward_into(checker.robot(), start.data(), xy.data());
+    for (std::size_t j = 0; j < k; ++j)
+        if (ms.distance[j] <= tol) return "link " + std::to_string(j + 1) + (checker.link_wall_distance(xy.data(), j) <= tol ? " wall" : " obstacle");
+    std::size_t index = k;
+    for (std::size_t a = 0; a < k; ++a)
+        for (std::size_t c = a + 2; c < k; ++c, ++index)
+            if (ms.distance[index] <= tol) return "links " + std::to_string(a + 1) + " and " + std::to_string(c + 1);
+    return {};
+}
+
+// The same contact named, in the reference's short form.
+std::string short_form(const std::string& reason) {
+    if (reason.empty()) return reason;
+    const std::size_t open = reason.find(" (zero clearance)");
+    std::string what = reason.substr(7, open - 7);  // after "start: "
+    if (what.rfind("links ", 0) == 0) return what.substr(0, what.size() - 6);  // " touch"
+    const bool wall = what.find("touches a wall") != std::string::npos;
+    return what.substr(0, what.find(" touches")) + (wall ? " wall" : " obstacle");
+}
+
+}  // namespace
+
+TEST_CASE("a stuck start names the contact the full measurement of the start names") {
+    // Arms of segments and of bars, crumpled at random in a box with a post: links that cross,
+    // touch (folded back onto a joint exactly) or stay clear, against the reference.
+    Rng rng(7);
+    std::size_t touching = 0, clear = 0;
+    for (double width : {0.0, 0.05}) {
+        for (std::size_t k : {3, 12, 40}) {
+            std::string links = "[";
+            for (std::size_t i = 0; i < k; ++i) links += std::string(i ? ", " : "") + "0.5";
+            std::string zeros = "[";
+            for (std::size_t i = 0; i < k; ++i) zeros += std::string(i ? ", " : "") + "0";
+            const Scenario s = parse_scenario(R"({"workspace": {"bounds": [-30, -30, 30, 30]}, "obstacles": [
+                {"name": "post", "vertices": [[2, 2], [3, 2], [3, 3], [2, 3]]}],
+                "robot": {"base": [0, 0], "links": )" + links + "], \"width\": " + std::to_string(width) +
+                                              R"(}, "start": )" + zeros + R"(], "goal": [1, 1]})");
+            const CollisionChecker checker(s.workspace, s.robot);
+            for (int trial = 0; trial < 60; ++trial) {
+                std::vector<double> q(k);
+                const double spread = trial % 3 == 0 ? 0.3 : 2.5;
+                for (double& x : q) x = rng.uniform(-spread, spread);
+                if (trial % 5 == 1 && k >= 4) {
+                    // A square folded back onto its first joint: links 1 and 4 meet at the base.
+                    q[0] = 0.0;
+                    q[1] = q[2] = q[3] = pi / 2;
+                }
+                const std::string reference = stuck_start_reference(checker, q);
+                CHECK(short_form(stuck_start(checker, q)) == reference);
+                (reference.empty() ? clear : touching) += 1;
+            }
+        }
+    }
+    CHECK(touching > 10);
+    CHECK(clear > 10);
 }
 
 TEST_CASE("a prepared problem is validated once, shares its checker and plans as the scenario does") {

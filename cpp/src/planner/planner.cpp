@@ -106,24 +106,48 @@ Clock::time_point after(Clock::time_point t0, double seconds) {
 std::string stuck_start(const CollisionChecker& checker, const std::vector<double>& start) {
     const Robot& robot = checker.robot();
     const std::size_t k = robot.dof();
-    const MotionStart ms = prepare_motion_start(checker, start.data());
     const double tol = checker.tolerance();
     std::vector<double> xy(2 * (k + 1));
     forward_into(robot, start.data(), xy.data());
     const std::string advice =
         " (zero clearance): a certified motion cannot leave a contact; start the arm clear of it, or plan with "
         "collision_check = \"configuration\"";
-    for (std::size_t j = 0; j < k && j < ms.distance.size(); ++j) {
-        if (ms.distance[j] > tol) continue;
+    for (std::size_t j = 0; j < k; ++j) {
+        if (checker.link_clearance(xy.data(), j) > tol) continue;
         const bool on_wall = checker.link_wall_distance(xy.data(), j) <= tol;
         return "start: link " + std::to_string(j + 1) + " touches " + (on_wall ? "a wall" : "an obstacle") + advice;
     }
-    std::size_t index = k;
-    for (std::size_t a = 0; a < k; ++a) {
-        for (std::size_t c = a + 2; c < k; ++c, ++index) {
-            if (index < ms.distance.size() && ms.distance[index] <= tol)
-                return "start: links " + std::to_string(a + 1) + " and " + std::to_string(c + 1) + " touch" + advice;
+    if (!robot.self_collision || k < 3) return {};
+    // The non-adjacent pairs, first in the order (0,2), (0,3), ..., (1,3), ...: only those whose
+    // boxes, grown by the bar's half width and a margin far above a distance's rounding, overlap
+    // can be within the tolerance (the gap between two boxes bounds their links' distance from
+    // below). All (k-1)(k-2)/2 pairs measured were half a 1500-link plan's instructions (issue 22).
+    struct Box {
+        double xmin, xmax, ymin, ymax;
+    };
+    const double grow = 0.5 * robot.width + 1e3 * tol;
+    std::vector<Box> box(k);
+    for (std::size_t j = 0; j < k; ++j) {
+        box[j] = {std::min(xy[2 * j], xy[2 * j + 2]) - grow, std::max(xy[2 * j], xy[2 * j + 2]) + grow,
+                  std::min(xy[2 * j + 1], xy[2 * j + 3]) - grow, std::max(xy[2 * j + 1], xy[2 * j + 3]) + grow};
+    }
+    std::vector<std::size_t> by_x(k);
+    for (std::size_t j = 0; j < k; ++j) by_x[j] = j;
+    std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return box[a].xmin < box[b].xmin; });
+    std::vector<std::pair<std::size_t, std::size_t>> near;
+    for (std::size_t u = 0; u < k; ++u) {
+        const Box& p = box[by_x[u]];
+        for (std::size_t v = u + 1; v < k && box[by_x[v]].xmin <= p.xmax; ++v) {
+            const Box& o = box[by_x[v]];
+            if (o.ymin > p.ymax || o.ymax < p.ymin) continue;
+            const std::size_t a = std::min(by_x[u], by_x[v]), c = std::max(by_x[u], by_x[v]);
+            if (c >= a + 2) near.emplace_back(a, c);
         }
+    }
+    std::sort(near.begin(), near.end());
+    for (const auto& [a, c] : near) {
+        if (checker.link_pair_distance(xy.data(), a, c) <= tol)
+            return "start: links " + std::to_string(a + 1) + " and " + std::to_string(c + 1) + " touch" + advice;
     }
     return {};
 }
