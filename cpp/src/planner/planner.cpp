@@ -192,6 +192,8 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
 
     // The cheap thing first (our extension, PlannerOptions::direct): one straight motion, or two,
     // from the start to a goal posture. Where it works the global stage is not needed at all.
+    // Threads and their scratches for the re-check's motion pieces.
+    MotionWorkers workers(pool_.get());
     DirectConnector direct(checker, direct_options(opts, robot.dof()));
     std::uint64_t direct_attempts = 0;
     std::optional<Path> shortcut;
@@ -443,7 +445,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         opts.time_limit ? t0 + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(1.25 * *opts.time_limit + 0.25))
                         : Clock::time_point::max();
-    const std::size_t unchecked = measure_trajectory(checker, configs, plan.metrics, recheck_deadline);
+    const std::size_t unchecked = measure_trajectory(checker, configs, plan.metrics, recheck_deadline, &workers);
     plan.metrics.before_refinement = plan.refinement.ran ? path_quality(robot, chain_path) : path_quality(robot, configs);
     auto batch = [k](const Path& path) {
         ConfigurationBatch out(static_cast<Eigen::Index>(path.size()), static_cast<Eigen::Index>(k));
