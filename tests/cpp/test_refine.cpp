@@ -5,10 +5,13 @@
 // blocks the straight one.
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/connect/direct.hpp"
+#include "hgaplan/connect/motion_workers.hpp"
+#include "hgaplan/genetic/thread_pool.hpp"
 #include "hgaplan/errors.hpp"
 #include "hgaplan/global/decomposition_cache.hpp"
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/planner/planner.hpp"
+#include "hgaplan/planner/trajectory.hpp"
 #include "hgaplan/refine/refine.hpp"
 #include "hgaplan/scenario/scenario.hpp"
 
@@ -16,11 +19,14 @@
 
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 using namespace hgaplan;
 using hgaplan::testing::certified;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -299,10 +305,18 @@ TEST_CASE("a straight motion the check gives up on for want of queries is certif
             continue;
         }
         found = true;
-        // 4, 16 or up to 64 pieces along the line, each certified within the one budget.
-        REQUIRE(!between.empty());
+        // 4, 16 or up to 64 pieces along the line, each certified within the one budget: the
+        // four quarters when `between` is empty (the motion is then one row, which the re-check
+        // certifies in the same quarters).
         CHECK(between.size() < 64);
         Path path{s.start};
+        if (between.empty()) {
+            for (double t : {0.25, 0.5, 0.75}) {
+                std::vector<double> q(k);
+                for (std::size_t i = 0; i < k; ++i) q[i] = s.start[i] + t * (to[i] - s.start[i]);
+                path.push_back(q);
+            }
+        }
         path.insert(path.end(), between.begin(), between.end());
         path.push_back(to);
         for (std::size_t r = 1; r < path.size(); ++r) {
@@ -316,4 +330,97 @@ TEST_CASE("a straight motion the check gives up on for want of queries is certif
         }
     }
     CHECK(found);
+}
+
+// Issue 22, both cores: a long arm's pieced motions, its goal postures and the re-check's pieces
+// run on the threads, and every answer and count is the one thread's.
+TEST_CASE("a long arm's direct connection and re-check are bit-identical on one thread and on two") {
+    const std::size_t k = 40;
+    ThreadPool two(2);
+    MotionWorkers threads(&two);
+    REQUIRE(threads.size() == 2);
+    std::vector<double> to(k, 0.05), swing(k, 0.01);
+    to[0] = 1.0;
+    swing[0] = 0.5;
+    std::size_t pieced = 0, spent = 0, blocked = 0, connected = 0;
+    // A free workspace, and a post in the swing's way.
+    for (const char* obstacles : {"[]", R"([{"name": "post", "vertices": [[20, 9], [21, 9], [21, 10], [20, 10]]}])"}) {
+        Scenario s = arm(k, obstacles);
+        s.goal = end_effector(s.robot, swing.data());
+        const CollisionChecker checker(s.workspace, s.robot);
+        // Pieces within motion budgets that need them, under call budgets that run out part
+        // way: the same verdicts, rows and counts.
+        for (std::size_t budget : {40, 160, 300, 320, 340, 360, 640, 20480}) {
+            for (std::size_t total : {0, 200, 1000, 5000}) {
+                MotionTester alone(checker, total, budget),
+                    both(checker, total, budget, Clock::time_point::max(), &threads);
+                std::vector<std::vector<double>> a, b;
+                const bool free_alone = alone.free_in_pieces(s.start, to, 3, a);
+                CHECK(both.free_in_pieces(s.start, to, 3, b) == free_alone);
+                CHECK(a == b);
+                CHECK(alone.checks() == both.checks());
+                CHECK(alone.queries() == both.queries());
+                CHECK(alone.out_of_budget() == both.out_of_budget());
+                pieced += free_alone && !a.empty() ? 1 : 0;
+                spent += alone.out_of_budget() ? 1 : 0;
+                blocked += !free_alone && !alone.out_of_budget() ? 1 : 0;
+            }
+        }
+        // The connection to the swing's goal (its goal postures made on the threads too).
+        const double tolerance = 0.02;
+        CHECK(goal_postures_near(checker, s.start, s.goal, tolerance, 4) ==
+              goal_postures_near(checker, s.start, s.goal, tolerance, 4, &threads));
+        DirectConnector one(checker, DirectOptions{}), many(checker, DirectOptions{}, &threads);
+        const std::optional<Path> path = one.connect(s.start, s.goal, tolerance, nullptr);
+        CHECK(many.connect(s.start, s.goal, tolerance, nullptr) == path);
+        CHECK(one.checks() == many.checks());
+        CHECK(one.queries() == many.queries());
+        connected += path ? 1 : 0;
+        // The re-check: one motion (in four pieces) and several (whole), with and without threads.
+        std::vector<Path> paths{Path{s.start, to}, Path{s.start, swing, to, s.start, swing}};
+        if (path) paths.push_back(*path);
+        for (const Path& p : paths) {
+            PlanMetrics m1, m2;
+            CHECK(measure_trajectory(checker, p, m1) ==
+                  measure_trajectory(checker, p, m2, Clock::time_point::max(), &threads));
+            CHECK(m1.invalid_configurations == m2.invalid_configurations);
+            CHECK(m1.invalid_motions == m2.invalid_motions);
+            CHECK(m1.min_clearance == m2.min_clearance);
+            CHECK(m1.total_joint_change == m2.total_joint_change);
+            CHECK(m1.link_variation == m2.link_variation);
+        }
+        if (path) {
+            PlanMetrics m;
+            measure_trajectory(checker, *path, m, Clock::time_point::max(), &threads);
+            CHECK(m.invalid_motions == 0);
+            CHECK(m.invalid_configurations == 0);
+        }
+    }
+    CHECK(pieced > 0);
+    CHECK(spent > 0);
+    CHECK(blocked > 0);
+    CHECK(connected > 0);
+}
+
+TEST_CASE("the re-check certifies a short path's motions in four pieces, and counts a colliding one") {
+    // One straight motion through a post: every piece but the ones clear of it is not free.
+    const std::size_t k = 10;
+    const Scenario s = arm(k, R"([{"name": "post", "vertices": [[3, 2], [4, 2], [4, 3], [3, 3]]}])");
+    const CollisionChecker checker(s.workspace, s.robot);
+    std::vector<double> up(k, 0.0);
+    up[0] = 1.2;
+    ThreadPool two(2);
+    MotionWorkers threads(&two);
+    for (MotionWorkers* w : {static_cast<MotionWorkers*>(nullptr), &threads}) {
+        PlanMetrics m;
+        CHECK(measure_trajectory(checker, {s.start, up}, m, Clock::time_point::max(), w) == 0);
+        CHECK(m.invalid_configurations == 0);
+        CHECK(m.invalid_motions == 1);
+        CHECK(m.min_clearance > 0.0);
+        PlanMetrics free_m;
+        std::vector<double> low(k, 0.0);
+        low[0] = 0.2;
+        measure_trajectory(checker, {s.start, low}, free_m, Clock::time_point::max(), w);
+        CHECK(free_m.invalid_motions == 0);
+    }
 }

@@ -192,9 +192,9 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
 
     // The cheap thing first (our extension, PlannerOptions::direct): one straight motion, or two,
     // from the start to a goal posture. Where it works the global stage is not needed at all.
-    // Threads and their scratches for the re-check's motion pieces.
+    // Threads and their scratches for the direct connections' and the re-check's motion pieces.
     MotionWorkers workers(pool_.get());
-    DirectConnector direct(checker, direct_options(opts, robot.dof()));
+    DirectConnector direct(checker, direct_options(opts, robot.dof()), &workers);
     std::uint64_t direct_attempts = 0;
     std::optional<Path> shortcut;
     if (opts.direct && stuck.empty()) {
