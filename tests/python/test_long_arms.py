@@ -82,3 +82,35 @@ def test_a_crumpled_arm_straightens_along_its_corridor_in_certified_pieces():
     assert np.all(np.diff(t) > 0)
     assert all(check_motion(s, a, b, max_queries=20 * 200)["status"] == "free" for a, b in zip(Q[:-1], Q[1:]))
     assert recheck(s, Path(Q), resolution=1.0)[0] == 0
+
+
+@pytest.mark.parametrize("make, instance, links", [(long_posts_scene, 7, 200), (long_posts_scene, 2, 500),
+                                                    (long_corridor_scene, 0, 200)])
+def test_a_long_arms_plan_is_the_same_on_one_thread_and_two(make, instance, links):
+    # Issue 22, both cores: the direct connection's goal postures and pieces and the re-check's
+    # pieces run on the threads; the plan, its metrics and its document are those of one thread.
+    # posts-200-7 and posts-500-2: one straight motion whose four quarters are certified whole
+    # (one row, re-checked in the same quarters); corridor-200-0: the quarters split again.
+    doc = make(instance, links)
+    s = hgaplan.load_scenario(doc)
+    plans = [hgaplan.plan(doc, seed=1, time_limit=30, threads=t) for t in (1, 2)]
+    assert plans[0].success and plans[0].method == "direct", plans[0].reason
+    np.testing.assert_array_equal(plans[0].configurations, plans[1].configurations)
+
+    def timeless(plan):
+        out = json.loads(plan.to_json())
+        out.pop("timings")
+        out["metrics"].pop("evaluations_per_second")
+        out["options"].pop("threads")
+        return out
+
+    assert timeless(plans[0]) == timeless(plans[1])
+    Q = plans[0].configurations
+    assert plans[0].metrics["invalid_motions"] == 0 and plans[0].metrics["invalid_configurations"] == 0
+    if make is long_posts_scene:
+        assert len(Q) == 2
+        quarters = [Q[0] + t * (Q[1] - Q[0]) for t in (0.0, 0.25, 0.5, 0.75, 1.0)]
+        assert _certified(s, quarters)
+    else:
+        assert len(Q) > 5
+        assert _certified(s, Q)
