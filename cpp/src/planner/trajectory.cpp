@@ -79,7 +79,14 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
         o.checked = true;
         o.status = check_motion(checker, from.data(), to.data(), certify, &scratch).status;
     };
-    threads.for_each(outcome.size(), run);
+    // The path's quality (a forward pass per row, for the end effector's path) is one more task.
+    PathQuality quality;
+    threads.for_each(outcome.size() + 1, [&](std::size_t task, MotionScratch& scratch) {
+        if (task == 0)
+            quality = path_quality(robot, configs);
+        else
+            run(task - 1, scratch);
+    });
 
     for (std::size_t r = 0; r < n; ++r) {
         if (outcome[r].collides) {
@@ -131,7 +138,6 @@ std::size_t measure_trajectory(const CollisionChecker& checker, const std::vecto
         }
     }
     // The sums and the largest step by the one definition the refinement and reports share.
-    const PathQuality quality = path_quality(robot, configs);
     m.total_joint_change = quality.total_joint_change;
     m.joint_path_length = quality.joint_path_length;
     m.max_joint_change = quality.max_joint_change;
