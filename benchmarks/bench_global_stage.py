@@ -16,9 +16,7 @@ tip's route.
 With ``--callgrind`` each class's --instances global stages run once under valgrind's callgrind
 instead, and the instructions they took are printed, in all and in their main parts (inclusive
 counts, summed over the instances): the same on any load, what to compare between two builds
-(run it with PYTHONPATH set to another build's install, e.g. main's, for the other). With
-``--plans`` too, whole plans (``hgaplan.plan``, one thread, each of ``--seeds``) run under callgrind:
-where a skipped cut changes the route, the GA's work on it changes too, and this counts both.
+(run it with PYTHONPATH set to another build's install, e.g. main's, for the other).
 """
 
 from __future__ import annotations
@@ -74,18 +72,6 @@ def timed(classes: list[str], instances: int, repeat: int) -> None:
     print(f"load average after: {load_average()}")
 
 
-PLANS_CHILD = """
-import sys, hgaplan
-from hgaplan.scenes import SUITE_CLASSES
-cls, n, seeds = sys.argv[1], int(sys.argv[2]), [int(x) for x in sys.argv[3].split(",")]
-ok = 0
-for i in range(n):
-    s = hgaplan.load_scenario(SUITE_CLASSES[cls](i))
-    for seed in seeds:
-        ok += hgaplan.plan(s, seed=seed, threads=1).success
-print(f"{ok}/{n * len(seeds)} plans succeeded")
-"""
-
 CHILD = """
 import sys, hgaplan
 from hgaplan import _core
@@ -114,7 +100,7 @@ def callgrind(classes: list[str], instances: int) -> None:
                                   str(instances)], capture_output=True, text=True)
             if run.returncode != 0:
                 sys.exit(f"valgrind failed: {run.stderr[-2000:]}")
-            listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], capture_output=True,
+            listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", out], capture_output=True,
                                      text=True).stdout
         total, counts = 0, {}
         for line in listing.splitlines():
@@ -134,39 +120,6 @@ def callgrind(classes: list[str], instances: int) -> None:
               f"  {run.stdout.strip()}", flush=True)
 
 
-def callgrind_plans(classes: list[str], instances: int, seeds: str) -> None:
-    import hgaplan
-
-    print(f"instructions of {instances} instances x seeds {seeds} whole plans a class (hgaplan::Planner::plan, "
-          f"inclusive, one thread), hgaplan from {os.path.dirname(hgaplan.__file__)}")
-    stages = {"global: tip's route": "hgaplan::plan_tip_stage(", "global: body's guide": "hgaplan::add_body_guide(",
-              "decompositions": "hgaplan::decompose(hgaplan::Workspace const&)"}
-    print(f"{'class':<14} {'plans':>15} " + " ".join(f"{p:>22}" for p in stages))
-    for name in classes:
-        with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "callgrind.out")
-            run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-                                  "--toggle-collect=hgaplan::Planner::plan*", sys.executable, "-c", PLANS_CHILD, name,
-                                  str(instances), seeds], capture_output=True, text=True)
-            if run.returncode != 0:
-                sys.exit(f"valgrind failed: {run.stderr[-2000:]}")
-            listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], capture_output=True,
-                                     text=True).stdout
-        total, counts = 0, {}
-        for line in listing.splitlines():
-            m = re.match(r"\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+(\S*?):(.*?) \[", line)
-            if not m:
-                continue
-            n = int(m.group(1).replace(",", ""))
-            if m.group(3).startswith("hgaplan::Planner::plan("):
-                total = max(total, n)
-            for part, symbol in stages.items():
-                if part not in counts and m.group(3).startswith(symbol):
-                    counts[part] = n
-        print(f"{name:<14} {total:>15,} " + " ".join(f"{counts.get(p, 0):>22,}" for p in stages) +
-              f"  {run.stdout.strip()}", flush=True)
-
-
 def main() -> None:
     from hgaplan.scenes import SUITE_CLASSES
 
@@ -175,14 +128,9 @@ def main() -> None:
     parser.add_argument("--instances", type=int, default=10)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--callgrind", action="store_true", help="instruction counts under callgrind instead of times")
-    parser.add_argument("--plans", action="store_true",
-                        help="with --callgrind: whole plans (seeds --seeds, one thread), the global stage's share in them")
-    parser.add_argument("--seeds", default="1", help="with --plans: comma-separated seeds")
     args = parser.parse_args()
     classes = [c.strip() for c in args.classes.split(",")]
-    if args.callgrind and args.plans:
-        callgrind_plans(classes, args.instances, args.seeds)
-    elif args.callgrind:
+    if args.callgrind:
         callgrind(classes, args.instances)
     else:
         timed(classes, args.instances, args.repeat)
