@@ -239,7 +239,6 @@ default to the scenario's planner.route and planner.ig_spacing (else half the me
         info["needed_reach"] = guide.needed_reach;
         info["body_route"] = guide.body_route;
         info["cut"] = guide.cut;
-        info["cut_skipped"] = guide.cut_skipped;
         info["unreachable"] = guide.unreachable;
         info["goal_class"] = py::make_tuple(guide.goal_class.first_region, guide.goal_class.links);
         return info;
@@ -285,8 +284,7 @@ can follow (see find_body_route in backbone.hpp); None when none is found.)pbdoc
 body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one (m, 2)
 array per IG, "needed_reach": per IG the geodesic length its body's class needs, "body_route":
 whether the route is the body-aware one, "cut": whether it keeps off the base joint's cut
-(planner option base_cut), "cut_skipped": whether the cut applied but the route found without it
-keeps clear of it (its searches were not made), "unreachable": empty, or why an IG cannot be reached, "goal_class":
+(planner option base_cut), "unreachable": empty, or why an IG cannot be reached, "goal_class":
 (first_region, links) of the body's class with the tip on the goal}).)pbdoc");
     m.def("body_routes", [guide_info](const ScenarioHandle& h, std::size_t count) {
         PlannerOptions o = h.scenario.options;

@@ -521,9 +521,7 @@ def body_global_path(scenario: Scenario, kind: str | None = None, spacing: typin
     The body-aware global planner (planner option body_guidance): (GlobalPath, {"backbones": one
     (m, 2) array per IG, "needed_reach": per IG the geodesic length its body's class needs,
     "body_route": whether the route is the body-aware one, "cut": whether it keeps off the base
-    joint's cut (planner option base_cut), "cut_skipped": whether the cut applied but the route
-    found without it keeps clear of it (its searches were not made), "unreachable": empty, or why
-    an IG cannot be reached,
+    joint's cut (planner option base_cut), "unreachable": empty, or why an IG cannot be reached,
     "goal_class": (first_region, links) of the body's class with the tip on the goal}).
     """
 def body_routes(scenario: Scenario, count: typing.SupportsInt) -> list:

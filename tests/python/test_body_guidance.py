@@ -172,37 +172,10 @@ def test_body_routes_and_backbones_keep_off_the_base_joints_cut():
     assert LineString(uncut.route.points).intersects(ray)
     path, info = _core.body_global_path(hgaplan.load_scenario(doc))
     assert info["cut"] and info["body_route"] and info["unreachable"] == ""
-    assert not info["cut_skipped"]  # the route without the cut crosses it: searched with it
     assert not LineString(path.route.points).intersects(ray)
     assert not any(LineString(b).intersects(ray) for b in info["backbones"])
     free = free_space(doc).buffer(1e-9)
     assert free.contains(LineString(path.route.points))
-
-
-@pytest.mark.parametrize("name, instance", [("gap", 0), ("clutter-6", 1), ("clutter-10", 0)])
-def test_a_route_without_the_cut_that_keeps_clear_of_it_is_taken_without_searching_with_it(name, instance):
-    # Issue 23: the searches without the base joint's cut come first; where their route keeps
-    # clear of the cut (the tip's path and every backbone) it is the route, the cut's searches are
-    # skipped, and the guide is the one made with base_cut off. Checked by shapely: the route and
-    # the backbones miss the cut and lie in free space; the plan on it is valid.
-    doc = scenes.SUITE_CLASSES[name](instance)
-    s = hgaplan.load_scenario(doc)
-    path, info = _core.body_global_path(s)
-    assert info["cut_skipped"] and not info["cut"] and info["body_route"] and info["unreachable"] == ""
-    uncut, uncut_info = _core.body_global_path(hgaplan.load_scenario(with_planner(doc, base_cut=False)))
-    np.testing.assert_array_equal(path.route.points, uncut.route.points)
-    assert len(info["backbones"]) == len(uncut_info["backbones"])
-    for a, b in zip(info["backbones"], uncut_info["backbones"]):
-        np.testing.assert_array_equal(a, b)
-    ray = cut_ray(doc, math.pi)
-    assert not LineString(path.route.points).intersects(ray)
-    assert not any(LineString(b).intersects(ray) for b in info["backbones"])
-    free = free_space(doc).buffer(1e-9)
-    assert free.contains(LineString(path.route.points))
-    plan = hgaplan.plan(s, seed=1, threads=1)
-    assert plan.success, plan.reason
-    assert recheck(s, plan) == (0, 0)
-    assert np.array_equal(hgaplan.plan(s, seed=1, threads=2).configurations, plan.configurations)
 
 
 def test_the_cut_lies_in_the_middle_of_the_directions_the_first_link_cannot_point_in():
@@ -219,7 +192,7 @@ def test_the_cut_lies_in_the_middle_of_the_directions_the_first_link_cannot_poin
     uncut, uncut_info = _core.body_global_path(hgaplan.load_scenario(with_planner(doc, base_cut=False)))
     assert LineString(uncut.route.points).intersects(ray)
     path, info = _core.body_global_path(hgaplan.load_scenario(doc))
-    assert info["cut"] and not info["cut_skipped"]
+    assert info["cut"]
     assert not LineString(path.route.points).intersects(ray)
     # A base joint that may turn further than once has no cut.
     wide = {**doc, "robot": {**doc["robot"], "joint_limits": [[-2 * math.pi, 2 * math.pi]] + [[-math.pi, math.pi]] * 5}}

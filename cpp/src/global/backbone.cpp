@@ -559,31 +559,6 @@ Polygon disc(const Vec2& c, double r, const Bounds& bounds) {
 
 namespace {
 
-// Whether p lies strictly inside the convex polygon `convex` (counter-clockwise).
-bool inside_convex(const Vec2& p, const std::vector<Vec2>& convex) {
-    for (std::size_t i = 0; i < convex.size(); ++i)
-        if (!(orient2(convex[i], convex[(i + 1) % convex.size()], p) > 0.0)) return false;
-    return true;
-}
-
-// Whether the polyline `points` meets the closed convex polygon `convex` (counter-clockwise):
-// a vertex inside it or a segment touching one of its edges.
-bool meets_convex(const std::vector<Vec2>& points, const std::vector<Vec2>& convex) {
-    const std::size_t m = convex.size();
-    auto inside = [&](const Vec2& p) {
-        for (std::size_t i = 0; i < m; ++i)
-            if (orient2(convex[i], convex[(i + 1) % m], p) < 0.0) return false;
-        return true;
-    };
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        if (inside(points[i])) return true;
-        if (i == 0) continue;
-        for (std::size_t e = 0; e < m; ++e)
-            if (segments_meet(points[i - 1], points[i], convex[e], convex[(e + 1) % m])) return true;
-    }
-    return false;
-}
-
 // The base joint's cut (see guide_body): a slit of half-width 1e-3 of the reach from
 // 0.35 of the first link out of the base, through the wall, along the middle of the directions
 // the first link never points in. std::nullopt when the base joint's range exceeds one turn.
@@ -615,12 +590,10 @@ std::optional<Polygon> base_cut(const Robot& robot, const Bounds& bounds) {
 
 // guide_body, and with `tried` its alternative: the links those routes crossed (in the
 // decomposition searched) cost half the reach more, and a route ending in one of their classes
-// is no alternative (std::nullopt, `global` untouched). `skip_cut` false: the searches with the
-// cut are made whenever it applies (the second try when a skipped one's backbone crossed it).
+// is no alternative (std::nullopt, `global` untouched).
 std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& workspace, const Robot& robot,
                                          const std::vector<Vec2>& joints, RouteKind kind, double spacing,
-                                         bool cut_base, const std::vector<BodyGuide>* tried, DecompositionCache* cache,
-                                         bool skip_cut = true) {
+                                         bool cut_base, const std::vector<BodyGuide>* tried, DecompositionCache* cache) {
     BodyGuide guide;
     if (!global.found() || joints.size() < 2) return tried ? std::nullopt : std::optional<BodyGuide>(guide);
     const Decomposition& d = global.decomposition;
@@ -629,10 +602,10 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
     const Vec2 base = joints.front(), tip = joints.back();
     const Vec2 goal = global.route.points.back();
     const double reach = robot.reach();
-    // The searches, in order of preference, until one finds a route: with the base joint's cut
-    // (when asked for and the start's body clears it), then without (but see the skip below);
-    // each first round a disc about the base (a quarter of the reach, less where the start's tip
-    // or the goal is nearer), then without it. The disc has the tip go round the base instead of folding the arm up through it,
+    // The searches, in order, until one finds a route: with the base joint's cut (when asked
+    // for and the start's body clears it), then without; each first round a disc about the base
+    // (a quarter of the reach, less where the start's tip or the goal is nearer), then without
+    // it. The disc has the tip go round the base instead of folding the arm up through it,
     // which a long arm cannot do among obstacles. The cut keeps the tip from sweeping round
     // the base past the one direction the first link cannot turn through.
     struct Search {
@@ -642,7 +615,7 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         Channel body;  // the start's body in body_d
     };
     std::shared_ptr<const Decomposition> cut_d;
-    std::optional<Polygon> slit;  // the cut, when it applies
+    std::optional<Polygon> slit;  // the cut, when searched with it
     // A decomposition of the workspace with `extra` obstacles: the cache's, or made here.
     auto decomposed = [&](const std::vector<Polygon>& extra) -> std::shared_ptr<const Decomposition> {
         if (cache) return cache->get(workspace, extra);
@@ -656,94 +629,46 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
         if (core >= 0.5 * robot.mean_link()) searches.push_back({true, cut, &body_d, on});
         searches.push_back({false, cut, &body_d, on});
     };
-    if (cut_base) slit = base_cut(robot, workspace.bounds);
-    // A goal or start tip inside the cut is in no region of a decomposition with it: its
-    // searches would find nothing, so its decompositions are not made (issue 23).
-    if (slit && (inside_convex(goal, slit->vertices) || inside_convex(tip, slit->vertices))) slit.reset();
+    if (cut_base) {
+        if ((slit = base_cut(robot, workspace.bounds))) {
+            try {
+                cut_d = decomposed({*slit});
+                if (const std::optional<Channel> on = channel_of_polyline(*cut_d, joints)) add_searches(true, *cut_d, *on);
+            } catch (const std::exception&) {
+                cut_d.reset();  // a degenerate cut: plan without it
+            }
+        }
+    }
+    add_searches(false, d, *body);
     // Links of the tried routes, per search: those of the tried routes searched the same way
     // (the same decomposition, whose link indices they are).
-    auto steer_off = [&](const Search& s) {
-        std::vector<int> links;
-        if (tried)
+    std::vector<std::vector<int>> steer_off(searches.size());
+    if (tried)
+        for (std::size_t i = 0; i < searches.size(); ++i)
             for (const BodyGuide& t : *tried)
-                if (t.cut == s.cut && t.round_disc == s.round_disc)
-                    links.insert(links.end(), t.searched_links.begin(), t.searched_links.end());
-        return links;
-    };
+                if (t.cut == searches[i].cut && t.round_disc == searches[i].round_disc)
+                    steer_off[i].insert(steer_off[i].end(), t.searched_links.begin(), t.searched_links.end());
     const double penalty = tried ? 0.5 * reach : 0.0;
-    auto run = [&](const Search& s) -> std::optional<Route> {
+    std::optional<Route> route;
+    std::size_t found = searches.size();
+    for (std::size_t i = 0; i < searches.size() && !route; ++i) {
+        const Search& s = searches[i];
         if (s.round_disc) {
             std::vector<Polygon> extra;
             if (s.cut) extra.push_back(*slit);
             extra.push_back(disc(base, core, workspace.bounds));
             try {
                 const std::shared_ptr<const Decomposition> around = decomposed(extra);
-                return find_body_route(*around, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off(s), penalty);
+                route = find_body_route(*around, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
             } catch (const std::exception&) {
-                return std::nullopt;  // a degenerate clipped disc: the next search
+                route.reset();  // a degenerate clipped disc: the next search
             }
+        } else {
+            route = find_body_route(*s.body_d, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off[i], penalty);
         }
-        return find_body_route(*s.body_d, *s.body_d, base, s.body, tip, goal, reach, 20000, steer_off(s), penalty);
-    };
-    // The searches without the cut first (our extension, issue 23), where the cut applies but
-    // neither the start's body nor the tip's route (the paper's, already found) meets it: a route
-    // they find that keeps clear of the cut too (and, checked below, every backbone) is one the
-    // searches with the cut look for, and the cut's decompositions are not made. Otherwise the
-    // searches go in their order of preference, with the cut first (those without it are made
-    // once: a first pass's results are kept).
-    add_searches(false, d, *body);
-    const std::size_t plain_count = searches.size();
-    std::vector<std::optional<Route>> without(plain_count);
-    std::size_t made_without = 0;  // searches without the cut made so far, in order
-    auto first_without = [&]() -> std::size_t {  // the first of them that finds a route
-        for (std::size_t i = 0; i < plain_count; ++i) {
-            if (i == made_without) {
-                without[i] = run(searches[searches.size() - plain_count + i]);
-                ++made_without;
-            }
-            if (without[i]) return i;
-        }
-        return plain_count;
-    };
-    std::optional<Route> route;
-    std::size_t found = searches.size();
-    bool clear = false;
-    if (!slit) {
-        const std::size_t i = first_without();
-        if (i < plain_count) route = std::move(without[i]), found = i;
-    } else if (skip_cut && !meets_convex(joints, slit->vertices) && !meets_convex(global.route.points, slit->vertices)) {
-        const std::size_t i = first_without();
-        if (i < plain_count && !meets_convex(without[i]->points, slit->vertices)) {
-            route = std::move(without[i]);
-            found = i;
-            clear = true;
-        }
-    }
-    const bool cut_skipped = clear;
-    if (slit && !clear) {
-        try {
-            cut_d = decomposed({*slit});
-            if (const std::optional<Channel> on = channel_of_polyline(*cut_d, joints)) {
-                const std::vector<Search> plain = std::move(searches);
-                searches.clear();
-                add_searches(true, *cut_d, *on);
-                searches.insert(searches.end(), plain.begin(), plain.end());
-            }
-        } catch (const std::exception&) {
-            cut_d.reset();  // a degenerate cut: plan without it
-        }
-        const std::size_t with_cut = searches.size() - plain_count;
-        for (std::size_t i = 0; i < with_cut && !route; ++i)
-            if ((route = run(searches[i]))) found = i;
-        if (!route) {
-            const std::size_t i = first_without();
-            if (i < plain_count) route = std::move(without[i]), found = with_cut + i;
-        }
+        if (route) found = i;
     }
     if (!route && tried) return std::nullopt;
-    guide.cut_skipped = cut_skipped;
-    Route kept_route;
-    std::vector<Vec2> kept_goals;
     // The body's channels and backbones are those of the decomposition the route's body was
     // searched on: with the cut, a backbone does not cross it either.
     const Decomposition& body_d = route ? *searches[found].body_d : d;
@@ -783,10 +708,6 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
             for (const BodyGuide& t : *tried)
                 if (t.goal_class == *end) return std::nullopt;
         }
-        if (cut_skipped) {  // kept for a second try with the cut's searches (below)
-            kept_route = global.route;
-            kept_goals = global.intermediate_goals;
-        }
         global.route = std::move(*route);
         global.intermediate_goals = intermediate_goals(global.route, spacing);
         guide_route.points = global.route.points;
@@ -799,8 +720,7 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
     const std::size_t n = channels.size();
     for (std::size_t j = 0; j < n; ++j) {
         const Vec2& ig = global.intermediate_goals[j];
-        const std::vector<Vec2> taut = taut_path(body_d, channels[j], base, ig, 0.0);
-        const double needed = path_length(taut);
+        const double needed = path_length(taut_path(body_d, channels[j], base, ig, 0.0));
         guide.needed_reach.push_back(needed);
         if (needed > reach * (1.0 + 1e-12) && guide.unreachable.empty()) {
             std::ostringstream s;
@@ -811,13 +731,6 @@ std::optional<BodyGuide> guide_body_impl(GlobalPath& global, const Workspace& wo
             guide.unreachable = s.str();
         }
         guide.backbones.push_back(taut_path(body_d, channels[j], base, ig, kDefaultRouteMargin));
-        if (cut_skipped && (meets_convex(taut, slit->vertices) || meets_convex(guide.backbones.back(), slit->vertices))) {
-            // A backbone lies across the cut: the route is not one the cut's searches look for
-            // after all. Back to the route given, and the searches in their order of preference.
-            global.route = std::move(kept_route);
-            global.intermediate_goals = std::move(kept_goals);
-            return guide_body_impl(global, workspace, robot, joints, kind, spacing, cut_base, tried, cache, false);
-        }
     }
     return guide;
 }

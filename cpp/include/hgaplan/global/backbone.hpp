@@ -132,10 +132,6 @@ struct BodyGuide {
     /// The route, the body's channels and the backbones keep off the base joint's cut
     /// (guide_body's cut_base).
     bool cut = false;
-    /// The base joint's cut applied, but the route was found without it and keeps clear of it
-    /// (the start's body, the tip's path and every backbone), so its searches and
-    /// decompositions were not made (our extension, issue 23; `cut` is then false).
-    bool cut_skipped = false;
 };
 
 /// Makes `global` (planned on `workspace`) body-aware for an arm starting at joint positions
@@ -156,11 +152,7 @@ struct BodyGuide {
 /// wound round the base by that much more, which an arm much longer than its first link cannot
 /// be; a route that keeps off the cut has the base turn the other way. It is a preference, not
 /// a constraint: the searches without the cut follow when those with it find no route (or the
-/// start's body lies across the cut), and the GA's postures may still cross it. The searches
-/// without the cut are made first, and where the route they find keeps clear of the cut (the
-/// start's body, the tip's path and every backbone: a route the searches with the cut look for)
-/// it is taken and the cut's decompositions are never made (BodyGuide::cut_skipped; our
-/// extension, issue 23).
+/// start's body lies across the cut), and the GA's postures may still cross it.
 ///
 /// `cache`, when given, supplies the decompositions with the cut and the disc (made once for the
 /// workspace; see hgaplan/global/decomposition_cache.hpp): the guide is the same.
