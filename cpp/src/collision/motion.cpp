@@ -624,13 +624,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     for (const auto& e : heap)
         reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
     for (std::size_t n = 1; n <= probes; ++n) {
-        double tp = 1.0;
-        if (n < probes) {
-            tp = 0.0;
-            double f = 0.5;
-            for (std::size_t b = n; b; b >>= 1, f *= 0.5)
-                if (b & 1) tp += f;
-        }
+        const double tp = n < probes ? van_der_corput(n) : 1.0;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + tp * s.dq[i];
         fk.reset(tp);
         fk.upto(reach);

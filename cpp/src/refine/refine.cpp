@@ -53,18 +53,22 @@ PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
     if (options_.motion_queries == 0) throw ScenarioError("refine: motion_queries must be > 0");
 }
 
-bool PathRefiner::spent() {
+MotionTester& PathRefiner::tester() {
     if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
-    bool spent = tester_->spent();
+    return *tester_;
+}
+
+bool PathRefiner::spent() {
+    const bool spent = tester().spent();
     stats_.out_of_budget = tester_->out_of_budget();
     stats_.timed_out = tester_->timed_out();
-    // The tester counts its certificates' queries; the samples that rejected motions before
-    // them count against the same budget.
-    if (!spent && *options_.max_queries > 0 && tester_->queries() + sample_queries_ >= *options_.max_queries) {
-        stats_.out_of_budget = true;
-        spent = true;
-    }
     return spent;
+}
+
+bool PathRefiner::collides(const std::vector<double>& q) {
+    tester().charge(1);  // a configuration test counts as a query of the budget
+    stats_.queries = tester_->queries();
+    return checker_.collides(q.data());
 }
 
 bool PathRefiner::rejected_by_samples(const std::vector<double>& a, const std::vector<double>& b) {
@@ -81,29 +85,24 @@ bool PathRefiner::rejected_by_samples(const std::vector<double>& a, const std::v
     const std::size_t samples = links < 1.0 ? 0 : links < 4.0 ? 3 : 7;
     sample_.resize(k);
     for (std::size_t n = 1; n <= samples; ++n) {
-        // The van der Corput sequence: 1/2, 1/4, 3/4, 1/8, 3/8, 5/8, 7/8.
-        double t = 0.0, f = 0.5;
-        for (std::size_t m = n; m; m >>= 1, f *= 0.5)
-            if (m & 1) t += f;
+        const double t = van_der_corput(n);  // 1/2, 1/4, 3/4, 1/8, ...
         for (std::size_t i = 0; i < k; ++i) sample_[i] = a[i] + t * (b[i] - a[i]);
-        ++sample_queries_;
-        if (checker_.collides(sample_.data())) return true;
+        if (collides(sample_)) return true;
     }
     return false;
 }
 
 bool PathRefiner::motion_free(const std::vector<double>& a, const std::vector<double>& b, bool sampled) {
-    if (!tester_) tester_.emplace(checker_, *options_.max_queries, options_.motion_queries);
     // Rows that did not change from one round to the next are offered the same motions again
     // (the farthest span that failed, the goal postures that collided): each is checked once.
     std::vector<double> key(a);
     key.insert(key.end(), b.begin(), b.end());
     const auto known = checked_.find(key);
     if (known != checked_.end()) return known->second;
-    const bool free = (sampled || !rejected_by_samples(a, b)) && tester_->free(a, b);
+    const bool free = (sampled || !rejected_by_samples(a, b)) && tester().free(a, b);
     checked_.emplace(std::move(key), free);
     stats_.motion_checks = tester_->checks();
-    stats_.queries = tester_->queries() + sample_queries_;
+    stats_.queries = tester_->queries();
     return free;
 }
 
@@ -112,10 +111,8 @@ bool PathRefiner::window_free(const Path& window) {
     // motion. Any of them that fails rejects the window, so the certificates come last, when the
     // window is likely free (checked motion by motion, a collision in the last motion would
     // follow certificates of all the others).
-    for (std::size_t m = 1; m + 1 < window.size(); ++m) {
-        ++sample_queries_;
-        if (checker_.collides(window[m].data())) return false;
-    }
+    for (std::size_t m = 1; m + 1 < window.size(); ++m)
+        if (collides(window[m])) return false;
     for (std::size_t m = 1; m < window.size(); ++m)
         if (rejected_by_samples(window[m - 1], window[m])) return false;
     for (std::size_t m = 1; m < window.size(); ++m)
@@ -380,7 +377,6 @@ RefineResult PathRefiner::refine(const Path& input) {
     near_goal_.clear();
     goal_pool_.clear();
     checked_.clear();
-    sample_queries_ = 0;
     tester_.emplace(checker_, *options_.max_queries, options_.motion_queries,
                     std::isfinite(options_.time_limit)
                         ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_limit))

@@ -127,6 +127,16 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                           const MotionCheckOptions& options = {}, MotionScratch* scratch = nullptr,
                           const MotionStart* start = nullptr);
 
+/// The n-th point (n >= 1) of the van der Corput sequence in base 2: 1/2, 1/4, 3/4, 1/8, 3/8, ...
+/// Where a motion is sampled before it is certified (check_motion's fast rejection): coarse to
+/// fine, so that the first samples are far apart.
+inline double van_der_corput(std::size_t n) {
+    double t = 0.0, f = 0.5;
+    for (; n; n >>= 1, f *= 0.5)
+        if (n & 1) t += f;
+    return t;
+}
+
 /// Convenience: check_motion(...).free().
 bool motion_free(const CollisionChecker& checker, const double* q0, const double* q1,
                  MotionScratch* scratch = nullptr);

@@ -53,6 +53,9 @@ public:
     /// that is not free: the result and the counts are the same for any thread count.
     bool free_in_pieces(const std::vector<double>& a, const std::vector<double>& b, std::size_t levels,
                         std::vector<std::vector<double>>& between);
+    /// Counts queries spent outside its checks (a caller's own configuration tests before them)
+    /// against the same budget.
+    void charge(std::size_t queries) { queries_ += queries; }
     /// The budget or the deadline is reached (out_of_budget / timed_out say which).
     bool spent();
 

@@ -142,7 +142,11 @@ private:
     // Fast rejection before the certificate: a few configurations along a long motion tested
     // alone (true: one collides, so the motion does; each counts as a query).
     bool rejected_by_samples(const std::vector<double>& a, const std::vector<double>& b);
+    // A configuration test, counted in the budget.
+    bool collides(const std::vector<double>& q);
     bool spent();
+    // The tester of refine(), or for an operation called alone one without a deadline.
+    MotionTester& tester();
 
     const CollisionChecker& checker_;
     RefineOptions options_;
@@ -151,7 +155,6 @@ private:
     // Made anew by refine() with its deadline; the operations called alone use one without.
     std::optional<MotionTester> tester_;
     std::vector<double> xy_, sample_;
-    std::size_t sample_queries_ = 0;
     // better_goal's goal postures near each row it looked at, by the row's angles: most rows
     // stay as they are from one round to the next, and the projections cost more than the checks.
     std::map<std::vector<double>, std::vector<std::vector<double>>> near_goal_;
