@@ -20,14 +20,13 @@ import argparse
 import json
 import math
 import os
-import re
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 
 import hgaplan
+from hgaplan.experiments import callgrind_inclusive, count_of
 from hgaplan.scenes import SUITE_CLASSES
 
 
@@ -59,17 +58,12 @@ def refine_chains(paths: list, seed: int, budgets: list[int]) -> dict[int, list[
 def callgrind_instructions(paths: list, args: argparse.Namespace) -> int:
     """Instructions spent in PathRefiner::refine over these refinements (refined again under callgrind)."""
     with tempfile.TemporaryDirectory() as tmp:
-        out, given = os.path.join(tmp, "callgrind.out"), os.path.join(tmp, "paths.json")
+        given = os.path.join(tmp, "paths.json")
         with open(given, "w") as f:
             json.dump(paths, f)
-        cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", "--toggle-collect=hgaplan::PathRefiner::refine*",
-               sys.executable, __file__, "--refine-only", given, "--seed", str(args.seed), "--per-link", args.per_link]
-        run = subprocess.run(cmd, capture_output=True, text=True)
-        if run.returncode != 0:
-            sys.exit(f"valgrind failed: {run.stderr[-2000:]}")
-        listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", out], capture_output=True, text=True).stdout
-    m = re.search(r"^\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+\S*?:hgaplan::PathRefiner::refine\(", listing, re.M)
-    return int(m.group(1).replace(",", "")) if m else 0
+        _, rows = callgrind_inclusive([sys.executable, __file__, "--refine-only", given, "--seed", str(args.seed),
+                                       "--per-link", args.per_link], "hgaplan::PathRefiner::refine*")
+    return count_of(rows, "hgaplan::PathRefiner::refine(")
 
 
 def main() -> None:

@@ -16,13 +16,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import statistics
-import subprocess
 import sys
 import tempfile
 
 import hgaplan
+from hgaplan.experiments import callgrind_inclusive, count_of
 from hgaplan.scenes import SUITE_CLASSES
 
 STAGES = ("direct_seconds", "global_seconds", "local_seconds", "refine_seconds", "verify_seconds")
@@ -81,23 +80,10 @@ def callgrind(target: str, seed: int) -> None:
         doc = os.path.join(tmp, "scene.json")
         with open(doc, "w") as f:
             json.dump(SUITE_CLASSES[cls](int(instance)), f)
-        out = os.path.join(tmp, "callgrind.out")
         code = f"import hgaplan; p = hgaplan.plan({doc!r}, seed={seed}, threads=1); print(p, p.method)"
-        run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-                              "--toggle-collect=hgaplan::Planner::plan*", sys.executable, "-c", code],
-                             capture_output=True, text=True)
-        if run.returncode != 0:
-            sys.exit(f"valgrind failed: {run.stderr[-2000:]}")
-        print(run.stdout.strip())
-        listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", out], capture_output=True, text=True).stdout
-    counts = {}
-    for line in listing.splitlines():
-        m = re.match(r"\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+\S*?:(.*)", line)
-        if not m:
-            continue
-        for name, symbol in FUNCTIONS.items():
-            if name not in counts and m.group(2).startswith(symbol.replace("hgaplan::", "hgaplan::", 1)):
-                counts[name] = int(m.group(1).replace(",", ""))
+        stdout, rows = callgrind_inclusive([sys.executable, "-c", code], "hgaplan::Planner::plan*")
+        print(stdout.strip())
+    counts = {name: count_of(rows, symbol) for name, symbol in FUNCTIONS.items()}
     total = counts.get("plan", 0)
     print(f"{cls} instance {instance}, seed {seed}: {total:,} instructions in Planner::plan")
     for name in FUNCTIONS:

@@ -10,8 +10,11 @@ hgaplan reproduce`` (:mod:`hgaplan.reproduce`) and the scripts in ``benchmarks/`
 - :mod:`.machine`: the machine, the commit and a process's peak memory, for the reports.
 - :mod:`.metrics`: :func:`trajectory_metrics`, the quality of a trajectory measured the same way
   for every planner.
+- :mod:`.callgrind`: :func:`callgrind_inclusive`, instruction counts of a command's functions,
+  for the benchmarks' ``--callgrind`` modes.
 """
 
+from .callgrind import callgrind_inclusive, count_of
 from .formatting import duration, fmt, fmt_exp
 from .machine import cpu_model, load_average, machine_info, machine_line, peak_rss_mb, revision
 from .metrics import trajectory_metrics
@@ -27,6 +30,8 @@ __all__ = [
     "PlanRun",
     "ProgressBar",
     "Runner",
+    "callgrind_inclusive",
+    "count_of",
     "cpu_model",
     "default_workers",
     "duration",
