@@ -424,3 +424,63 @@ TEST_CASE("the re-check certifies a short path's motions in four pieces, and cou
         CHECK(free_m.invalid_motions == 0);
     }
 }
+
+TEST_CASE("the second start: a tree's certified path between the same ends, kept only when it refines shorter") {
+    // Two unit links; a box where the straight arm sweeps from +x to +y, so the path folds the
+    // elbow round it. The input folds it far more than it needs to.
+    const Scenario s = arm(2, R"([{"name": "B", "vertices": [[1.2, 1.2], [1.4, 1.2], [1.4, 1.4], [1.2, 1.4]]}])", "[0, 2]", 3.0);
+    const CollisionChecker checker(s.workspace, s.robot);
+    const Path detour{{0, 0}, {0, -2.6}, {pi / 2, -2.6}, {pi / 2, 0}};
+    REQUIRE(certified(checker, detour));
+    REQUIRE_FALSE(certified(checker, Path{detour.front(), detour.back()}));
+    RefineOptions on;
+    on.reroute_min_obstacles = 1;
+    on.reroute_min_excess = 0.0;  // the refined detour is within 3x its ends' distance
+    PathRefiner refiner(checker, on);
+    const Path tree = refiner.reroute(detour, 100000);
+    REQUIRE(tree.size() >= 3);
+    CHECK(tree.front() == detour.front());
+    CHECK(tree.back() == detour.back());  // no point goal: the end stays
+    CHECK(certified(checker, tree));
+    CHECK(refiner.stats().reroute_nodes >= tree.size());
+    CHECK(refiner.reroute(detour, 100000) != tree);  // the stream goes on: another tree
+
+    RefineOptions off = on;
+    off.reroute_max_joints = 0;
+    const RefineResult with = refine_path(checker, detour, on);
+    const RefineResult without = refine_path(checker, detour, off);
+    // The defaults leave it out among fewer than three obstacles, and for a refined path within
+    // reroute_min_excess of its ends' distance.
+    CHECK_FALSE(refine_path(checker, detour, RefineOptions{}).stats.reroute_found);
+    RefineOptions near = on;
+    near.reroute_min_excess = 3.0;
+    const RefineResult gated = refine_path(checker, detour, near);
+    CHECK(gated.stats.after.total_joint_change < 3.0 * total_joint_change(Path{detour.front(), detour.back()}));
+    CHECK_FALSE(gated.stats.reroute_found);
+    CHECK(with.stats.reroute_found);
+    CHECK_FALSE(without.stats.reroute_found);
+    CHECK(certified(checker, with.path));
+    CHECK(with.path.front() == detour.front());
+    CHECK(with.path.back() == detour.back());
+    CHECK(with.stats.after.total_joint_change <= without.stats.after.total_joint_change * (1.0 + 1e-12));
+    CHECK(refine_path(checker, detour, on).path == with.path);  // deterministic
+    // Its options are checked.
+    RefineOptions bad = on;
+    bad.reroute_step = 0.0;
+    CHECK_THROWS_AS(PathRefiner(checker, bad), ScenarioError);
+    bad = on;
+    bad.reroute_gate = std::nan("");
+    CHECK_THROWS_AS(PathRefiner(checker, bad), ScenarioError);
+}
+
+TEST_CASE("arms of more joints than reroute_max_joints are refined as without the second start") {
+    const Scenario s = example("three_obstacles");
+    const CollisionChecker checker(s.workspace, s.robot);
+    const Path path = chain_of(s, 1);
+    RefineOptions below, off;
+    below.reroute_max_joints = s.robot.dof() - 1;
+    off.reroute_max_joints = 0;
+    const RefineResult r = refine_path(checker, path, below);
+    CHECK_FALSE(r.stats.reroute_found);
+    CHECK(r.path == refine_path(checker, path, off).path);
+}

@@ -83,7 +83,8 @@ def test_a_goal_configuration_is_where_the_plan_ends():
     assert s.goal_configuration is None
     free = hgaplan.plan(s, seed=3)
     posture = hgaplan.plan(s, seed=5, mode="conventional").configurations[-1]
-    assert np.abs(posture - free.configurations[-1]).max() > 1.0
+    # (the chain's end: refinement's second start may end the refined path near it already)
+    assert np.abs(posture - free.chain_configurations[-1]).max() > 1.0
     doc = json.loads(s.to_json())
     doc["goal_configuration"] = posture.tolist()
     s2 = hgaplan.load_scenario(doc)

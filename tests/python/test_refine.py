@@ -180,3 +180,21 @@ def test_plan_many_gives_the_plans_separate_calls_give():
         hgaplan.plan_many(s, [{"goals": [0, 0]}])
     with pytest.raises(hgaplan.ScenarioError, match=r"goals\[0\]: expected a point \[x, y\], got 3"):
         hgaplan.plan_many(s, [[0, 1, 2]])
+
+
+def test_a_second_start_finds_a_shorter_class_on_clutter_at_six_links():
+    # clutter-6 instance 2: the chain's path refines to 20.9 rad by shortcuts alone (its class
+    # goes round the far side); the refiner's tree from the start to the goal postures finds a
+    # class that refines to about 12.5 (beyond the paper, RefineOptions::reroute_max_joints).
+    doc = SUITE_CLASSES["clutter-6"](2)
+    s = hgaplan.load_scenario(doc)
+    raw = hgaplan.plan(s, seed=1, refine=False, threads=1)
+    assert raw.success
+    a = hgaplan.refine(s, raw.configurations, seed=1)
+    assert a.after["total_joint_change"] < 15.0
+    assert recheck(s, Path(a.configurations)) == (0, 0)
+    np.testing.assert_array_equal(a.configurations[0], s.start)
+    tip = forward(s.base, s.links, a.configurations[-1])[-1]
+    assert np.linalg.norm(tip - s.goal) <= 0.02 * float(np.min(s.links))
+    b = hgaplan.refine(s, raw.configurations, seed=1)
+    np.testing.assert_array_equal(a.configurations, b.configurations)

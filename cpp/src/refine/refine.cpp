@@ -51,6 +51,11 @@ PathRefiner::PathRefiner(const CollisionChecker& checker, RefineOptions options)
     if (!(options_.time_limit > 0.0))
         throw ScenarioError("refine: time_limit must be > 0, got " + fmt(options_.time_limit));
     if (options_.motion_queries == 0) throw ScenarioError("refine: motion_queries must be > 0");
+    if (!(options_.reroute_step > 0.0) || !std::isfinite(options_.reroute_step))
+        throw ScenarioError("refine: reroute_step must be a finite number > 0, got " + fmt(options_.reroute_step));
+    if (!(options_.reroute_gate >= 0.0) || !(options_.reroute_min_excess >= 0.0))
+        throw ScenarioError("refine: reroute_gate and reroute_min_excess must be >= 0, got " + fmt(options_.reroute_gate) +
+                            " and " + fmt(options_.reroute_min_excess));
 }
 
 MotionTester& PathRefiner::tester() {
@@ -371,6 +376,152 @@ bool PathRefiner::subdivide(Path& path) {
     return changed;
 }
 
+Path PathRefiner::reroute(const Path& path, std::size_t max_queries) {
+    const Robot& robot = checker_.robot();
+    const std::size_t k = robot.dof();
+    if (path.size() < 2) return {};
+    // Two trees of certified motions (RRT-Connect): one from the start, one from the ends (the
+    // last row, and for a point goal every goal posture better_goal has found). Samples are drawn
+    // in the joint limits where |s - q|_1 + |q - g|_1 is below the path's length for some end g
+    // (a shorter path passes only there, as in informed sampling); each tree in turn grows one
+    // step toward a sample and the other then steps toward the new node until it reaches it or a
+    // step is not free.
+    const double length = total_joint_change(path);
+    Path ends{path.back()};
+    if (options_.goal)
+        for (const std::vector<double>& g : goal_pool_)
+            if (g != path.back()) ends.push_back(g);
+    struct Tree {
+        Path nodes;
+        std::vector<std::size_t> parent;  // npos: a root
+        std::vector<bool> dead;           // the motion from its parent is not certified free
+    };
+    constexpr std::size_t root = static_cast<std::size_t>(-1);
+    Tree from_start{{path.front()}, {root}, {false}},
+        from_end{ends, std::vector<std::size_t>(ends.size(), root), std::vector<bool>(ends.size(), false)};
+    // Certifies the motions from node n to its root not certified yet; false (the first one
+    // that is not free marked dead) when one is not free.
+    auto certify = [&](Tree& t, std::size_t n) {
+        for (; t.parent[n] != root; n = t.parent[n])
+            if (!motion_free(t.nodes[t.parent[n]], t.nodes[n], true)) {
+                // It and every node grown from it (a child comes after its parent).
+                t.dead[n] = true;
+                for (std::size_t m = n + 1; m < t.nodes.size(); ++m)
+                    if (t.parent[m] != root && t.dead[t.parent[m]]) t.dead[m] = true;
+                return false;
+            }
+        return true;
+    };
+    const std::size_t first = tester().queries();
+    auto out_of_budget = [&] { return spent() || tester_->queries() - first >= max_queries; };
+    auto nearest = [&](const Tree& t, const std::vector<double>& q) {
+        std::size_t best = 0;
+        double d = std::numeric_limits<double>::infinity();
+        for (std::size_t n = 0; n < t.nodes.size(); ++n) {
+            if (t.dead[n]) continue;
+            const double e = joint_distance_l1(t.nodes[n].data(), q.data(), k);
+            if (e < d) {
+                d = e;
+                best = n;
+            }
+        }
+        return best;
+    };
+    // One step from node n of t toward q (at most reroute_step a joint); the new node's index, or
+    // none when the step is not free. `reached`: the step ends on q.
+    auto extend = [&](Tree& t, std::size_t n, const std::vector<double>& q, bool& reached) -> std::optional<std::size_t> {
+        const std::vector<double>& a = t.nodes[n];
+        double most = 0.0;
+        for (std::size_t i = 0; i < k; ++i) most = std::max(most, std::abs(q[i] - a[i]));
+        reached = most <= options_.reroute_step;
+        std::vector<double> b = q;
+        if (!reached)
+            for (std::size_t i = 0; i < k; ++i) b[i] = a[i] + (options_.reroute_step / most) * (q[i] - a[i]);
+        // The cheap tests only; the motions of a joined path are certified then (lazily: most
+        // steps are never on one).
+        if (collides(b) || rejected_by_samples(a, b)) return std::nullopt;
+        t.nodes.push_back(std::move(b));
+        t.parent.push_back(n);
+        t.dead.push_back(false);
+        return t.nodes.size() - 1;
+    };
+    auto lower_bound = [&](const std::vector<double>& q) {
+        double to_end = std::numeric_limits<double>::infinity();
+        for (const std::vector<double>& g : ends) to_end = std::min(to_end, joint_distance_l1(q.data(), g.data(), k));
+        return joint_distance_l1(path.front().data(), q.data(), k) + to_end;
+    };
+    std::vector<double> sample(k);
+    Tree* grow = &from_start;
+    Tree* other = &from_end;
+    while (!out_of_budget()) {
+        // A sample where a shorter path may pass (a few draws, then any).
+        for (int tries = 0; tries < 64; ++tries) {
+            for (std::size_t i = 0; i < k; ++i) sample[i] = rng_.uniform(robot.limits[i].lo, robot.limits[i].hi);
+            if (lower_bound(sample) < length) break;
+        }
+        bool reached = false;
+        const std::optional<std::size_t> added = extend(*grow, nearest(*grow, sample), sample, reached);
+        if (added) {
+            const std::vector<double> target = grow->nodes[*added];
+            std::size_t at = nearest(*other, target);
+            for (;;) {
+                if (out_of_budget()) return {};
+                const std::optional<std::size_t> step = extend(*other, at, target, reached);
+                if (!step) break;
+                at = *step;
+                if (!reached) continue;
+                // Joined: the start's tree to its node, then the end's tree from its node, once
+                // every motion on the way is certified (otherwise the trees grow on without it).
+                Tree& s = grow == &from_start ? *grow : *other;
+                Tree& e = grow == &from_start ? *other : *grow;
+                std::size_t sn = grow == &from_start ? *added : at, en = grow == &from_start ? at : *added;
+                if (!certify(s, sn) || !certify(e, en)) break;
+                Path out;
+                for (std::size_t n = sn; n != root; n = s.parent[n]) out.push_back(s.nodes[n]);
+                std::reverse(out.begin(), out.end());
+                // The join's node is in both trees: once.
+                for (std::size_t n = e.parent[en]; n != root; n = e.parent[n]) out.push_back(e.nodes[n]);
+                stats_.reroute_nodes = from_start.nodes.size() + from_end.nodes.size();
+                return out;
+            }
+        }
+        std::swap(grow, other);
+        stats_.reroute_nodes = from_start.nodes.size() + from_end.nodes.size();
+    }
+    return {};
+}
+
+void PathRefiner::rounds(Path& path) {
+    // The cheap, large cuts first: one motion from each row to the farthest it reaches, and
+    // to a goal posture near an early row.
+    reduce_vertices(path);
+    better_goal(path);
+    bool subdivided = false;
+    for (std::size_t round = 0; round < options_.max_rounds && !spent(); ++round) {
+        ++stats_.rounds;
+        const double start_length = total_joint_change(path);
+        bool changed = tighten_corners(path);
+        const std::size_t attempts = std::max<std::size_t>(
+            8, static_cast<std::size_t>(options_.shortcuts_per_waypoint * static_cast<double>(path.size())));
+        changed = partial_shortcuts(path, attempts) || changed;
+        changed = reduce_vertices(path) || changed;
+        changed = better_goal(path, false) || changed;
+        // Rounds that shorten the path by less than round_gain are not worth their checks
+        // (after the first three, which do most of the work).
+        if (changed && round >= 2 && total_joint_change(path) > (1.0 - options_.round_gain) * start_length) break;
+        if (changed) {
+            subdivided = false;
+            continue;
+        }
+        // Nothing moved: split the motions once so that corners can be pulled tighter, and
+        // stop when that does not help either.
+        if (subdivided || !subdivide(path)) break;
+        subdivided = true;
+    }
+    // Rows a subdivision left on straight motions.
+    reduce_vertices(path);
+}
+
 RefineResult PathRefiner::refine(const Path& input) {
     const Clock::time_point t0 = Clock::now();
     stats_ = RefineStats{};
@@ -387,34 +538,29 @@ RefineResult PathRefiner::refine(const Path& input) {
     Path& path = result.path;
     stats_.before = path_quality(robot, path);
     if (path.size() >= 2) {
-        // The cheap, large cuts first: one motion from each row to the farthest it reaches, and
-        // to a goal posture near an early row.
-        reduce_vertices(path);
-        better_goal(path);
-        bool subdivided = false;
-        for (std::size_t round = 0; round < options_.max_rounds && !spent(); ++round) {
-            ++stats_.rounds;
-            const double start_length = total_joint_change(path);
-            bool changed = tighten_corners(path);
-            const std::size_t attempts = std::max<std::size_t>(
-                8, static_cast<std::size_t>(options_.shortcuts_per_waypoint * static_cast<double>(path.size())));
-            changed = partial_shortcuts(path, attempts) || changed;
-            changed = reduce_vertices(path) || changed;
-            changed = better_goal(path, false) || changed;
-            // Rounds that shorten the path by less than round_gain are not worth their checks
-            // (after the first three, which do most of the work).
-            if (changed && round >= 2 && total_joint_change(path) > (1.0 - options_.round_gain) * start_length) break;
-            if (changed) {
-                subdivided = false;
-                continue;
+        rounds(path);
+        // A second start (beyond the shortcuts' reach: another homotopy class), for few joints.
+        const std::size_t k = robot.dof();
+        const std::size_t tree_budget = options_.reroute_queries_per_link * k;
+        const bool left = *options_.max_queries == 0 || tester().queries() + tree_budget <= *options_.max_queries;
+        if (k <= options_.reroute_max_joints && checker_.workspace().obstacles.size() >= options_.reroute_min_obstacles &&
+            path.size() >= 3 && left && !spent() &&
+            total_joint_change(path) >=
+                options_.reroute_min_excess * joint_distance_l1(path.front().data(), path.back().data(), k)) {
+            Path other = reroute(path, tree_budget);
+            if (!other.empty()) {
+                stats_.reroute_found = true;
+                reduce_vertices(other);
+                better_goal(other, false);
+                if (total_joint_change(other) <= options_.reroute_gate * total_joint_change(path)) {
+                    rounds(other);
+                    if (total_joint_change(other) < total_joint_change(path)) {
+                        path = std::move(other);
+                        stats_.reroute_kept = true;
+                    }
+                }
             }
-            // Nothing moved: split the motions once so that corners can be pulled tighter, and
-            // stop when that does not help either.
-            if (subdivided || !subdivide(path)) break;
-            subdivided = true;
         }
-        // Rows a subdivision left on straight motions.
-        reduce_vertices(path);
     }
     stats_.after = path_quality(robot, path);
     stats_.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

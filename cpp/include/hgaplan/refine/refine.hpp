@@ -70,6 +70,29 @@ struct RefineOptions {
     double round_gain = 0.002;
     /// Partial shortcuts tried per round, per configuration of the path (at least 8 a round).
     double shortcuts_per_waypoint = 4.0;
+    /// A second start (beyond the shortcuts' reach: another homotopy class), for arms of at most
+    /// reroute_max_joints joints (0: never) among at least reroute_min_obstacles obstacles, when
+    /// the refined input is at least reroute_min_excess times the total joint change between its
+    /// ends (room for a much shorter class) and the rounds on it left at least the tree's budget
+    /// unspent: a bidirectional tree
+    /// (RRT-Connect, Kuffner & LaValle 2000) from the start to the end (a point goal: to the last
+    /// row or a goal posture better_goal found) through certified motions, its samples drawn where
+    /// a path shorter than the refined one can pass (informed sampling, in L1). Its path, cut by
+    /// reduce_vertices and better_goal, is refined in turn when it is at most reroute_gate times
+    /// the refined input's length, and the shorter of the two results is kept. The shortcuts keep
+    /// a path in its class: on clutter at 6 links the chain's class is often a long one. Among
+    /// one or two obstacles (a wall with a gap, boxes behind the arm, a door) the classes are few,
+    /// and the tree is left out there, as for paths near their ends' straight motion: there the
+    /// refinement already takes most of its share of the plan, and a tree that finds nothing
+    /// costs its whole budget (benchmarks/bench_refine_budget.py).
+    std::size_t reroute_max_joints = 8;
+    std::size_t reroute_min_obstacles = 3;
+    double reroute_min_excess = 3.0;
+    /// Queries the tree may spend, a link (within max_queries), and its longest step (radians,
+    /// the largest change of one joint).
+    std::size_t reroute_queries_per_link = 500;
+    double reroute_step = 0.5;
+    double reroute_gate = 1.1;
     /// A point goal (no goal_configuration): the last configuration may be replaced by another
     /// posture with the end effector within goal_tolerance of it. Unset: the last configuration
     /// stays exactly as it is.
@@ -91,6 +114,10 @@ struct RefineStats {
     std::size_t motion_checks = 0;
     std::size_t queries = 0;
     std::size_t rounds = 0;
+    /// The second start (RefineOptions::reroute_max_joints): the tree's nodes, whether it
+    /// reached the end, and whether its refined path was kept.
+    std::size_t reroute_nodes = 0;
+    bool reroute_found = false, reroute_kept = false;
     /// Ended by the time limit (the result then depends on the machine's speed).
     bool timed_out = false;
     /// Ended by the query budget.
@@ -129,6 +156,10 @@ public:
     /// costs more than the checks).
     bool better_goal(Path& path, bool project = true);
     bool subdivide(Path& path);
+    /// A path from path.front() to path.back() (a point goal: to path.back() or a goal posture
+    /// found so far) by a bidirectional tree within the refiner's budget, only through postures
+    /// where a path shorter than `path` can pass; empty when none is found.
+    Path reroute(const Path& path, std::size_t max_queries);
 
     const RefineStats& stats() const { return stats_; }
 
@@ -145,6 +176,8 @@ private:
     // A configuration test, counted in the budget.
     bool collides(const std::vector<double>& q);
     bool spent();
+    // The rounds of refine() on one path.
+    void rounds(Path& path);
     // The tester of refine(), or for an operation called alone one without a deadline.
     MotionTester& tester();
 
