@@ -44,6 +44,11 @@ void add_dropped_work(ChainResult& into, const ChainResult& dropped) {
     }
 }
 
+// Retract first (see Planner::plan): arms of this many links or more, the tip to this share of
+// the reach from the base.
+constexpr std::size_t via_min_links = 17;
+constexpr double via_reach_share = 0.15;
+
 // The direct connections' budget: a few long motions, never much against a plan.
 DirectOptions direct_options(const PlannerOptions& o, std::size_t links) {
     DirectOptions d;
@@ -386,6 +391,98 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                                 std::to_string(tried.size()) + " (another class of the body)";
             }
         }
+        // Retract first (our extension, issue 22): a long arm whose chains failed on every route
+        // plans the tip to a point near its base, toward the goal, and from the posture it gets
+        // there to the goal: two chains, each on its own body route. A long arm coils up near
+        // its base where the open space is; from there it unrolls toward the goal. The route of
+        // the first chain avoids a disc about the base (see guide_body), so that a chain swinging
+        // a long body past a post has to carry the body round it: on posts-100-6 every route failed
+        // at every seed (60 s too) where these two chains plan in under a second. It has a share
+        // of the limit, from the routes' to seven eighths; the goal postures get the rest.
+        bool via_used = false;
+        const Vec2 to_goal = scenario.goal - robot.base;
+        const double via_radius = via_reach_share * robot.reach();
+        // Only for a chain stuck short of the last quarter of its IGs: one that got near the
+        // goal is the goal postures' to mend (a comb's teeth: the last IG missed by a hair).
+        std::size_t reached_prefix = 0;
+        while (reached_prefix < chain.per_goal.size() && chain.per_goal[reached_prefix].reached) ++reached_prefix;
+        const bool stuck_early = 4 * reached_prefix < 3 * plan.intermediate_goals.size();
+        if (ChainPlanner::mendable(chain) && stuck_early && !given && k >= via_min_links && opts.genetic.mode == GaMode::hga &&
+            opts.body_guidance && opts.direct && to_goal.norm() > 2.0 * via_radius && hooks.keep_going()) {
+            ChainHooks phase = hooks;
+            const double until = 0.875 * time_limit;
+            if (shares) {
+                phase.keep_going = [&hooks, &t0, until] { return hooks.keep_going() && seconds_since(t0) < until; };
+                phase.stopped_by = [&t0, time_limit, until] {
+                    return seconds_since(t0) < time_limit ? "its share of the time limit (" + fmt(until) + " s)"
+                                                          : std::string();
+                };
+            }
+            Scenario near = scenario;
+            near.goal = robot.base + (via_radius / to_goal.norm()) * to_goal;
+            std::optional<ChainResult> joined;
+            std::vector<Vec2> via_goals, via_route;
+            bool via_tried = false;
+            if (!scenario.workspace.point_in_obstacle(near.goal)) {
+                GlobalStage s1 = plan_tip_stage(near, opts, &decompositions);
+                if (s1.path.found()) add_body_guide(s1, near, opts, &decompositions);
+                if (s1.path.found() && s1.guide.unreachable.empty()) {
+                    via_tried = true;
+                    // The first chain's direct connections aim at the point near the base.
+                    ChainHooks to_near = phase;
+                    to_near.finish = [&](const std::vector<double>& from, std::size_t) {
+                        return direct.connect(from, near.goal, tolerance, nullptr, direct_attempts++, deadline);
+                    };
+                    // Each of the two starts with a direct connection, as a plan does.
+                    auto direct_first = [&](const std::vector<double>& from, const Vec2& to) -> std::optional<ChainResult> {
+                        std::optional<Path> d = direct.connect(from, to, tolerance, nullptr, direct_attempts++, deadline);
+                        if (!d) return std::nullopt;
+                        ChainResult c;
+                        c.configs = std::move(*d);
+                        c.connection_rows = c.configs.size() - 1;
+                        return c;
+                    };
+                    std::optional<ChainResult> d1 = direct_first(near.start, near.goal);
+                    ChainResult c1 = d1 ? std::move(*d1)
+                                        : chains.forward(near.start, s1.path.intermediate_goals, s1.guide.backbones, to_near);
+                    for (std::size_t g : c1.goal_of_row) via_goals.push_back(s1.path.intermediate_goals[g]);
+                    via_route = s1.path.route.points;
+                    if (c1.status == PlanStatus::success) {
+                        Scenario from = scenario;
+                        from.start = c1.configs.back();
+                        GlobalStage s2 = plan_tip_stage(from, opts, &decompositions);
+                        if (s2.path.found()) add_body_guide(s2, from, opts, &decompositions);
+                        if (s2.path.found() && s2.guide.unreachable.empty()) {
+                            std::optional<ChainResult> d2 = direct_first(from.start, scenario.goal);
+                            ChainResult c2 = d2 ? std::move(*d2)
+                                                : chains.forward(from.start, s2.path.intermediate_goals,
+                                                                 s2.guide.backbones, phase);
+                            if (c2.status == PlanStatus::success) {
+                                for (std::size_t g : c2.goal_of_row) via_goals.push_back(s2.path.intermediate_goals[g]);
+                                via_route.insert(via_route.end(), s2.path.route.points.begin(), s2.path.route.points.end());
+                                for (std::size_t r = 1; r < c2.configs.size(); ++r) c1.configs.push_back(std::move(c2.configs[r]));
+                                for (GoalStats& g : c2.per_goal) c1.per_goal.push_back(g);
+                                c1.connection_rows = c2.connection_rows;
+                                c1.backtracks += c2.backtracks;
+                                joined = std::move(c1);
+                            } else {
+                                add_dropped_work(chain, c2);
+                            }
+                        }
+                    }
+                    if (!joined) add_dropped_work(chain, c1);
+                }
+            }
+            if (joined) {
+                add_dropped_work(*joined, chain);
+                chain = std::move(*joined);
+                via_used = true;
+                plan.route = std::move(via_route);
+                plan.intermediate_goals = std::move(via_goals);
+            } else if (via_tried) {
+                chain.reason += "; retracting the tip near the base first did not plan";
+            }
+        }
         if (ChainPlanner::mendable(chain)) chains.meet(chain, plan.intermediate_goals, guide.backbones, hooks, given);
         if (!chain.reason.empty() && tried.size() > 1)
             chain.reason += "; routes of " + std::to_string(tried.size()) + " classes of the body tried";
@@ -396,7 +493,7 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         reason = chain.reason;
         if (chain.connection_rows > 0) plan.method = "chain+direct";
         plan.connection_rows = chain.connection_rows;
-        if (chain.met || chain.connection_rows > 0) {
+        if (!via_used && (chain.met || chain.connection_rows > 0)) {
             // The plan's IGs are those its rows are on: the forward ones, then the backward ones
             // (none for the rows of a direct connection).
             std::vector<Vec2> goals;
