@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -32,23 +35,37 @@ Contact limits_contact(const Robot& robot, const double* q) {
 
 // The constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs
 // (a, b), b >= a + 2, listed (0,2), (0,3), ..., (1,3), ...; offset[a] is the index of (a, a + 2).
-void list_pairs(const Robot& robot, MotionScratch& s) {
-    const std::size_t k = robot.dof();
-    s.offset.assign(k, 0);
-    const std::size_t pairs = robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
-    // Sized once and written in place: a fresh scratch (the GA makes one per task) no longer
-    // grows two vectors pair by pair (issue 22: 11% of a 100-link plan's instructions).
-    s.pair_a.resize(pairs);
-    s.pair_b.resize(pairs);
-    if (!robot.self_collision) return;
-    std::size_t p = 0;
-    for (std::size_t a = 0; a < k; ++a) {
-        s.offset[a] = p;
-        for (std::size_t b = a + 2; b < k; ++b, ++p) {
-            s.pair_a[p] = static_cast<int>(a);
-            s.pair_b[p] = static_cast<int>(b);
+// One table per arm size, made on first use and shared by every scratch (see MotionPairs).
+std::shared_ptr<const MotionPairs> pair_table(std::size_t k, bool self_collision) {
+    static std::mutex mutex;
+    static std::map<std::pair<std::size_t, bool>, std::shared_ptr<const MotionPairs>> tables;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::shared_ptr<const MotionPairs>& slot = tables[{k, self_collision}];
+    if (slot) return slot;
+    auto t = std::make_shared<MotionPairs>();
+    t->offset.assign(k, 0);
+    const std::size_t pairs = self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
+    t->a.resize(pairs);
+    t->b.resize(pairs);
+    if (self_collision) {
+        std::size_t p = 0;
+        for (std::size_t a = 0; a < k; ++a) {
+            t->offset[a] = p;
+            for (std::size_t b = a + 2; b < k; ++b, ++p) {
+                t->a[p] = static_cast<int>(a);
+                t->b[p] = static_cast<int>(b);
+            }
         }
     }
+    slot = t;
+    return slot;
+}
+
+void list_pairs(const Robot& robot, MotionScratch& s) {
+    const std::size_t k = robot.dof();
+    const std::size_t pairs = robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
+    if (s.pairs && s.pairs->a.size() == pairs && s.pairs->offset.size() == k) return;
+    s.pairs = pair_table(k, robot.self_collision);
 }
 
 // The cosine and sine of each link's absolute angle at q (the running sum of the joints), as
@@ -162,21 +179,21 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     xy.resize(2 * (k + 1));
     forward_into(robot, q0, xy.data());
     link_directions(q0, k, start.heading_cos, start.heading_sin);
-    start.distance.resize(k + s.pair_a.size());
+    start.distance.resize(k + s.pairs->a.size());
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     start.planes.resize(k);
     for (std::size_t j = 0; j < k; ++j) start.planes[j] = checker.link_clearance_directional(xy.data(), j, infinity);
     // Every pair at once, in list_pairs' order: link_pair_distance's values, outlines built once.
-    if (!s.pair_a.empty()) checker.link_pair_distances(xy.data(), start.distance.data() + k);
+    if (!s.pairs->a.empty()) checker.link_pair_distances(xy.data(), start.distance.data() + k);
     if (robot.self_collision) {
         for (std::size_t a = 0; a < k; ++a) {
             const std::size_t n = k > a + 2 ? k - a - 2 : 0;
             for (std::size_t first = 0; first < n; first += block) {
-                const double* d = start.distance.data() + k + s.offset[a] + first;
+                const double* d = start.distance.data() + k + s.pairs->offset[a] + first;
                 start.pair_block_min.push_back(*std::min_element(d, d + std::min(block, n - first)));
             }
             for (std::size_t first = 0; first < n; first += quad) {
-                const double* d = start.distance.data() + k + s.offset[a] + first;
+                const double* d = start.distance.data() + k + s.pairs->offset[a] + first;
                 start.pair_quad_min.push_back(*std::min_element(d, d + std::min(quad, n - first)));
             }
         }
@@ -201,13 +218,15 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
     }
 
-    if (s.pair_a.size() != (robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0) || s.offset.size() != k)
-        list_pairs(robot, s);
-    const std::size_t m = k + s.pair_a.size();
+    list_pairs(robot, s);
+    const std::vector<int>& pair_a = s.pairs->a;
+    const std::vector<int>& pair_b = s.pairs->b;
+    const std::vector<std::size_t>& offset = s.pairs->offset;
+    const std::size_t m = k + pair_a.size();
     s.q.resize(k);
     s.xy.resize(2 * (k + 1));
     s.dq.resize(k);
-    s.bound.resize(m);
+    s.bound.resize(k);
     s.vel.resize(2 * (k + 1));
     s.sharp_acc.resize(k + 1);
     s.sharp_margin.resize(k + 1);
@@ -242,6 +261,12 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         return std::max(0.0, cb * da - dc) + 1e-12 * (cb * s.prefix_a[b + 1] + s.prefix_c[b + 1]);
     };
     for (std::size_t j = 0; j < k; ++j) s.bound[j] = reach_sum(0, j);
+    // Constraint c's bound: a link's as stored, a pair's (a, b) reach_sum(a + 1, b), the same
+    // number wherever it is computed.
+    auto bound_of = [&](std::size_t c) {
+        return c < k ? s.bound[c]
+                     : reach_sum(static_cast<std::size_t>(pair_a[c - k]) + 1, static_cast<std::size_t>(pair_b[c - k]));
+    };
     // The sharper step of a link (issue 11): a point p of link j moves at velocity
     // v_p(t) = sum_{l <= j} i L_l dH_l e^{i H_l(t)} (up to the fraction of link j it lies along),
     // a vector sum whose terms largely cancel on a coordinated motion, and its acceleration is
@@ -391,8 +416,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     // The safe step for constraint c at distance d: the larger of d / B and the root h of
     // b h + a h^2 = d; both bound the displacement over h. `positions` says whether s.xy holds
     // the configuration the distance was measured at (the quadratic step needs it).
-    auto safe_step = [&](std::size_t c, double d, bool positions) {
-        const double B = s.bound[c];
+    // B: the constraint's bound, bound_of(c).
+    auto safe_step = [&](std::size_t c, double d, bool positions, double B) {
         if (!(B > 0.0)) return infinity;
         const double linear = d / B;
         if (linear >= 1.0 || !positions) return linear;
@@ -402,8 +427,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             if (sharp >= 1.0) return sharp;
         }
         if (!quadratic) return std::max(linear, sharp);
-        const std::size_t first = c < k ? 0 : static_cast<std::size_t>(s.pair_a[c - k]) + 1;
-        const std::size_t j = c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]);
+        const std::size_t first = c < k ? 0 : static_cast<std::size_t>(pair_a[c - k]) + 1;
+        const std::size_t j = c < k ? c : static_cast<std::size_t>(pair_b[c - k]);
         const double b = current_rate(first, j);
         const double a = 0.5 * tail_row(j)[first];
         const double h2 = a > 0.0 ? 2.0 * d / (b + std::sqrt(b * b + 4.0 * a * d)) : (b > 0.0 ? d / b : infinity);
@@ -413,17 +438,17 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     const double tol = checker.tolerance();
     // The distance of constraint c at the current t: exact, or for a link pair a cheap lower
     // bound when that already certifies the rest of the motion.
-    auto measure = [&](std::size_t c, double t_now) {
+    auto measure = [&](std::size_t c, double t_now, double B) {
         ++result.queries;
         if (c < k) {
             fk.upto(c);
             return checker.link_clearance(s.xy.data(), c);
         }
-        const auto a = static_cast<std::size_t>(s.pair_a[c - k]);
-        const auto b = static_cast<std::size_t>(s.pair_b[c - k]);
+        const auto a = static_cast<std::size_t>(pair_a[c - k]);
+        const auto b = static_cast<std::size_t>(pair_b[c - k]);
         fk.upto(b);
         const double lower = pair_lower_bound(robot, s.xy.data(), a, b);
-        if (lower > tol && lower >= s.bound[c] * (1.0 - t_now)) return lower;
+        if (lower > tol && lower >= B * (1.0 - t_now)) return lower;
         return checker.link_pair_distance(s.xy.data(), a, b);
     };
     // A link's clearance at t with its nearest piece's half-plane (for directional_step); pieces
@@ -451,8 +476,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 result.contact.link = static_cast<int>(c);
             } else {
                 result.contact.kind = Contact::Kind::self;
-                result.contact.link = s.pair_a[c - k];
-                result.contact.other = s.pair_b[c - k];
+                result.contact.link = pair_a[c - k];
+                result.contact.other = pair_b[c - k];
             }
         }
         return result;
@@ -481,15 +506,15 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     auto& heap = s.heap;
     heap.clear();
     bool out_of_budget = false;
-    auto consider = [&](std::size_t c, double d, LinkClearance* plane) {
+    auto consider = [&](std::size_t c, double d, LinkClearance* plane, double B) {
         if (!(d > tol)) return false;
-        double h = safe_step(c, d, false);
+        double h = safe_step(c, d, false, B);
         if (h < 1.0) {
-            fk.upto(c < k ? c : static_cast<std::size_t>(s.pair_b[c - k]));
+            fk.upto(c < k ? c : static_cast<std::size_t>(pair_b[c - k]));
             // The O(1) steps first: the quadratic one sums over the chain (a square root a joint).
             if (c < k) h = std::max(h, sharp_step(c, d));
             if (h < 1.0 && plane) h = std::max(h, directional_step(c, *plane));
-            if (h < 1.0) h = std::max(h, safe_step(c, d, true));
+            if (h < 1.0) h = std::max(h, safe_step(c, d, true, B));
         }
         if (h < 1.0) heap.emplace_back(h, c);
         return true;
@@ -502,13 +527,13 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         }
         if (!have_start && options.directional) {
             LinkClearance lc = measure_link(j, 0.0);
-            if (!consider(j, lc.distance, &lc)) return fail(0.0, j);
+            if (!consider(j, lc.distance, &lc, s.bound[j])) return fail(0.0, j);
             continue;
         }
-        const double d = have_start ? start->distance[j] : measure(j, 0.0);
+        const double d = have_start ? start->distance[j] : measure(j, 0.0, s.bound[j]);
         LinkClearance plane;
         if (start_planes) plane = start->planes[j];
-        if (!consider(j, d, start_planes ? &plane : nullptr)) return fail(0.0, j);
+        if (!consider(j, d, start_planes ? &plane : nullptr, s.bound[j])) return fail(0.0, j);
     }
     if (robot.self_collision && !out_of_budget && !have_blocks) {
         // No prepared start: q0's link boxes, and boxes of fixed blocks of 16 links. A block whose
@@ -541,7 +566,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             return std::hypot(dx, dy);
         };
         for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
-            const std::size_t row = k + s.offset[a];
+            const std::size_t row = k + offset[a];
             const double* ba = s.link_box.data() + 4 * a;
             for (std::size_t b = a + 2; b < k;) {
                 if (b % block == 0) {
@@ -553,13 +578,13 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                     }
                 }
                 const std::size_t c = row + (b - a - 2);
-                s.bound[c] = reach_sum(a + 1, b);
                 if (!have_start && result.queries >= options.max_queries) {
                     out_of_budget = true;
                     break;
                 }
-                const double d = have_start ? start->distance[c] : measure(c, 0.0);
-                if (!consider(c, d, nullptr)) return fail(0.0, c);
+                const double bc = reach_sum(a + 1, b);
+                const double d = have_start ? start->distance[c] : measure(c, 0.0, bc);
+                if (!consider(c, d, nullptr, bc)) return fail(0.0, c);
                 ++b;
             }
         }
@@ -567,7 +592,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     if (robot.self_collision && !out_of_budget && have_blocks) {
         std::size_t block_index = 0, quad_base = 0;
         for (std::size_t a = 0; a + 2 < k && !out_of_budget; ++a) {
-            const std::size_t row = k + s.offset[a];
+            const std::size_t row = k + offset[a];
             for (std::size_t first = a + 2; first < k && !out_of_budget; first += block, ++block_index) {
                 const std::size_t last = std::min(k, first + block) - 1;
                 if (have_blocks && start->pair_block_min[block_index] >= reach_sum(a + 1, last) &&
@@ -582,19 +607,19 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                     }
                     for (std::size_t b = qfirst; b <= qlast; ++b) {
                         const std::size_t c = row + (b - a - 2);
-                        s.bound[c] = reach_sum(a + 1, b);
+                        const double bc = reach_sum(a + 1, b);
                         double d;
                         if (have_start) {
                             d = start->distance[c];
-                            if (d >= s.bound[c] && d > tol) continue;  // certified for the whole motion
+                            if (d >= bc && d > tol) continue;  // certified for the whole motion
                         } else {
                             if (result.queries >= options.max_queries) {
                                 out_of_budget = true;
                                 break;
                             }
-                            d = measure(c, 0.0);
+                            d = measure(c, 0.0, bc);
                         }
-                        if (!consider(c, d, nullptr)) return fail(0.0, c);
+                        if (!consider(c, d, nullptr, bc)) return fail(0.0, c);
                     }
                 }
             }
@@ -622,7 +647,7 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
         probes = std::min(2 * probes, max_probes);
     std::size_t reach = 0;  // the farthest link any left constraint needs
     for (const auto& e : heap)
-        reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(s.pair_b[e.second - k]));
+        reach = std::max(reach, e.second < k ? e.second : static_cast<std::size_t>(pair_b[e.second - k]));
     for (std::size_t n = 1; n <= probes; ++n) {
         const double tp = n < probes ? van_der_corput(n) : 1.0;
         for (std::size_t i = 0; i < k; ++i) s.q[i] = q0[i] + tp * s.dq[i];
@@ -633,8 +658,8 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
             if (e.first >= tp) continue;
             const std::size_t c = e.second;
             const bool hit = c < k ? checker.link_collides(s.xy.data(), c)
-                                   : checker.links_cross(s.xy.data(), static_cast<std::size_t>(s.pair_a[c - k]),
-                                                         static_cast<std::size_t>(s.pair_b[c - k]));
+                                   : checker.links_cross(s.xy.data(), static_cast<std::size_t>(pair_a[c - k]),
+                                                         static_cast<std::size_t>(pair_b[c - k]));
             if (hit) return fail(tp, c);  // fail() names the constraint if check() sees only a graze
         }
     }
@@ -660,13 +685,14 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
                 LinkClearance lc = measure_link(c, t);
                 if (!(lc.distance > tol)) return fail(t, c);
                 // The O(1) steps first, the quadratic one (a sum over the chain) only if short.
-                step = std::max(safe_step(c, lc.distance, false), sharp_step(c, lc.distance));
+                step = std::max(safe_step(c, lc.distance, false, s.bound[c]), sharp_step(c, lc.distance));
                 if (step < 1.0 - t) step = std::max(step, directional_step(c, lc));
-                if (step < 1.0 - t) step = std::max(step, safe_step(c, lc.distance, true));
+                if (step < 1.0 - t) step = std::max(step, safe_step(c, lc.distance, true, s.bound[c]));
             } else {
-                const double d = measure(c, t);
+                const double bc = bound_of(c);
+                const double d = measure(c, t, bc);
                 if (!(d > tol)) return fail(t, c);
-                step = safe_step(c, d, true);
+                step = safe_step(c, d, true, bc);
             }
             // d > tol > 0 and the bound > 0: the horizon moves on (if rounding stalls it at t,
             // the constraint is measured again and the budget ends it).

@@ -30,8 +30,15 @@ Contact limits_contact(const Robot& robot, const double* q) {
 
 namespace {
 
+// The reference's buffers: a MotionScratch's, and its own list of every pair and its bounds
+// (the fast check shares one pair table between scratches and keeps only the links' bounds).
+struct ReferenceScratch : MotionScratch {
+    std::vector<int> pair_a, pair_b;
+    std::vector<std::size_t> offset;
+};
+
 // The constraints: link j against obstacles and walls (j < k), then non-adjacent link pairs.
-void list_pairs(const Robot& robot, MotionScratch& s) {
+void list_pairs(const Robot& robot, ReferenceScratch& s) {
     const std::size_t k = robot.dof();
     s.pair_a.clear();
     s.pair_b.clear();
@@ -58,8 +65,8 @@ MotionResult check_motion_reference(const CollisionChecker& checker, const doubl
                           const MotionCheckOptions& options, MotionScratch* scratch, const MotionStart* start) {
     const Robot& robot = checker.robot();
     const std::size_t k = robot.dof();
-    MotionScratch local;
-    MotionScratch& s = scratch ? *scratch : local;
+    (void)scratch;  // the reference's buffers are its own (see ReferenceScratch)
+    ReferenceScratch s;
     MotionResult result;
 
     for (const double* end : {q0, q1}) {

@@ -35,6 +35,7 @@
 #include "hgaplan/collision/checker.hpp"
 
 #include <cstddef>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -79,11 +80,21 @@ struct MotionResult {
     bool free() const { return status == MotionStatus::free; }
 };
 
+/// The non-adjacent link pairs of a k-link arm, (0,2), (0,3), ..., (1,3), ...: pair p is
+/// (a[p], b[p]); offset[a] is the index of (a, a + 2). The same for every scratch of one k, so
+/// one table is made per k and shared (issue 22: a scratch that wrote its own, 9 MB at 1500
+/// links, was most of what a second thread's first motion cost).
+struct MotionPairs {
+    std::vector<int> a, b;
+    std::vector<std::size_t> offset;
+};
+
 /// Reusable buffers, so that hot loops do not allocate. One per thread.
 struct MotionScratch {
+    /// `bound` holds the k links' bounds only: a pair's is computed when needed (O(1)), so that
+    /// no buffer of a scratch grows with the number of pairs.
     std::vector<double> q, xy, bound, dq, cum, suffix, tail;
-    std::vector<int> pair_a, pair_b;
-    std::vector<std::size_t> offset;
+    std::shared_ptr<const MotionPairs> pairs;
     std::vector<std::pair<double, std::size_t>> heap;
     // Used by the fast check (issue 11): prefix sums of |dq|, bounds of the constraints that are
     // not certified at once, and which rows of `tail` are computed.
