@@ -168,3 +168,27 @@ TEST_CASE("thread pool covers every index once and carries the first exception b
         CHECK(total.load() == 50);
     }
 }
+
+TEST_CASE("thread pool: many small loops in quick succession, no body runs outside its own loop") {
+    // The caller does not wait for workers that claimed nothing (they may wake after the loop
+    // returned): each loop's body must run only while that loop is current, each index once.
+    for (unsigned threads : {2u, 4u}) {
+        ThreadPool pool(threads);
+        std::atomic<std::size_t> current{0};
+        std::atomic<int> outside{0}, wrong{0};
+        for (std::size_t loop = 1; loop <= 5000; ++loop) {
+            current = loop;
+            const std::size_t n = 1 + loop % 5;
+            std::vector<std::atomic<int>> hits(n);
+            for (auto& h : hits) h = 0;
+            pool.parallel_for(n, 1, [&, loop](std::size_t b, std::size_t e) {
+                if (current.load() != loop) ++outside;
+                for (std::size_t i = b; i < e; ++i) ++hits[i];
+            });
+            current = 0;
+            for (auto& h : hits) wrong += h.load() == 1 ? 0 : 1;
+        }
+        CHECK(outside.load() == 0);
+        CHECK(wrong.load() == 0);
+    }
+}
