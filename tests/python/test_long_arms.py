@@ -114,3 +114,22 @@ def test_a_long_arms_plan_is_the_same_on_one_thread_and_two(make, instance, link
     else:
         assert len(Q) > 5
         assert _certified(s, Q)
+
+
+def test_a_long_arm_stuck_on_every_route_retracts_near_its_base_first():
+    # posts-100-6: the chains on both body routes stall at the post right of the gap the goal lies
+    # beyond (seeds 1 to 5 failed with 60 s before the retraction). The arm first plans its tip to
+    # 0.15 of the reach from the base toward the goal, coiling up where the space is open, and
+    # from there to the goal. The retraction starts after the routes' shares (7.5 of 10 s).
+    from hgaplan.scenes import posts_scene
+
+    doc = posts_scene(6)
+    s = hgaplan.load_scenario(doc)
+    plan = hgaplan.plan(doc, seed=1, threads=1, time_limit=10)
+    assert plan.success, plan.reason
+    goal = np.asarray(s.goal)
+    via = 0.15 * float(np.sum(s.links)) * goal / np.linalg.norm(goal)
+    tips = np.array([s.forward(q)[-1] for q in plan.chain_configurations])
+    assert np.min(np.linalg.norm(tips - via, axis=1)) < 0.05 * float(s.links[0])
+    assert np.linalg.norm(tips[-1] - goal) <= plan.options["goal_tolerance"] + 1e-12
+    assert recheck(s, plan, resolution=0.2 * float(s.links[0])) == (0, 0)

@@ -423,6 +423,9 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
             std::optional<ChainResult> joined;
             std::vector<Vec2> via_goals, via_route;
             bool via_tried = false;
+            // Its direct connections' own numbers (the chains before it made a number of them that
+            // depends on how far their shares of the time took them).
+            std::uint64_t via_attempt = std::uint64_t{1} << 32;
             if (!scenario.workspace.point_in_obstacle(near.goal)) {
                 GlobalStage s1 = plan_tip_stage(near, opts, &decompositions);
                 if (s1.path.found()) add_body_guide(s1, near, opts, &decompositions);
@@ -431,11 +434,11 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                     // The first chain's direct connections aim at the point near the base.
                     ChainHooks to_near = phase;
                     to_near.finish = [&](const std::vector<double>& from, std::size_t) {
-                        return direct.connect(from, near.goal, tolerance, nullptr, direct_attempts++, deadline);
+                        return direct.connect(from, near.goal, tolerance, nullptr, via_attempt++, deadline);
                     };
                     // Each of the two starts with a direct connection, as a plan does.
                     auto direct_first = [&](const std::vector<double>& from, const Vec2& to) -> std::optional<ChainResult> {
-                        std::optional<Path> d = direct.connect(from, to, tolerance, nullptr, direct_attempts++, deadline);
+                        std::optional<Path> d = direct.connect(from, to, tolerance, nullptr, via_attempt++, deadline);
                         if (!d) return std::nullopt;
                         ChainResult c;
                         c.configs = std::move(*d);
@@ -454,9 +457,16 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                         if (s2.path.found()) add_body_guide(s2, from, opts, &decompositions);
                         if (s2.path.found() && s2.guide.unreachable.empty()) {
                             std::optional<ChainResult> d2 = direct_first(from.start, scenario.goal);
+                            ChainHooks to_goal = phase;
+                            to_goal.finish = [&](const std::vector<double>& q, std::size_t) {
+                                std::optional<Path> path =
+                                    direct.connect(q, scenario.goal, tolerance, nullptr, via_attempt++, deadline);
+                                if (path) report_connection(path->back());
+                                return path;
+                            };
                             ChainResult c2 = d2 ? std::move(*d2)
                                                 : chains.forward(from.start, s2.path.intermediate_goals,
-                                                                 s2.guide.backbones, phase);
+                                                                 s2.guide.backbones, to_goal);
                             if (c2.status == PlanStatus::success) {
                                 for (std::size_t g : c2.goal_of_row) via_goals.push_back(s2.path.intermediate_goals[g]);
                                 via_route.insert(via_route.end(), s2.path.route.points.begin(), s2.path.route.points.end());
