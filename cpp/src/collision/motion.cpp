@@ -45,8 +45,10 @@ std::shared_ptr<const MotionPairs> pair_table(std::size_t k, bool self_collision
     auto t = std::make_shared<MotionPairs>();
     t->offset.assign(k, 0);
     const std::size_t pairs = self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
-    t->a.resize(pairs);
-    t->b.resize(pairs);
+    // Default-initialised (not zeroed): every entry is written below.
+    t->a.reset(new int[pairs]);
+    t->b.reset(new int[pairs]);
+    t->count = pairs;
     if (self_collision) {
         std::size_t p = 0;
         for (std::size_t a = 0; a < k; ++a) {
@@ -64,7 +66,7 @@ std::shared_ptr<const MotionPairs> pair_table(std::size_t k, bool self_collision
 void list_pairs(const Robot& robot, MotionScratch& s) {
     const std::size_t k = robot.dof();
     const std::size_t pairs = robot.self_collision && k >= 2 ? (k - 1) * (k - 2) / 2 : 0;
-    if (s.pairs && s.pairs->a.size() == pairs && s.pairs->offset.size() == k) return;
+    if (s.pairs && s.pairs->count == pairs && s.pairs->offset.size() == k) return;
     s.pairs = pair_table(k, robot.self_collision);
 }
 
@@ -179,12 +181,12 @@ MotionStart prepare_motion_start(const CollisionChecker& checker, const double* 
     xy.resize(2 * (k + 1));
     forward_into(robot, q0, xy.data());
     link_directions(q0, k, start.heading_cos, start.heading_sin);
-    start.distance.resize(k + s.pairs->a.size());
+    start.distance.resize(k + s.pairs->count);
     for (std::size_t j = 0; j < k; ++j) start.distance[j] = checker.link_clearance(xy.data(), j);
     start.planes.resize(k);
     for (std::size_t j = 0; j < k; ++j) start.planes[j] = checker.link_clearance_directional(xy.data(), j, infinity);
     // Every pair at once, in list_pairs' order: link_pair_distance's values, outlines built once.
-    if (!s.pairs->a.empty()) checker.link_pair_distances(xy.data(), start.distance.data() + k);
+    if (s.pairs->count > 0) checker.link_pair_distances(xy.data(), start.distance.data() + k);
     if (robot.self_collision) {
         for (std::size_t a = 0; a < k; ++a) {
             const std::size_t n = k > a + 2 ? k - a - 2 : 0;
@@ -219,10 +221,10 @@ MotionResult check_motion(const CollisionChecker& checker, const double* q0, con
     }
 
     list_pairs(robot, s);
-    const std::vector<int>& pair_a = s.pairs->a;
-    const std::vector<int>& pair_b = s.pairs->b;
+    const int* pair_a = s.pairs->a.get();
+    const int* pair_b = s.pairs->b.get();
     const std::vector<std::size_t>& offset = s.pairs->offset;
-    const std::size_t m = k + pair_a.size();
+    const std::size_t m = k + s.pairs->count;
     s.q.resize(k);
     s.xy.resize(2 * (k + 1));
     s.dq.resize(k);

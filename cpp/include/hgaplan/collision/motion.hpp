@@ -85,7 +85,8 @@ struct MotionResult {
 /// one table is made per k and shared (issue 22: a scratch that wrote its own, 9 MB at 1500
 /// links, was most of what a second thread's first motion cost).
 struct MotionPairs {
-    std::vector<int> a, b;
+    std::unique_ptr<int[]> a, b;
+    std::size_t count = 0;
     std::vector<std::size_t> offset;
 };
 
