@@ -216,19 +216,21 @@ std::vector<std::vector<double>> goal_postures_near(const CollisionChecker& chec
     std::vector<std::optional<ModalPosture>> solved(setup.starts.size());
     MotionWorkers alone;
     MotionWorkers& threads = workers ? *workers : alone;
-    // The swings first (the costliest at a long arm's 40 forward passes each), then the projections.
+    // The two-joint postures first (one task, the longest: at 200 links most of this call's
+    // instructions, 96 joints' pairs solved and sorted), so that it runs beside the others rather
+    // than after them; then the swings (a long arm's 40 forward passes each), then the projections.
     const std::size_t swings = setup.starts.size();
     threads.for_each(swings + firsts.size() + 1, [&](std::size_t task, MotionScratch&) {
-        if (task < swings) {
-            solved[task] = modal_solve(robot, q, goal, tolerance, setup.aim, setup.starts[task]);
-        } else if (task < swings + firsts.size()) {
+        if (task == 0) {
+            two_joint = two_joint_postures(robot, q, goal, 4 * most);
+        } else if (task <= swings) {
+            solved[task - 1] = modal_solve(robot, q, goal, tolerance, setup.aim, setup.starts[task - 1]);
+        } else {
             ProjectionOptions o = po;
-            o.first_joint = firsts[task - swings];
+            o.first_joint = firsts[task - 1 - swings];
             std::vector<double> g = q, xy(2 * (k + 1));
             project_to_target(robot, g.data(), goal, o, xy.data());
-            projected[task - swings] = std::move(g);
-        } else {
-            two_joint = two_joint_postures(robot, q, goal, 4 * most);
+            projected[task - 1 - swings] = std::move(g);
         }
     });
     std::vector<ModalPosture> modal;

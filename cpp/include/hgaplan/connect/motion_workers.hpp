@@ -2,8 +2,8 @@
 /// @file
 /// Threads for independent certified motion checks (issue 22: a long arm's direct connection and
 /// its re-check are one or two long motions, checked in pieces on both threads), each thread with
-/// a MotionScratch kept from call to call: a fresh scratch costs a long arm its O(k^2) buffers
-/// (about 40 MB written at 1500 links), more than a short motion's check.
+/// a MotionScratch kept from call to call (a scratch's buffers grow with the arm, O(k); the
+/// link-pair table they share is made once per arm size, see MotionPairs).
 #include "hgaplan/collision/motion.hpp"
 #include "hgaplan/genetic/thread_pool.hpp"
 

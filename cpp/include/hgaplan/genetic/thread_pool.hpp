@@ -24,7 +24,9 @@ public:
     unsigned size() const;
 
     /// Calls body(begin, end) on disjoint chunks covering [0, n), at most `grain` indices each,
-    /// spread over the workers and the calling thread; returns when all are done. Which thread
+    /// spread over the workers and the calling thread; returns when all are done (the caller
+    /// runs chunks until none is left and then waits only for chunks other threads are running,
+    /// never for a worker that claimed none; workers poll briefly between loops). Which thread
     /// runs which chunk is unspecified, so a body must write only to its own indices.
     /// The first exception thrown by a body (lowest chunk start) is rethrown here, after every
     /// chunk has finished or been skipped.
