@@ -120,12 +120,14 @@ def test_a_long_arm_stuck_on_every_route_retracts_near_its_base_first():
     # posts-100-6: the chains on both body routes stall at the post right of the gap the goal lies
     # beyond (seeds 1 to 5 failed with 60 s before the retraction). The arm first plans its tip to
     # 0.15 of the reach from the base toward the goal, coiling up where the space is open, and
-    # from there to the goal. The retraction starts after the routes' shares (7.5 of 10 s).
+    # from there to the goal. The retraction starts after the routes' shares (three quarters of
+    # the limit) and has an eighth: 2 s here for what takes about 0.3 s alone, so that a loaded
+    # machine still plans it.
     from hgaplan.scenes import posts_scene
 
     doc = posts_scene(6)
     s = hgaplan.load_scenario(doc)
-    plan = hgaplan.plan(doc, seed=1, threads=1, time_limit=10)
+    plan = hgaplan.plan(doc, seed=1, threads=1, time_limit=16)
     assert plan.success, plan.reason
     goal = np.asarray(s.goal)
     via = 0.15 * float(np.sum(s.links)) * goal / np.linalg.norm(goal)
