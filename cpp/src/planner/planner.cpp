@@ -407,8 +407,9 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
         std::size_t reached_prefix = 0;
         while (reached_prefix < chain.per_goal.size() && chain.per_goal[reached_prefix].reached) ++reached_prefix;
         const bool stuck_early = 4 * reached_prefix < 3 * plan.intermediate_goals.size();
-        if (ChainPlanner::mendable(chain) && stuck_early && !given && k >= via_min_links && opts.genetic.mode == GaMode::hga &&
-            opts.body_guidance && opts.direct && to_goal.norm() > 2.0 * via_radius && hooks.keep_going()) {
+        if (ChainPlanner::mendable(chain) && stuck_early && !given && k >= via_min_links &&
+            opts.genetic.mode == GaMode::hga && opts.body_guidance && opts.direct &&
+            to_goal.norm() > 2.0 * via_radius && hooks.keep_going()) {
             ChainHooks phase = hooks;
             const double until = 0.875 * time_limit;
             if (shares) {
@@ -437,7 +438,8 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                         return direct.connect(from, near.goal, tolerance, nullptr, via_attempt++, deadline);
                     };
                     // Each of the two starts with a direct connection, as a plan does.
-                    auto direct_first = [&](const std::vector<double>& from, const Vec2& to) -> std::optional<ChainResult> {
+                    auto direct_first = [&](const std::vector<double>& from,
+                                            const Vec2& to) -> std::optional<ChainResult> {
                         std::optional<Path> d = direct.connect(from, to, tolerance, nullptr, via_attempt++, deadline);
                         if (!d) return std::nullopt;
                         ChainResult c;
@@ -447,7 +449,8 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                     };
                     std::optional<ChainResult> d1 = direct_first(near.start, near.goal);
                     ChainResult c1 = d1 ? std::move(*d1)
-                                        : chains.forward(near.start, s1.path.intermediate_goals, s1.guide.backbones, to_near);
+                                        : chains.forward(near.start, s1.path.intermediate_goals,
+                                                         s1.guide.backbones, to_near);
                     for (std::size_t g : c1.goal_of_row) via_goals.push_back(s1.path.intermediate_goals[g]);
                     via_route = s1.path.route.points;
                     if (c1.status == PlanStatus::success) {
@@ -469,8 +472,10 @@ Plan Planner::plan(const Problem& problem, const PlanControl& control) {
                                                                  s2.guide.backbones, to_goal);
                             if (c2.status == PlanStatus::success) {
                                 for (std::size_t g : c2.goal_of_row) via_goals.push_back(s2.path.intermediate_goals[g]);
-                                via_route.insert(via_route.end(), s2.path.route.points.begin(), s2.path.route.points.end());
-                                for (std::size_t r = 1; r < c2.configs.size(); ++r) c1.configs.push_back(std::move(c2.configs[r]));
+                                via_route.insert(via_route.end(), s2.path.route.points.begin(),
+                                                 s2.path.route.points.end());
+                                for (std::size_t r = 1; r < c2.configs.size(); ++r)
+                                    c1.configs.push_back(std::move(c2.configs[r]));
                                 for (GoalStats& g : c2.per_goal) c1.per_goal.push_back(g);
                                 c1.connection_rows = c2.connection_rows;
                                 c1.backtracks += c2.backtracks;
