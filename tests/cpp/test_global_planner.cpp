@@ -405,6 +405,53 @@ TEST_CASE("seeded random scenes keep every invariant") {
     }
 }
 
+TEST_CASE("locate through the region grid answers as the scan of every region does") {
+    // The reference: the same decomposition without its grid (locate then tests every region in
+    // index order). Points on shared links and vertices have more than one region and must get the
+    // lowest index; points on the grid's cell edges and outside the bounds are included.
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+        CAPTURE(seed);
+        const Workspace ws = random_scene(seed, 4 + static_cast<int>(seed % 12), seed % 2 == 0);
+        const Decomposition d = hgaplan::decompose(ws);
+        REQUIRE(d.grid.nx > 0);
+        REQUIRE(d.grid.ny > 0);
+        REQUIRE(d.grid.nx * d.grid.ny > 1);
+        Decomposition scan = d;
+        scan.grid = Decomposition::LocateGrid{};
+        std::vector<Vec2> points;
+        std::mt19937_64 rng(seed * 104729);
+        std::uniform_real_distribution<double> ux(-1, 11), uy(-1, 9);
+        for (int i = 0; i < 2000; ++i) points.emplace_back(ux(rng), uy(rng));
+        for (const auto& poly : d.regions)
+            for (const Vec2& v : poly) points.push_back(v);
+        for (const auto& l : d.free_links) {
+            points.push_back(l.a);
+            points.push_back(l.b);
+            points.push_back(0.5 * (l.a + l.b));
+        }
+        for (int i = 0; i <= d.grid.nx; ++i)
+            for (int j = 0; j <= d.grid.ny; ++j)
+                points.emplace_back(d.grid.area.xmin + i / d.grid.sx, d.grid.area.ymin + j / d.grid.sy);
+        int shared = 0;
+        for (const Vec2& p : points) {
+            const int r = d.locate(p);
+            CHECK(r == scan.locate(p));
+            if (r >= 0) {
+                int holders = 0;
+                for (std::size_t k = 0; k < d.regions.size(); ++k) {
+                    bool inside = true;
+                    const auto& poly = d.regions[k];
+                    for (std::size_t i = 0; i < poly.size() && inside; ++i)
+                        inside = cross(poly[i], poly[(i + 1) % poly.size()], p) >= 0;
+                    holders += inside ? 1 : 0;
+                }
+                shared += holders > 1 ? 1 : 0;
+            }
+        }
+        CHECK(shared > 0);  // the lowest-index rule was exercised
+    }
+}
+
 TEST_CASE("dense random scenes with many overlaps") {
     for (unsigned seed = 100; seed < 160; ++seed) {
         CAPTURE(seed);

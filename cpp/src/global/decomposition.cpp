@@ -712,16 +712,7 @@ private:
             const int fa = std::max(face[h], -1), fb = std::max(face[h + 1], -1);
             out.edges.push_back(RegionEdge{std::min(fa, fb), std::max(fa, fb), static_cast<int>(l)});
         }
-        for (const auto& poly : out.regions) {
-            Bounds box{poly[0].x(), poly[0].y(), poly[0].x(), poly[0].y()};
-            for (const Vec2& v : poly) {
-                box.xmin = std::min(box.xmin, v.x());
-                box.ymin = std::min(box.ymin, v.y());
-                box.xmax = std::max(box.xmax, v.x());
-                box.ymax = std::max(box.ymax, v.y());
-            }
-            out.region_boxes.push_back(box);
-        }
+        out.index_regions();
         return out;
     }
 
@@ -756,19 +747,91 @@ Decomposition decompose(const Workspace& workspace) {
     return decompose(workspace, stats);
 }
 
+namespace {
+
+// A coordinate's cell: clamp(floor((v - lo) * scale), 0, n - 1). Monotone in v (each step is),
+// so a value within [a, b] falls in a cell within [cell(a), cell(b)]. NaN goes to cell 0.
+int grid_cell(double v, double lo, double scale, int n) {
+    const double f = std::floor((v - lo) * scale);
+    if (!(f >= 0.0)) return 0;
+    return f >= static_cast<double>(n - 1) ? n - 1 : static_cast<int>(f);
+}
+
+}  // namespace
+
+void Decomposition::index_regions() {
+    region_boxes.clear();
+    for (const auto& poly : regions) {
+        Bounds box{poly[0].x(), poly[0].y(), poly[0].x(), poly[0].y()};
+        for (const Vec2& v : poly) {
+            box.xmin = std::min(box.xmin, v.x());
+            box.ymin = std::min(box.ymin, v.y());
+            box.xmax = std::max(box.xmax, v.x());
+            box.ymax = std::max(box.ymax, v.y());
+        }
+        region_boxes.push_back(box);
+    }
+    grid = LocateGrid{};
+    if (regions.empty()) return;
+    Bounds area = region_boxes[0];
+    for (const Bounds& b : region_boxes) {
+        area.xmin = std::min(area.xmin, b.xmin);
+        area.ymin = std::min(area.ymin, b.ymin);
+        area.xmax = std::max(area.xmax, b.xmax);
+        area.ymax = std::max(area.ymax, b.ymax);
+    }
+    const double w = area.xmax - area.xmin, h = area.ymax - area.ymin;
+    if (!(w > 0.0) || !(h > 0.0) || !std::isfinite(w) || !std::isfinite(h)) return;
+    // About two cells a region, square cells, at most 128 a side.
+    const double cells = 2.0 * static_cast<double>(regions.size());
+    const double side = std::sqrt(w * h / cells);
+    grid.nx = std::clamp(static_cast<int>(std::ceil(w / side)), 1, 128);
+    grid.ny = std::clamp(static_cast<int>(std::ceil(h / side)), 1, 128);
+    grid.sx = static_cast<double>(grid.nx) / w;
+    grid.sy = static_cast<double>(grid.ny) / h;
+    grid.area = area;
+    grid.regions = regions.size();
+    const std::size_t n = static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny);
+    std::vector<int> count(n + 1, 0);
+    auto each_cell = [&](const Bounds& b, auto&& f) {
+        const int x0 = grid_cell(b.xmin, area.xmin, grid.sx, grid.nx), x1 = grid_cell(b.xmax, area.xmin, grid.sx, grid.nx);
+        const int y0 = grid_cell(b.ymin, area.ymin, grid.sy, grid.ny), y1 = grid_cell(b.ymax, area.ymin, grid.sy, grid.ny);
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) f(static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.nx) + static_cast<std::size_t>(x));
+    };
+    for (const Bounds& b : region_boxes) each_cell(b, [&](std::size_t c) { ++count[c + 1]; });
+    for (std::size_t c = 0; c < n; ++c) count[c + 1] += count[c];
+    grid.start = count;
+    grid.items.assign(static_cast<std::size_t>(count[n]), 0);
+    for (std::size_t r = 0; r < region_boxes.size(); ++r)  // in index order: each cell's list is sorted
+        each_cell(region_boxes[r], [&](std::size_t c) { grid.items[static_cast<std::size_t>(count[c]++)] = static_cast<int>(r); });
+}
+
 int Decomposition::locate(const Vec2& p) const {
     const bool boxed = region_boxes.size() == regions.size();
-    for (std::size_t r = 0; r < regions.size(); ++r) {
+    auto holds = [&](std::size_t r) {
         if (boxed) {  // exact: a point outside a region's box is outside the region
             const Bounds& b = region_boxes[r];
-            if (p.x() < b.xmin || p.x() > b.xmax || p.y() < b.ymin || p.y() > b.ymax) continue;
+            if (p.x() < b.xmin || p.x() > b.xmax || p.y() < b.ymin || p.y() > b.ymax) return false;
         }
         const auto& poly = regions[r];
         bool inside = true;
         for (std::size_t i = 0, n = poly.size(); i < n && inside; ++i)
             inside = orient(poly[i], poly[(i + 1) % n], p) >= 0;
-        if (inside) return static_cast<int>(r);
+        return inside;
+    };
+    if (boxed && grid.nx > 0 && grid.regions == regions.size()) {
+        // Only the regions listed in p's cell can hold it (their boxes are the only ones that
+        // can), in index order: the first that holds it is the linear scan's answer.
+        const std::size_t c = static_cast<std::size_t>(grid_cell(p.y(), grid.area.ymin, grid.sy, grid.ny)) *
+                                  static_cast<std::size_t>(grid.nx) +
+                              static_cast<std::size_t>(grid_cell(p.x(), grid.area.xmin, grid.sx, grid.nx));
+        for (int i = grid.start[c]; i < grid.start[c + 1]; ++i)
+            if (holds(static_cast<std::size_t>(grid.items[static_cast<std::size_t>(i)]))) return grid.items[static_cast<std::size_t>(i)];
+        return -1;
     }
+    for (std::size_t r = 0; r < regions.size(); ++r)
+        if (holds(r)) return static_cast<int>(r);
     return -1;
 }
 

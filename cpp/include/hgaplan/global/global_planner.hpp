@@ -35,6 +35,21 @@ struct Decomposition {
     /// Per region, its vertices' bounding box (decompose fills it; when its size is not that of
     /// regions, locate tests every region): the body route's search locates thousands of points.
     std::vector<Bounds> region_boxes;
+    /// A uniform grid over the regions' boxes, for locate (index_regions fills it): cell c lists,
+    /// in index order, the regions whose box meets it (items[start[c]] .. items[start[c + 1]]).
+    /// A point's cell is found by the same rounding as a box's, so every region whose box holds
+    /// the point is listed in its cell, and locate gives the answer the linear scan gives.
+    struct LocateGrid {
+        Bounds area;              // the union of the regions' boxes
+        int nx = 0, ny = 0;       // cells across and up; 0: no grid (locate scans every region)
+        double sx = 0.0, sy = 0.0;  // cells per unit of x and of y
+        std::size_t regions = 0;  // regions.size() when it was made (another size: not used)
+        std::vector<int> start;   // nx * ny + 1 offsets into items
+        std::vector<int> items;
+    } grid;
+
+    /// Fills region_boxes and grid from regions (decompose calls it).
+    void index_regions();
 
     /// The region whose closed area holds p (the lowest index if p is on a shared link), or -1
     /// when p is in an obstacle or outside the bounds.
