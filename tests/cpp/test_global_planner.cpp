@@ -3,7 +3,10 @@
 // The references are independent of the code under test: point-in-polygon of the input
 // obstacles, sampled points, and areas of disjoint obstacles.
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
+
+#include "../../cpp/src/global/funnel.hpp"  // detail::PortalTable, private to the library
 
 #include <doctest/doctest.h>
 
@@ -449,6 +452,46 @@ TEST_CASE("locate through the region grid answers as the scan of every region do
             }
         }
         CHECK(shared > 0);  // the lowest-index rule was exercised
+    }
+}
+
+TEST_CASE("taut lengths through a portal table are those computed afresh, bit for bit") {
+    // Channels of polylines along routes between random free points, each measured to its end twice over: each portal worked
+    // out again (the reference) and from the table, warm after the first channels (both sides of
+    // a link are met: the polylines wander back and forth).
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+        CAPTURE(seed);
+        const Workspace ws = random_scene(seed, 6 + static_cast<int>(seed % 8), seed % 2 == 0);
+        const Decomposition d = hgaplan::decompose(ws);
+        for (double margin : {0.0, 0.1}) {
+            hgaplan::detail::PortalTable table(d, margin);
+            hgaplan::detail::FunnelScratch fresh, tabled;
+            std::mt19937_64 rng(seed * 15485863ULL);
+            std::uniform_real_distribution<double> ux(0, 10), uy(0, 8);
+            auto free_point = [&] {
+                for (;;) {
+                    const Vec2 p(ux(rng), uy(rng));
+                    if (!ws.point_in_obstacle(p) && d.locate(p) >= 0) return p;
+                }
+            };
+            int crossed = 0;
+            for (int trial = 0; trial < 60; ++trial) {
+                // Through three free points along routes (in free space), back and forth.
+                std::vector<Vec2> points{free_point()};
+                for (int leg = 0; leg < 2; ++leg) {
+                    const auto r = hgaplan::find_route(d, points.back(), free_point(), RouteKind::midpoint);
+                    if (r) points.insert(points.end(), r->points.begin() + 1, r->points.end());
+                }
+                const std::optional<hgaplan::Channel> c = hgaplan::channel_of_polyline(d, points);
+                if (!c) continue;
+                crossed += static_cast<int>(c->links.size());
+                const double a = hgaplan::detail::taut_length(d, *c, points.front(), points.back(), margin, fresh);
+                const double b = hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled);
+                CHECK(a == b);
+                CHECK(hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled) == a);
+            }
+            CHECK(crossed > 50);
+        }
     }
 }
 

@@ -138,6 +138,23 @@ std::vector<Vec2> taut_path(const Decomposition& d, const Channel& channel, cons
 
 namespace detail {
 
+namespace {
+
+// The length of from, the crossings in scratch (optimal_crossings' result), to.
+double crossed_length(const Vec2& from, const Vec2& to, FunnelScratch& scratch) {
+    // path_length of from, the crossings, to: the same sums in the same order.
+    double s = 0.0;
+    Vec2 last = from;
+    for (const Vec2& p : scratch.crossings) {
+        s += (p - last).norm();
+        last = p;
+    }
+    s += (to - last).norm();
+    return s;
+}
+
+}  // namespace
+
 double taut_length(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to, double margin,
                    FunnelScratch& scratch) {
     std::vector<std::pair<Vec2, Vec2>>& portals = scratch.portals;
@@ -148,15 +165,19 @@ double taut_length(const Decomposition& d, const Channel& channel, const Vec2& f
         region = channel.regions[i];
     }
     optimal_crossings(from, to, portals, scratch);
-    // path_length of from, the crossings, to: the same sums in the same order.
-    double s = 0.0;
-    Vec2 last = from;
-    for (const Vec2& p : scratch.crossings) {
-        s += (p - last).norm();
-        last = p;
+    return crossed_length(from, to, scratch);
+}
+
+double taut_length(const Channel& channel, const Vec2& from, const Vec2& to, PortalTable& table, FunnelScratch& scratch) {
+    std::vector<std::pair<Vec2, Vec2>>& portals = scratch.portals;
+    portals.clear();
+    int region = channel.first_region;
+    for (std::size_t i = 0; i < channel.links.size(); ++i) {
+        portals.push_back(table.at(channel.links[i], region));
+        region = channel.regions[i];
     }
-    s += (to - last).norm();
-    return s;
+    optimal_crossings(from, to, portals, scratch);
+    return crossed_length(from, to, scratch);
 }
 
 }  // namespace detail
@@ -227,7 +248,8 @@ std::optional<Route> find_body_route(const Decomposition& route_d, const Decompo
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
     queue.push({0.0, 0});
     detail::FunnelScratch scratch;  // thousands of taut paths below: one set of buffers
-    auto need = [&](const Channel& c, const Vec2& p) { return detail::taut_length(body_d, c, base, p, 0.0, scratch); };
+    detail::PortalTable portals(body_d, 0.0);  // the channels' links, seen from their regions, worked out once
+    auto need = [&](const Channel& c, const Vec2& p) { return detail::taut_length(c, base, p, portals, scratch); };
     // A body nearly taut has no posture to spare: the tip's path costs up to five times more
     // where its backbone needs over 80% of the reach, and a goal reached taut costs the reach.
     auto tightness = [&](double n) { return std::max(0.0, n / reach - 0.8) / 0.2; };

@@ -38,6 +38,38 @@ std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, 
 double taut_length(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to, double margin,
                    FunnelScratch& scratch);
 
+/// portal(d, link, from_region, margin) for one decomposition and margin, each worked out once
+/// and kept (the same numbers, bit for bit): a taut length in the body route's search walks the
+/// whole channel from the base, and its portals are the same few links again and again.
+/// One per thread; it keeps a reference to `d`, which must outlive it.
+class PortalTable {
+public:
+    PortalTable(const Decomposition& d, double margin)
+        : d_(d), margin_(margin), known_(2 * d.edges.size(), 0), portals_(2 * d.edges.size()) {}
+    std::pair<Vec2, Vec2> at(int link, int from_region) {
+        const RegionEdge& e = d_.edges[static_cast<std::size_t>(link)];
+        if (from_region != e.region_a && from_region != e.region_b) return portal(d_, link, from_region, margin_);
+        const std::size_t k = 2 * static_cast<std::size_t>(link) + (from_region == e.region_a ? 0 : 1);
+        if (!known_[k]) {
+            portals_[k] = portal(d_, link, from_region, margin_);
+            known_[k] = 1;
+        }
+        return portals_[k];
+    }
+    const Decomposition& decomposition() const { return d_; }
+    double margin() const { return margin_; }
+
+private:
+    const Decomposition& d_;
+    double margin_;
+    std::vector<char> known_;
+    std::vector<std::pair<Vec2, Vec2>> portals_;
+};
+
+/// taut_length(table.decomposition(), channel, from, to, table.margin(), scratch), the portals
+/// taken from `table` (the same number, bit for bit).
+double taut_length(const Channel& channel, const Vec2& from, const Vec2& to, PortalTable& table, FunnelScratch& scratch);
+
 /// For each region, the links that bound it and lead to another region.
 std::vector<std::vector<int>> links_of_regions(const Decomposition& d);
 
