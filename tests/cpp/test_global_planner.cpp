@@ -3,7 +3,10 @@
 // The references are independent of the code under test: point-in-polygon of the input
 // obstacles, sampled points, and areas of disjoint obstacles.
 #include "hgaplan/errors.hpp"
+#include "hgaplan/global/backbone.hpp"
 #include "hgaplan/global/global_planner.hpp"
+
+#include "../../cpp/src/global/funnel.hpp"  // detail::PortalTable, private to the library
 
 #include <doctest/doctest.h>
 
@@ -401,6 +404,93 @@ TEST_CASE("seeded random scenes keep every invariant") {
             check_route(ws, d, *opt, s, g);
             CHECK(opt->links == mid->links);
             CHECK(opt->length <= mid->length);
+        }
+    }
+}
+
+TEST_CASE("locate through the region grid answers as the scan of every region does") {
+    // The reference: the same decomposition without its grid (locate then tests every region in
+    // index order). Points on shared links and vertices have more than one region and must get the
+    // lowest index; points on the grid's cell edges and outside the bounds are included.
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+        CAPTURE(seed);
+        const Workspace ws = random_scene(seed, 4 + static_cast<int>(seed % 12), seed % 2 == 0);
+        const Decomposition d = hgaplan::decompose(ws);
+        REQUIRE(d.grid.nx > 0);
+        REQUIRE(d.grid.ny > 0);
+        REQUIRE(d.grid.nx * d.grid.ny > 1);
+        Decomposition scan = d;
+        scan.grid = Decomposition::LocateGrid{};
+        std::vector<Vec2> points;
+        std::mt19937_64 rng(seed * 104729);
+        std::uniform_real_distribution<double> ux(-1, 11), uy(-1, 9);
+        for (int i = 0; i < 2000; ++i) points.emplace_back(ux(rng), uy(rng));
+        for (const auto& poly : d.regions)
+            for (const Vec2& v : poly) points.push_back(v);
+        for (const auto& l : d.free_links) {
+            points.push_back(l.a);
+            points.push_back(l.b);
+            points.push_back(0.5 * (l.a + l.b));
+        }
+        for (int i = 0; i <= d.grid.nx; ++i)
+            for (int j = 0; j <= d.grid.ny; ++j)
+                points.emplace_back(d.grid.area.xmin + i / d.grid.sx, d.grid.area.ymin + j / d.grid.sy);
+        int shared = 0;
+        for (const Vec2& p : points) {
+            const int r = d.locate(p);
+            CHECK(r == scan.locate(p));
+            if (r >= 0) {
+                int holders = 0;
+                for (std::size_t k = 0; k < d.regions.size(); ++k) {
+                    bool inside = true;
+                    const auto& poly = d.regions[k];
+                    for (std::size_t i = 0; i < poly.size() && inside; ++i)
+                        inside = cross(poly[i], poly[(i + 1) % poly.size()], p) >= 0;
+                    holders += inside ? 1 : 0;
+                }
+                shared += holders > 1 ? 1 : 0;
+            }
+        }
+        CHECK(shared > 0);  // the lowest-index rule was exercised
+    }
+}
+
+TEST_CASE("taut lengths through a portal table are those computed afresh, bit for bit") {
+    // Channels of polylines along routes between random free points, each measured to its end twice over: each portal worked
+    // out again (the reference) and from the table, warm after the first channels (both sides of
+    // a link are met: the polylines wander back and forth).
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+        CAPTURE(seed);
+        const Workspace ws = random_scene(seed, 6 + static_cast<int>(seed % 8), seed % 2 == 0);
+        const Decomposition d = hgaplan::decompose(ws);
+        for (double margin : {0.0, 0.1}) {
+            hgaplan::detail::PortalTable table(d, margin);
+            hgaplan::detail::FunnelScratch fresh, tabled;
+            std::mt19937_64 rng(seed * 15485863ULL);
+            std::uniform_real_distribution<double> ux(0, 10), uy(0, 8);
+            auto free_point = [&] {
+                for (;;) {
+                    const Vec2 p(ux(rng), uy(rng));
+                    if (!ws.point_in_obstacle(p) && d.locate(p) >= 0) return p;
+                }
+            };
+            int crossed = 0;
+            for (int trial = 0; trial < 60; ++trial) {
+                // Through three free points along routes (in free space), back and forth.
+                std::vector<Vec2> points{free_point()};
+                for (int leg = 0; leg < 2; ++leg) {
+                    const auto r = hgaplan::find_route(d, points.back(), free_point(), RouteKind::midpoint);
+                    if (r) points.insert(points.end(), r->points.begin() + 1, r->points.end());
+                }
+                const std::optional<hgaplan::Channel> c = hgaplan::channel_of_polyline(d, points);
+                if (!c) continue;
+                crossed += static_cast<int>(c->links.size());
+                const double a = hgaplan::detail::taut_length(d, *c, points.front(), points.back(), margin, fresh);
+                const double b = hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled);
+                CHECK(a == b);
+                CHECK(hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled) == a);
+            }
+            CHECK(crossed > 50);
         }
     }
 }
