@@ -3,7 +3,7 @@
 #include "hgaplan/kinematics/forward.hpp"
 #include "hgaplan/kinematics/inverse.hpp"
 
-#include <Eigen/SVD>
+#include <Eigen/Cholesky>
 
 #include <doctest/doctest.h>
 
@@ -70,10 +70,12 @@ TEST_CASE("a configuration of the wrong size is an error, not a crash") {
 // approach_target: the damped-least-squares prediction that carries an inherited chromosome to
 // the next intermediate goal.
 namespace {
-// The numerical 2 x k Jacobian of the end effector, by central differences.
-Eigen::MatrixXd numeric_jacobian(const Robot& r, Eigen::VectorXd q) {
-    Eigen::MatrixXd J(2, q.size());
-    for (Eigen::Index j = 0; j < q.size(); ++j) {
+// The numerical 2 x 4 Jacobian of a 4-link arm's end effector, by central differences. Fixed sizes:
+// the dynamic-size products and decompositions of Eigen cost this file most of its compile time.
+using Jacobian = Eigen::Matrix<double, 2, 4>;
+Jacobian numeric_jacobian(const Robot& r, Eigen::Vector4d q) {
+    Jacobian J;
+    for (Eigen::Index j = 0; j < 4; ++j) {
         const double h = 1e-6;
         q[j] += h;
         const Vec2 plus = end_effector(r, q.data());
@@ -114,26 +116,29 @@ TEST_CASE("approach_target puts the end effector on a nearby reachable target") 
 
 TEST_CASE("approach_target's first step is the damped minimum-norm joint change") {
     const Robot r = arm({1.0, 0.8, 0.6, 0.4});
-    Eigen::VectorXd q(4);
-    q << 0.4, -0.3, 0.5, 0.2;
+    Eigen::Vector4d q(0.4, -0.3, 0.5, 0.2);
     const Vec2 from = end_effector(r, q.data());
     const Vec2 target = from + Vec2(0.01, -0.02);
     ApproachOptions o;
     o.iterations = 1;
-    Eigen::VectorXd moved = q;
+    Eigen::Vector4d moved = q;
     std::vector<double> xy(2 * (r.dof() + 1));
     approach_target(r, moved.data(), target, o, xy.data());
-    const Eigen::MatrixXd J = numeric_jacobian(r, q);
+    const Jacobian J = numeric_jacobian(r, q);
     const double lambda = o.damping * r.reach();
     const Eigen::Matrix2d A = J * J.transpose() + lambda * lambda * Eigen::Matrix2d::Identity();
-    const Eigen::VectorXd expected = J.transpose() * A.ldlt().solve(target - from);
+    const Eigen::Vector4d expected = J.transpose() * A.ldlt().solve(target - from);
     for (Eigen::Index j = 0; j < 4; ++j) CHECK(moved[j] - q[j] == doctest::Approx(expected[j]).epsilon(1e-6));
     // Undamped, it is the pseudo-inverse step: no other joint change removes the residual to
-    // first order with a smaller norm.
+    // first order with a smaller norm. J has full row rank here, so its Moore-Penrose inverse is
+    // J^T (J J^T)^-1 (a complete orthogonal decomposition gives the same, at twice this file's
+    // compile time).
     o.damping = 0.0;
     moved = q;
     approach_target(r, moved.data(), target, o, xy.data());
-    const Eigen::VectorXd pinv = J.completeOrthogonalDecomposition().pseudoInverse() * (target - from);
+    const Eigen::Matrix2d gram = J * J.transpose();
+    REQUIRE(gram(0, 0) * gram(1, 1) - gram(0, 1) * gram(1, 0) > 1e-3);
+    const Eigen::Vector4d pinv = J.transpose() * gram.ldlt().solve(target - from);
     for (Eigen::Index j = 0; j < 4; ++j) CHECK(moved[j] - q[j] == doctest::Approx(pinv[j]).epsilon(1e-5));
 }
 
