@@ -24,3 +24,20 @@ function(hgaplan_sanitize target)
     target_link_options(${target} PUBLIC ${checks})
   endif()
 endfunction()
+
+# hgaplan_sanitize_light(<target> [<source>...]): under HGAPLAN_SANITIZE, compiles the target (or
+# only the given sources of it) at -O0 instead of the sanitizer build's -O1. For code that costs
+# much to compile and little to run: argument parsing and JSON reading and writing, whose
+# header-only libraries (CLI11, nlohmann_json) take twice the compile time at -O1 for no test time
+# the tests would feel. The sanitizers stay on; only the optimisation level differs. Call it in
+# the target's directory (sources relative to it). Sources with their own options leave a unity
+# batch, so a unity target is given whole.
+function(hgaplan_sanitize_light target)
+  if(HGAPLAN_SANITIZE AND NOT MSVC)
+    if(ARGN)
+      set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -O0)
+    else()
+      target_compile_options(${target} PRIVATE -O0)
+    endif()
+  endif()
+endfunction()

@@ -16,6 +16,8 @@ target_link_libraries(hgaplan_core
 target_compile_definitions(hgaplan_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 hgaplan_set_warnings(hgaplan_core)
 hgaplan_sanitize(hgaplan_core)
+# The JSON reader and writer: compile-heavy (nlohmann_json), cheap to run (cmake/HgaplanWarnings.cmake).
+hgaplan_sanitize_light(hgaplan_core src/scenario/parse.cpp src/planner/plan_json.cpp)
 
 configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/hgaplan/version.hpp" @ONLY)
 
@@ -32,6 +34,8 @@ hgaplan_unity_groups(hga_plan
   app_a app/cmd_plan.cpp app/cmd_options.cpp app/hga_plan.cpp
   app_b app/flags.cpp app/cmd_decompose.cpp app/cmd_check.cpp)
 hgaplan_set_warnings(hga_plan)
+# Argument parsing and I/O: compile-heavy (CLI11, nlohmann_json), cheap to run.
+hgaplan_sanitize_light(hga_plan)
 
 hgaplan_install_program(hga_plan)
 
