@@ -2,6 +2,7 @@
 add_library(hgaplan_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(hgaplan_doctest_main PUBLIC doctest::doctest)
 target_compile_features(hgaplan_doctest_main PUBLIC cxx_std_17)
+hgaplan_sanitize_light(hgaplan_doctest_main)
 
 # hgaplan_test_settings(<target>): what every test's sources are compiled with.
 function(hgaplan_test_settings target)
@@ -31,11 +32,27 @@ if(HGAPLAN_TEST_PCH)
                             <cstdint> <cstring> <random> <set> <string> <vector>)
 endif()
 
+# In the sanitizer build the tests are compiled at -O0 (hgaplan_sanitize_light): their own code
+# mostly calls the core, which keeps -O1. test_global_planner checks its invariants in its own
+# loops (2.8x its -O1 run time at -O0), so it keeps -O1, and therefore compiles without the
+# precompiled header (made at -O0 there; GCC refuses it across optimisation levels).
+set(HGAPLAN_RUN_HEAVY_TESTS test_global_planner)
+if(HGAPLAN_TEST_PCH)
+  hgaplan_sanitize_light(hgaplan_test_pch)
+endif()
+
 # hgaplan_add_test(<name> <source>): the project's one way to register a C++ test.
 function(hgaplan_add_test name source)
   add_executable(${name} ${source} $<TARGET_OBJECTS:hgaplan_doctest_main>)
   hgaplan_test_settings(${name})
-  if(HGAPLAN_TEST_PCH)
+  set(heavy OFF)
+  if(HGAPLAN_SANITIZE AND name IN_LIST HGAPLAN_RUN_HEAVY_TESTS)
+    set(heavy ON)
+  endif()
+  if(NOT heavy)
+    hgaplan_sanitize_light(${name})
+  endif()
+  if(HGAPLAN_TEST_PCH AND NOT heavy)
     target_precompile_headers(${name} REUSE_FROM hgaplan_test_pch)
   endif()
   add_test(NAME ${name} COMMAND ${name})
