@@ -121,7 +121,8 @@ build_package() {
 # The sanitizer build: what ctest runs, again with AddressSanitizer + UndefinedBehaviorSanitizer
 # (cmake option HGAPLAN_SANITIZE): the core, hga_plan and the C++ tests; not the Python module nor
 # hga_ompl, which ctest does not run. At -O1 (with line tables for the reports' stack traces), which
-# compiles the CGAL-heavy core in much less time than -O2. Any report aborts its test with exit
+# compiles the CGAL-heavy core in much less time than -O2; hga_plan, the JSON reader and writer and
+# most C++ tests at -O0 (cheap to run, costly to compile: hgaplan_sanitize_light in cmake/). Any report aborts its test with exit
 # code 86, distinct from hga_plan's own codes. HGAPLAN_SKIP_SANITIZE=1 skips this step.
 # It needs only the Debian packages, so the test command starts it in the background (its output in
 # build/sanitize.log) as soon as they are installed: it then uses the cores that pip's downloads,

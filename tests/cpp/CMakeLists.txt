@@ -64,6 +64,15 @@ foreach(source IN LISTS HGAPLAN_TEST_SOURCES)
   hgaplan_add_test(${name} "${source}")
 endforeach()
 
+# The longest tests first (ctest -j2 starts tests by decreasing COST until its own timings exist,
+# in Testing/Temporary/CTestCostData.txt), so that a fresh tree's run does not end on one of them
+# alone: their seconds in the sanitizer build.
+set_tests_properties(test_collision PROPERTIES COST 22)
+set_tests_properties(test_chain test_global_planner PROPERTIES COST 13)
+set_tests_properties(test_motion PROPERTIES COST 11)
+set_tests_properties(test_genetic_solver PROPERTIES COST 7)
+set_tests_properties(test_planner PROPERTIES COST 5)
+
 # The executable is tested by running it (HiGHS style): each cli_*.cmake adds such tests.
 file(GLOB HGAPLAN_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cmake")
 foreach(cli_test IN LISTS HGAPLAN_CLI_TESTS)
