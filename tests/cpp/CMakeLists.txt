@@ -2,6 +2,7 @@
 add_library(hgaplan_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(hgaplan_doctest_main PUBLIC doctest::doctest)
 target_compile_features(hgaplan_doctest_main PUBLIC cxx_std_17)
+hgaplan_sanitize_light(hgaplan_doctest_main)
 
 # hgaplan_test_settings(<target>): what every test's sources are compiled with.
 function(hgaplan_test_settings target)
@@ -31,11 +32,27 @@ if(HGAPLAN_TEST_PCH)
                             <cstdint> <cstring> <random> <set> <string> <vector>)
 endif()
 
+# In the sanitizer build the tests are compiled at -O0 (hgaplan_sanitize_light): their own code
+# mostly calls the core, which keeps -O1. test_global_planner checks its invariants in its own
+# loops (2.8x its -O1 run time at -O0), so it keeps -O1, and therefore compiles without the
+# precompiled header (made at -O0 there; GCC refuses it across optimisation levels).
+set(HGAPLAN_RUN_HEAVY_TESTS test_global_planner)
+if(HGAPLAN_TEST_PCH)
+  hgaplan_sanitize_light(hgaplan_test_pch)
+endif()
+
 # hgaplan_add_test(<name> <source>): the project's one way to register a C++ test.
 function(hgaplan_add_test name source)
   add_executable(${name} ${source} $<TARGET_OBJECTS:hgaplan_doctest_main>)
   hgaplan_test_settings(${name})
-  if(HGAPLAN_TEST_PCH)
+  set(heavy OFF)
+  if(HGAPLAN_SANITIZE AND name IN_LIST HGAPLAN_RUN_HEAVY_TESTS)
+    set(heavy ON)
+  endif()
+  if(NOT heavy)
+    hgaplan_sanitize_light(${name})
+  endif()
+  if(HGAPLAN_TEST_PCH AND NOT heavy)
     target_precompile_headers(${name} REUSE_FROM hgaplan_test_pch)
   endif()
   add_test(NAME ${name} COMMAND ${name})
@@ -46,6 +63,15 @@ foreach(source IN LISTS HGAPLAN_TEST_SOURCES)
   get_filename_component(name "${source}" NAME_WE)
   hgaplan_add_test(${name} "${source}")
 endforeach()
+
+# The longest tests first (ctest -j2 starts tests by decreasing COST until its own timings exist,
+# in Testing/Temporary/CTestCostData.txt), so that a fresh tree's run does not end on one of them
+# alone: their seconds in the sanitizer build.
+set_tests_properties(test_collision PROPERTIES COST 22)
+set_tests_properties(test_chain test_global_planner PROPERTIES COST 13)
+set_tests_properties(test_motion PROPERTIES COST 11)
+set_tests_properties(test_genetic_solver PROPERTIES COST 7)
+set_tests_properties(test_planner PROPERTIES COST 5)
 
 # The executable is tested by running it (HiGHS style): each cli_*.cmake adds such tests.
 file(GLOB HGAPLAN_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cmake")
