@@ -456,7 +456,7 @@ TEST_CASE("locate through the region grid answers as the scan of every region do
 }
 
 TEST_CASE("taut lengths through a portal table are those computed afresh, bit for bit") {
-    // Channels of polylines along routes between random free points, each measured to its end twice over: each portal worked
+    // Channels of polylines along routes between random free points, each measured to its end twice over: by taut_path, each portal worked
     // out again (the reference) and from the table, warm after the first channels (both sides of
     // a link are met: the polylines wander back and forth).
     for (unsigned seed = 1; seed <= 8; ++seed) {
@@ -465,7 +465,7 @@ TEST_CASE("taut lengths through a portal table are those computed afresh, bit fo
         const Decomposition d = hgaplan::decompose(ws);
         for (double margin : {0.0, 0.1}) {
             hgaplan::detail::PortalTable table(d, margin);
-            hgaplan::detail::FunnelScratch fresh, tabled;
+            hgaplan::detail::FunnelScratch tabled;
             std::mt19937_64 rng(seed * 15485863ULL);
             std::uniform_real_distribution<double> ux(0, 10), uy(0, 8);
             auto free_point = [&] {
@@ -485,7 +485,7 @@ TEST_CASE("taut lengths through a portal table are those computed afresh, bit fo
                 const std::optional<hgaplan::Channel> c = hgaplan::channel_of_polyline(d, points);
                 if (!c) continue;
                 crossed += static_cast<int>(c->links.size());
-                const double a = hgaplan::detail::taut_length(d, *c, points.front(), points.back(), margin, fresh);
+                const double a = hgaplan::path_length(hgaplan::taut_path(d, *c, points.front(), points.back(), margin));
                 const double b = hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled);
                 CHECK(a == b);
                 CHECK(hgaplan::detail::taut_length(*c, points.front(), points.back(), table, tabled) == a);

@@ -138,36 +138,6 @@ std::vector<Vec2> taut_path(const Decomposition& d, const Channel& channel, cons
 
 namespace detail {
 
-namespace {
-
-// The length of from, the crossings in scratch (optimal_crossings' result), to.
-double crossed_length(const Vec2& from, const Vec2& to, FunnelScratch& scratch) {
-    // path_length of from, the crossings, to: the same sums in the same order.
-    double s = 0.0;
-    Vec2 last = from;
-    for (const Vec2& p : scratch.crossings) {
-        s += (p - last).norm();
-        last = p;
-    }
-    s += (to - last).norm();
-    return s;
-}
-
-}  // namespace
-
-double taut_length(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to, double margin,
-                   FunnelScratch& scratch) {
-    std::vector<std::pair<Vec2, Vec2>>& portals = scratch.portals;
-    portals.clear();
-    int region = channel.first_region;
-    for (std::size_t i = 0; i < channel.links.size(); ++i) {
-        portals.push_back(portal(d, channel.links[i], region, margin));
-        region = channel.regions[i];
-    }
-    optimal_crossings(from, to, portals, scratch);
-    return crossed_length(from, to, scratch);
-}
-
 double taut_length(const Channel& channel, const Vec2& from, const Vec2& to, PortalTable& table, FunnelScratch& scratch) {
     std::vector<std::pair<Vec2, Vec2>>& portals = scratch.portals;
     portals.clear();
@@ -177,7 +147,14 @@ double taut_length(const Channel& channel, const Vec2& from, const Vec2& to, Por
         region = channel.regions[i];
     }
     optimal_crossings(from, to, portals, scratch);
-    return crossed_length(from, to, scratch);
+    // path_length of from, the crossings, to: the same sums in the same order.
+    double s = 0.0;
+    Vec2 last = from;
+    for (const Vec2& p : scratch.crossings) {
+        s += (p - last).norm();
+        last = p;
+    }
+    return s + (to - last).norm();
 }
 
 }  // namespace detail

@@ -33,11 +33,6 @@ void optimal_crossings(const Vec2& start, const Vec2& goal, const std::vector<st
 /// in by `margin` of the link's length.
 std::pair<Vec2, Vec2> portal(const Decomposition& d, int link, int from_region, double margin);
 
-/// The length of taut_path(d, channel, from, to, margin) (the same number, bit for bit),
-/// computed in `scratch`.
-double taut_length(const Decomposition& d, const Channel& channel, const Vec2& from, const Vec2& to, double margin,
-                   FunnelScratch& scratch);
-
 /// portal(d, link, from_region, margin) for one decomposition and margin, each worked out once
 /// and kept (the same numbers, bit for bit): a taut length in the body route's search walks the
 /// whole channel from the base, and its portals are the same few links again and again.
@@ -66,8 +61,8 @@ private:
     std::vector<std::pair<Vec2, Vec2>> portals_;
 };
 
-/// taut_length(table.decomposition(), channel, from, to, table.margin(), scratch), the portals
-/// taken from `table` (the same number, bit for bit).
+/// path_length(taut_path(d, channel, from, to, margin)) for the table's decomposition and margin
+/// (the same number, bit for bit), computed in `scratch` with the portals taken from `table`.
 double taut_length(const Channel& channel, const Vec2& from, const Vec2& to, PortalTable& table, FunnelScratch& scratch);
 
 /// For each region, the links that bound it and lead to another region.
